@@ -1,0 +1,27 @@
+#pragma once
+// The `eta` subcommands. Each lives in its own app/cmd_*.cpp and is listed once in commands.cpp.
+#include <span>
+#include <string>
+#include <vector>
+
+#include "app/args.hpp"
+
+namespace eta::app {
+
+struct Command {
+  std::string name;     // e.g. "screenshot" or "bench render" (two words for grouped commands)
+  std::string usage;    // one line of flags
+  std::string summary;  // one sentence
+  int (*run)(Args& args);
+};
+
+const std::vector<Command>& AllCommands();
+
+// Implemented in app/cmd_*.cpp.
+int RunGui(Args& args);
+int RunDemo(Args& args);
+int RunScreenshot(Args& args);
+int RunBenchRender(Args& args);
+int RunAssetsGenerate(Args& args);
+
+}  // namespace eta::app

@@ -1,0 +1,71 @@
+// `eta`: the workbench GUI by default, subcommands for headless work.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "engine/core/error.hpp"
+
+namespace {
+
+void PrintHelp() {
+  std::printf(
+      "eta — embodied test-time adaptation workbench for robotic grasp detection\n\n"
+      "usage: eta [COMMAND] [OPTIONS]   (no command: the GUI)\n\ncommands:\n");
+  for (const auto& command : eta::app::AllCommands()) {
+    std::printf("  %-18s %s\n      %s %s\n", command.name.c_str(), command.summary.c_str(),
+                ("eta " + command.name).c_str(), command.usage.c_str());
+  }
+  std::printf("\n`eta COMMAND --help` shows one command.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> words(argv + 1, argv + argc);
+  if (!words.empty() && (words[0] == "--help" || words[0] == "-h" || words[0] == "help")) {
+    PrintHelp();
+    return 0;
+  }
+  // Longest match first: "bench render" before "bench".
+  const eta::app::Command* chosen = nullptr;
+  size_t consumed = 0;
+  for (const auto& command : eta::app::AllCommands()) {
+    const size_t space = command.name.find(' ');
+    const size_t n = space == std::string::npos ? 1 : 2;
+    if (words.size() < n) continue;
+    const std::string joined = n == 1 ? words[0] : words[0] + " " + words[1];
+    if (joined == command.name && n > consumed) {
+      chosen = &command;
+      consumed = n;
+    }
+  }
+  if (chosen == nullptr) {
+    if (!words.empty() && words[0].rfind("--", 0) != 0) {
+      std::fprintf(stderr, "eta: unknown command '%s' (see eta --help)\n", words[0].c_str());
+      return 2;
+    }
+    static const eta::app::Command gui{"gui", "", "", eta::app::RunGui};
+    chosen = &gui;
+  }
+  std::vector<std::string> rest(words.begin() + consumed, words.end());
+  for (const auto& word : rest) {
+    if (word == "--help" || word == "-h") {
+      std::printf("eta %s %s\n  %s\n", chosen->name.c_str(), chosen->usage.c_str(),
+                  chosen->summary.c_str());
+      return 0;
+    }
+  }
+  eta::app::Args args(chosen->name, rest);
+  try {
+    return chosen->run(args);
+  } catch (const eta::Error& error) {
+    std::fprintf(stderr, "eta %s: %s [%s]\n", chosen->name.c_str(), error.what(),
+                 std::string(eta::ToString(error.kind())).c_str());
+    return 1;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "eta %s: %s\n", chosen->name.c_str(), error.what());
+    return 1;
+  }
+}

@@ -1,0 +1,1 @@
+eta_library(eta_core SOURCES error.cpp files.cpp)

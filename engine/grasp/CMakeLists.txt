@@ -1,0 +1,1 @@
+eta_library(eta_grasp SOURCES grasp.cpp DEPS eta_geometry)

@@ -1,0 +1,2 @@
+# Mirrors the source tree.
+eta_add_components(engine sim app ui)

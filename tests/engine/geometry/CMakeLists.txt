@@ -1,0 +1,1 @@
+eta_test(eta_geometry_tests SOURCES camera_test.cpp DEPS eta_geometry)

@@ -1,0 +1,2 @@
+# ImGui panels, one per file.
+eta_add_components(panels)
