@@ -59,6 +59,7 @@ function(eta_library name)
   add_library(${name} STATIC ${ARG_SOURCES})
   target_include_directories(${name} PUBLIC ${ETA_SOURCE_ROOT})
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE eta_warnings ${ARG_PRIVATE_DEPS})
+  set_property(GLOBAL APPEND PROPERTY ETA_LIBRARIES ${name})
 endfunction()
 
 # eta_test(NAME SOURCES ... DEPS ...): a GoogleTest executable registered with CTest.
