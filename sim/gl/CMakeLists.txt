@@ -1,0 +1,1 @@
+eta_library(eta_gl SOURCES context.cpp DEPS eta_core PkgConfig::EPOXY glfw OpenGL::EGL)

@@ -1,0 +1,356 @@
+#include "sim/render/renderer.hpp"
+
+#include <epoxy/gl.h>
+
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "engine/core/error.hpp"
+
+namespace eta::sim {
+namespace {
+
+constexpr const char* kMeshVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+uniform mat4 u_model;
+uniform mat4 u_view;
+uniform mat4 u_projection;
+out vec3 v_world_position;
+out vec3 v_world_normal;
+void main() {
+  vec4 world = u_model * vec4(in_position, 1.0);
+  v_world_position = world.xyz;
+  v_world_normal = mat3(transpose(inverse(u_model))) * in_normal;
+  gl_Position = u_projection * u_view * world;
+}
+)";
+
+constexpr const char* kMeshFragmentShader = R"(#version 330 core
+in vec3 v_world_position;
+in vec3 v_world_normal;
+uniform vec3 u_colour;
+uniform uint u_instance_id;
+uniform int u_pattern;
+uniform float u_pattern_scale;
+uniform vec3 u_light_direction;
+uniform vec3 u_eye;
+uniform float u_ambient;
+uniform float u_diffuse;
+uniform float u_specular;
+layout(location = 0) out vec4 out_colour;
+layout(location = 1) out uint out_id;
+
+float hash(vec2 p) { return fract(sin(dot(p, vec2(127.1, 311.7))) * 43758.5453); }
+float value_noise(vec2 p) {
+  vec2 i = floor(p), f = fract(p);
+  vec2 u = f * f * (3.0 - 2.0 * f);
+  return mix(mix(hash(i), hash(i + vec2(1, 0)), u.x), mix(hash(i + vec2(0, 1)), hash(i + vec2(1, 1)), u.x), u.y);
+}
+
+vec3 surface_colour() {
+  vec2 p = v_world_position.xy / u_pattern_scale;
+  if (u_pattern == 1) {
+    float tile = mod(floor(p.x) + floor(p.y), 2.0);
+    float grain = value_noise(p * 8.0) * 0.12;
+    return u_colour * (0.78 + 0.22 * tile) + vec3(grain - 0.06);
+  }
+  if (u_pattern == 2) {
+    float streak = sin(p.x * 6.2831 + value_noise(p * vec2(0.6, 3.0)) * 4.0);
+    float fine = value_noise(p * vec2(2.0, 40.0));
+    return u_colour * (0.82 + 0.12 * streak + 0.10 * fine);
+  }
+  return u_colour;
+}
+
+void main() {
+  vec3 n = normalize(v_world_normal);
+  vec3 to_light = normalize(-u_light_direction);
+  vec3 to_eye = normalize(u_eye - v_world_position);
+  if (dot(n, to_eye) < 0.0) n = -n;  // two-sided lighting for thin or open meshes
+  float lambert = max(dot(n, to_light), 0.0);
+  float highlight = pow(max(dot(reflect(-to_light, n), to_eye), 0.0), 24.0);
+  vec3 shaded = surface_colour() * (u_ambient + u_diffuse * lambert) + vec3(u_specular * highlight);
+  out_colour = vec4(clamp(shaded, 0.0, 1.0), 1.0);
+  out_id = u_instance_id;
+}
+)";
+
+constexpr const char* kLineVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 in_position;
+uniform mat4 u_view;
+uniform mat4 u_projection;
+void main() { gl_Position = u_projection * u_view * vec4(in_position, 1.0); }
+)";
+
+constexpr const char* kLineFragmentShader = R"(#version 330 core
+uniform vec3 u_colour;
+layout(location = 0) out vec4 out_colour;
+layout(location = 1) out uint out_id;
+void main() { out_colour = vec4(u_colour, 1.0); out_id = 0u; }
+)";
+
+GLuint CompileShader(GLenum type, const char* source, const char* label) {
+  const GLuint shader = glCreateShader(type);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
+    glDeleteShader(shader);
+    Fail(ErrorKind::kRuntime, std::string("shader ") + label, std::string("compile failed: ") + log);
+  }
+  return shader;
+}
+
+GLuint LinkProgram(const char* vertex, const char* fragment, const char* label) {
+  const GLuint vs = CompileShader(GL_VERTEX_SHADER, vertex, label);
+  const GLuint fs = CompileShader(GL_FRAGMENT_SHADER, fragment, label);
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetProgramInfoLog(program, sizeof(log), nullptr, log);
+    glDeleteProgram(program);
+    Fail(ErrorKind::kRuntime, std::string("shader program ") + label, std::string("link failed: ") + log);
+  }
+  return program;
+}
+
+struct GpuMesh {
+  GLuint vao = 0, vbo = 0, ebo = 0;
+  GLsizei index_count = 0;
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  GLuint mesh_program = 0;
+  GLuint line_program = 0;
+  GLuint line_vao = 0, line_vbo = 0;
+  std::vector<GpuMesh> meshes;
+  GLuint framebuffer = 0, colour_texture = 0, id_texture = 0, depth_texture = 0;
+  int target_width = 0, target_height = 0;
+  std::vector<float> depth_scratch;
+
+  void EnsureTarget(int width, int height) {
+    if (width == target_width && height == target_height && framebuffer != 0) return;
+    ReleaseTarget();
+    glGenFramebuffers(1, &framebuffer);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    const auto make_texture = [&](GLuint* texture, GLint internal, GLenum format, GLenum type,
+                                  GLenum attachment, GLint filter) {
+      glGenTextures(1, texture);
+      glBindTexture(GL_TEXTURE_2D, *texture);
+      glTexImage2D(GL_TEXTURE_2D, 0, internal, width, height, 0, format, type, nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, attachment, GL_TEXTURE_2D, *texture, 0);
+    };
+    make_texture(&colour_texture, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_COLOR_ATTACHMENT0, GL_LINEAR);
+    make_texture(&id_texture, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, GL_COLOR_ATTACHMENT1, GL_NEAREST);
+    make_texture(&depth_texture, GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT, GL_FLOAT,
+                 GL_DEPTH_ATTACHMENT, GL_NEAREST);
+    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glDrawBuffers(2, buffers);
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      Fail(ErrorKind::kResource, "renderer", "offscreen framebuffer incomplete (status 0x" +
+                                                 std::to_string(status) + ")");
+    }
+    target_width = width;
+    target_height = height;
+  }
+
+  void ReleaseTarget() {
+    if (framebuffer) glDeleteFramebuffers(1, &framebuffer);
+    for (GLuint* t : {&colour_texture, &id_texture, &depth_texture}) {
+      if (*t) glDeleteTextures(1, t);
+      *t = 0;
+    }
+    framebuffer = 0;
+    target_width = target_height = 0;
+  }
+
+  void Draw(const std::vector<DrawItem>& items, const std::vector<LineBatch>& lines,
+            const RenderRequest& request) {
+    const Intrinsics& k = request.intrinsics;
+    if (!k.Valid()) Fail(ErrorKind::kInvalid, "render request", "invalid camera intrinsics");
+    if (k.width > 8192 || k.height > 8192) {
+      Fail(ErrorKind::kResource, "render request",
+           "image size " + std::to_string(k.width) + "x" + std::to_string(k.height) +
+               " exceeds the 8192x8192 limit");
+    }
+    EnsureTarget(k.width, k.height);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glViewport(0, 0, k.width, k.height);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_CULL_FACE);
+    const float background[4] = {request.light.background.x(), request.light.background.y(),
+                                 request.light.background.z(), 1.0f};
+    const GLuint zero_id[4] = {0, 0, 0, 0};
+    const float far_depth = 1.0f;
+    glClearBufferfv(GL_COLOR, 0, background);
+    glClearBufferuiv(GL_COLOR, 1, zero_id);
+    glClearBufferfv(GL_DEPTH, 0, &far_depth);
+
+    const Eigen::Matrix4f projection = OpenGlProjection(k, request.near_m, request.far_m);
+    const Eigen::Matrix4f view = OpenGlView(request.pose);
+    const Eigen::Vector3f eye = request.pose.position().cast<float>();
+    const Eigen::Vector3f light = request.light.direction.normalized();
+
+    glUseProgram(mesh_program);
+    const auto loc = [&](const char* name) { return glGetUniformLocation(mesh_program, name); };
+    glUniformMatrix4fv(loc("u_view"), 1, GL_FALSE, view.data());
+    glUniformMatrix4fv(loc("u_projection"), 1, GL_FALSE, projection.data());
+    glUniform3fv(loc("u_light_direction"), 1, light.data());
+    glUniform3fv(loc("u_eye"), 1, eye.data());
+    glUniform1f(loc("u_ambient"), request.light.ambient);
+    glUniform1f(loc("u_diffuse"), request.light.diffuse);
+    glUniform1f(loc("u_specular"), request.light.specular);
+    const GLint model_loc = loc("u_model"), colour_loc = loc("u_colour"),
+                id_loc = loc("u_instance_id"), pattern_loc = loc("u_pattern"),
+                scale_loc = loc("u_pattern_scale");
+    for (const DrawItem& item : items) {
+      if (item.mesh < 0 || item.mesh >= static_cast<int>(meshes.size())) {
+        Fail(ErrorKind::kInvalid, "renderer", "draw item names unknown mesh handle " +
+                                                  std::to_string(item.mesh));
+      }
+      const GpuMesh& mesh = meshes[item.mesh];
+      glUniformMatrix4fv(model_loc, 1, GL_FALSE, item.model.data());
+      glUniform3fv(colour_loc, 1, item.colour.data());
+      glUniform1ui(id_loc, item.instance_id);
+      glUniform1i(pattern_loc, static_cast<int>(item.pattern));
+      glUniform1f(scale_loc, item.pattern_scale);
+      glBindVertexArray(mesh.vao);
+      glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
+    }
+    if (!lines.empty()) {
+      glUseProgram(line_program);
+      glUniformMatrix4fv(glGetUniformLocation(line_program, "u_view"), 1, GL_FALSE, view.data());
+      glUniformMatrix4fv(glGetUniformLocation(line_program, "u_projection"), 1, GL_FALSE,
+                         projection.data());
+      glBindVertexArray(line_vao);
+      glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
+      for (const LineBatch& batch : lines) {
+        if (batch.points.size() < 2) continue;
+        glUniform3fv(glGetUniformLocation(line_program, "u_colour"), 1, batch.colour.data());
+        glBufferData(GL_ARRAY_BUFFER, batch.points.size() * sizeof(Eigen::Vector3f),
+                     batch.points.data(), GL_STREAM_DRAW);
+        glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(batch.points.size() / 2 * 2));
+      }
+    }
+    glBindVertexArray(0);
+  }
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
+  impl_->mesh_program = LinkProgram(kMeshVertexShader, kMeshFragmentShader, "mesh");
+  impl_->line_program = LinkProgram(kLineVertexShader, kLineFragmentShader, "line");
+  glGenVertexArrays(1, &impl_->line_vao);
+  glGenBuffers(1, &impl_->line_vbo);
+  glBindVertexArray(impl_->line_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, impl_->line_vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector3f), nullptr);
+  glBindVertexArray(0);
+}
+
+Renderer::~Renderer() {
+  for (GpuMesh& mesh : impl_->meshes) {
+    glDeleteVertexArrays(1, &mesh.vao);
+    glDeleteBuffers(1, &mesh.vbo);
+    glDeleteBuffers(1, &mesh.ebo);
+  }
+  impl_->ReleaseTarget();
+  glDeleteVertexArrays(1, &impl_->line_vao);
+  glDeleteBuffers(1, &impl_->line_vbo);
+  glDeleteProgram(impl_->mesh_program);
+  glDeleteProgram(impl_->line_program);
+}
+
+int Renderer::UploadMesh(const TriangleMesh& mesh, const std::string& name) {
+  mesh.Validate(name);
+  // Interleave position + normal.
+  std::vector<float> vertices;
+  vertices.reserve(mesh.positions.size() * 6);
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    vertices.insert(vertices.end(), {mesh.positions[i].x(), mesh.positions[i].y(),
+                                     mesh.positions[i].z(), mesh.normals[i].x(),
+                                     mesh.normals[i].y(), mesh.normals[i].z()});
+  }
+  GpuMesh gpu;
+  gpu.index_count = static_cast<GLsizei>(mesh.indices.size());
+  glGenVertexArrays(1, &gpu.vao);
+  glGenBuffers(1, &gpu.vbo);
+  glGenBuffers(1, &gpu.ebo);
+  glBindVertexArray(gpu.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, gpu.vbo);
+  glBufferData(GL_ARRAY_BUFFER, vertices.size() * sizeof(float), vertices.data(), GL_STATIC_DRAW);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.ebo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.size() * sizeof(uint32_t), mesh.indices.data(),
+               GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                        reinterpret_cast<void*>(3 * sizeof(float)));
+  glBindVertexArray(0);
+  impl_->meshes.push_back(gpu);
+  return static_cast<int>(impl_->meshes.size()) - 1;
+}
+
+RenderImages Renderer::Render(const std::vector<DrawItem>& items, const RenderRequest& request) {
+  impl_->Draw(items, {}, request);
+  const int w = request.intrinsics.width, h = request.intrinsics.height;
+  RenderImages out;
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  // GL rows start at the bottom; images start at the top: read, then flip.
+  if (request.read_rgb) {
+    cv::Mat bottom_up(h, w, CV_8UC3);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, bottom_up.data);
+    cv::flip(bottom_up, out.rgb, 0);
+  }
+  if (request.read_ids) {
+    cv::Mat bottom_up(h, w, CV_32SC1);
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, bottom_up.data);
+    cv::flip(bottom_up, out.instance_ids, 0);
+  }
+  if (request.read_depth) {
+    impl_->depth_scratch.resize(static_cast<size_t>(w) * h);
+    glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, impl_->depth_scratch.data());
+    out.depth.create(h, w, CV_32FC1);
+    const double n = request.near_m, f = request.far_m;
+    for (int row = 0; row < h; ++row) {
+      const float* src = impl_->depth_scratch.data() + static_cast<size_t>(h - 1 - row) * w;
+      float* dst = out.depth.ptr<float>(row);
+      for (int col = 0; col < w; ++col) {
+        const double d = src[col];
+        dst[col] = d >= 1.0 ? 0.0f : static_cast<float>(LinearizeDepth(d, n, f));
+      }
+    }
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return out;
+}
+
+unsigned Renderer::RenderToTexture(const std::vector<DrawItem>& items,
+                                   const std::vector<LineBatch>& lines,
+                                   const RenderRequest& request) {
+  impl_->Draw(items, lines, request);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return impl_->colour_texture;
+}
+
+}  // namespace eta::sim

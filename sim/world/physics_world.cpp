@@ -1,0 +1,226 @@
+#include "sim/world/physics_world.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <cmath>
+#include <string>
+
+#include "engine/core/error.hpp"
+
+namespace eta::sim {
+namespace {
+
+btVector3 ToBt(const Eigen::Vector3d& v) { return {btScalar(v.x()), btScalar(v.y()), btScalar(v.z())}; }
+Eigen::Vector3d FromBt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+btTransform ToBt(const Eigen::Isometry3d& pose) {
+  const Eigen::Quaterniond q(pose.linear());
+  return btTransform(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
+                     ToBt(pose.translation()));
+}
+
+Eigen::Isometry3d FromBt(const btTransform& t) {
+  const btQuaternion q = t.getRotation();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
+  pose.translation() = FromBt(t.getOrigin());
+  return pose;
+}
+
+}  // namespace
+
+struct PhysicsWorld::Impl {
+  struct Body {
+    std::unique_ptr<btCollisionShape> shape;
+    std::unique_ptr<btDefaultMotionState> motion;
+    std::unique_ptr<btRigidBody> rigid;
+    Eigen::Vector3d com_offset = Eigen::Vector3d::Zero();  // mesh frame -> body frame
+    bool removed = false;
+  };
+  PhysicsSettings settings;
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher{&configuration};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  std::vector<Body> bodies;
+
+  Body& Get(int index) {
+    if (index < 0 || index >= static_cast<int>(bodies.size()) || bodies[index].removed) {
+      Fail(ErrorKind::kInvalid, "physics world", "no body with index " + std::to_string(index));
+    }
+    return bodies[index];
+  }
+
+  int Add(std::unique_ptr<btCollisionShape> shape, double mass, double friction,
+          const Eigen::Isometry3d& body_pose, const Eigen::Vector3d& com_offset) {
+    btVector3 inertia(0, 0, 0);
+    if (mass > 0.0) shape->calculateLocalInertia(btScalar(mass), inertia);
+    Body body;
+    body.motion = std::make_unique<btDefaultMotionState>(ToBt(body_pose));
+    btRigidBody::btRigidBodyConstructionInfo info(btScalar(mass), body.motion.get(), shape.get(),
+                                                  inertia);
+    info.m_friction = btScalar(friction);
+    info.m_rollingFriction = btScalar(0.0005);
+    info.m_spinningFriction = btScalar(0.0005);
+    info.m_restitution = 0.0f;
+    body.rigid = std::make_unique<btRigidBody>(info);
+    body.rigid->setUserIndex(static_cast<int>(bodies.size()));
+    // Sleeping would make settling depend on wall-clock-free but order-sensitive heuristics;
+    // disable it so every run takes identical steps.
+    body.rigid->setActivationState(DISABLE_DEACTIVATION);
+    body.shape = std::move(shape);
+    body.com_offset = com_offset;
+    world.addRigidBody(body.rigid.get());
+    bodies.push_back(std::move(body));
+    return static_cast<int>(bodies.size()) - 1;
+  }
+};
+
+PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings) : impl_(std::make_unique<Impl>()) {
+  impl_->settings = settings;
+  impl_->world.setGravity(ToBt(settings.gravity));
+  impl_->world.getSolverInfo().m_numIterations = settings.solver_iterations;
+  // Deterministic solver order (no randomised constraint order).
+  impl_->world.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+}
+
+PhysicsWorld::~PhysicsWorld() {
+  for (auto& body : impl_->bodies) {
+    if (!body.removed) impl_->world.removeRigidBody(body.rigid.get());
+  }
+}
+
+int PhysicsWorld::AddBox(const Eigen::Vector3d& half_extents, double mass, double friction,
+                         const Eigen::Isometry3d& pose) {
+  if (!(half_extents.array() > 0).all() || !half_extents.allFinite()) {
+    Fail(ErrorKind::kInvalid, "physics world", "box half extents must be positive and finite");
+  }
+  auto shape = std::make_unique<btBoxShape>(ToBt(half_extents));
+  return impl_->Add(std::move(shape), mass, friction, pose, Eigen::Vector3d::Zero());
+}
+
+int PhysicsWorld::AddConvexMesh(const TriangleMesh& mesh, double mass, double friction,
+                                const Eigen::Isometry3d& mesh_pose, const std::string& name) {
+  mesh.Validate(name);
+  if (!(mass > 0.0) || !std::isfinite(mass)) {
+    Fail(ErrorKind::kInvalid, name, "mass must be positive and finite, got " + std::to_string(mass));
+  }
+  // The body frame is at the vertex centroid of the hull so the inertia is about the right point.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : mesh.positions) centroid += p.cast<double>();
+  centroid /= static_cast<double>(mesh.positions.size());
+  auto shape = std::make_unique<btConvexHullShape>();
+  for (const auto& p : mesh.positions) {
+    shape->addPoint(ToBt(p.cast<double>() - centroid), false);
+  }
+  shape->recalcLocalAabb();
+  shape->optimizeConvexHull();
+  shape->setMargin(btScalar(impl_->settings.collision_margin_m));
+  Eigen::Isometry3d body_pose = mesh_pose;
+  body_pose.translation() = mesh_pose * centroid;
+  return impl_->Add(std::move(shape), mass, friction, body_pose, centroid);
+}
+
+void PhysicsWorld::SetKinematic(int index, bool kinematic) {
+  btRigidBody* rigid = impl_->Get(index).rigid.get();
+  int flags = rigid->getCollisionFlags();
+  if (kinematic) {
+    flags |= btCollisionObject::CF_KINEMATIC_OBJECT;
+  } else {
+    flags &= ~btCollisionObject::CF_KINEMATIC_OBJECT;
+  }
+  rigid->setCollisionFlags(flags);
+  rigid->setActivationState(DISABLE_DEACTIVATION);
+}
+
+void PhysicsWorld::RemoveBody(int index) {
+  auto& body = impl_->Get(index);
+  impl_->world.removeRigidBody(body.rigid.get());
+  body.removed = true;
+}
+
+void PhysicsWorld::Step(int steps) {
+  for (int i = 0; i < steps; ++i) {
+    // maxSubSteps = 0: exactly one step of the given length, no interpolation, no accumulator.
+    impl_->world.stepSimulation(btScalar(impl_->settings.time_step_s), 0);
+    time_s_ += impl_->settings.time_step_s;
+  }
+}
+
+int PhysicsWorld::Settle(int max_steps, double linear_tolerance, double angular_tolerance) {
+  int quiet = 0;
+  for (int step = 1; step <= max_steps; ++step) {
+    Step();
+    bool moving = false;
+    for (const auto& body : impl_->bodies) {
+      if (body.removed || body.rigid->getInvMass() == 0.0f) continue;
+      if (body.rigid->getLinearVelocity().length() > linear_tolerance ||
+          body.rigid->getAngularVelocity().length() > angular_tolerance) {
+        moving = true;
+        break;
+      }
+    }
+    quiet = moving ? 0 : quiet + 1;
+    if (quiet >= 60) return step;
+  }
+  return max_steps;
+}
+
+Eigen::Isometry3d PhysicsWorld::Pose(int index) const {
+  auto& body = impl_->Get(index);
+  Eigen::Isometry3d pose = FromBt(body.rigid->getWorldTransform());
+  pose.translation() -= pose.linear() * body.com_offset;
+  return pose;
+}
+
+void PhysicsWorld::SetPose(int index, const Eigen::Isometry3d& mesh_pose) {
+  auto& body = impl_->Get(index);
+  Eigen::Isometry3d body_pose = mesh_pose;
+  body_pose.translation() = mesh_pose * body.com_offset;
+  const btTransform t = ToBt(body_pose);
+  body.rigid->setWorldTransform(t);
+  body.motion->setWorldTransform(t);
+  if (!body.rigid->isKinematicObject()) {
+    body.rigid->setLinearVelocity(btVector3(0, 0, 0));
+    body.rigid->setAngularVelocity(btVector3(0, 0, 0));
+  }
+  body.rigid->activate(true);
+}
+
+BodyState PhysicsWorld::State(int index) const {
+  auto& body = impl_->Get(index);
+  return {FromBt(body.rigid->getLinearVelocity()), FromBt(body.rigid->getAngularVelocity())};
+}
+
+Eigen::Vector3d PhysicsWorld::CentreOfMassOffset(int index) const {
+  return impl_->Get(index).com_offset;
+}
+
+bool PhysicsWorld::IsDynamic(int index) const {
+  auto& body = impl_->Get(index);
+  return body.rigid->getInvMass() > 0.0f && !body.rigid->isKinematicObject();
+}
+
+int PhysicsWorld::body_count() const { return static_cast<int>(impl_->bodies.size()); }
+
+std::vector<int> PhysicsWorld::Contacts(int index) const {
+  const btRigidBody* target = impl_->Get(index).rigid.get();
+  std::vector<int> touching;
+  const int manifolds = impl_->dispatcher.getNumManifolds();
+  for (int m = 0; m < manifolds; ++m) {
+    const btPersistentManifold* manifold = impl_->dispatcher.getManifoldByIndexInternal(m);
+    bool in_contact = false;
+    for (int c = 0; c < manifold->getNumContacts(); ++c) {
+      if (manifold->getContactPoint(c).getDistance() <= btScalar(0.002)) in_contact = true;
+    }
+    if (!in_contact) continue;
+    const auto* a = manifold->getBody0();
+    const auto* b = manifold->getBody1();
+    if (a == target) touching.push_back(b->getUserIndex());
+    if (b == target) touching.push_back(a->getUserIndex());
+  }
+  return touching;
+}
+
+}  // namespace eta::sim

@@ -1,0 +1,63 @@
+#pragma once
+// The Bullet world: fixed time step, single-threaded, so the same sequence of calls gives the same
+// poses bit for bit. Bodies are convex hulls of their meshes (or boxes); the body frame sits at the
+// hull's centroid, and `Pose()` reports the pose of the *mesh* frame so renderers need no offsets.
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "sim/assets/mesh.hpp"
+
+namespace eta::sim {
+
+struct PhysicsSettings {
+  double time_step_s = 1.0 / 240.0;
+  Eigen::Vector3d gravity{0.0, 0.0, -9.81};
+  int solver_iterations = 50;
+  double collision_margin_m = 0.001;  // Bullet's default 4 cm would float small objects visibly
+};
+
+struct BodyState {
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
+};
+
+class PhysicsWorld {
+ public:
+  explicit PhysicsWorld(const PhysicsSettings& settings = {});
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  // Static (mass 0) or dynamic box, pose of its centre.
+  int AddBox(const Eigen::Vector3d& half_extents, double mass, double friction,
+             const Eigen::Isometry3d& pose);
+  // A dynamic convex hull of the mesh; `mesh_pose` places the mesh frame in the world.
+  int AddConvexMesh(const TriangleMesh& mesh, double mass, double friction,
+                    const Eigen::Isometry3d& mesh_pose, const std::string& name = "mesh");
+  // Kinematic bodies are moved by SetPose only (fingers, a pushed probe); they push dynamics.
+  void SetKinematic(int body, bool kinematic);
+  void RemoveBody(int body);
+
+  void Step(int steps = 1);
+  // Steps until every dynamic body has been slower than the thresholds for 60 consecutive steps,
+  // or `max_steps` passed. Returns the steps taken.
+  int Settle(int max_steps = 2400, double linear_tolerance = 1e-3, double angular_tolerance = 1e-2);
+
+  Eigen::Isometry3d Pose(int body) const;  // mesh frame (or box centre) in the world
+  void SetPose(int body, const Eigen::Isometry3d& pose);
+  BodyState State(int body) const;
+  Eigen::Vector3d CentreOfMassOffset(int body) const;  // mesh frame -> body (hull centroid)
+  bool IsDynamic(int body) const;
+  int body_count() const;
+  double time_s() const { return time_s_; }
+  // Which bodies touch `body` now (after the last step).
+  std::vector<int> Contacts(int body) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  double time_s_ = 0.0;
+};
+
+}  // namespace eta::sim

@@ -1,0 +1,1 @@
+eta_test(eta_world_tests SOURCES physics_world_test.cpp DEPS eta_world)

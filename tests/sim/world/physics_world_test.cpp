@@ -1,0 +1,74 @@
+#include "sim/world/physics_world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "engine/core/error.hpp"
+#include "sim/world/scene.hpp"
+
+namespace eta::sim {
+namespace {
+
+TEST(PhysicsWorld, BoxSettlesOnTheTable) {
+  SimScene scene;
+  auto box = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.03f, 0.02f, 0.015f)));
+  const uint32_t id = scene.AddObject({"box", "box", box, {1, 1, 1}, 0.1, 0.8}, 0.05, -0.02,
+                                      Eigen::Matrix3d::Identity(), 0.05);
+  const int steps = scene.Settle();
+  EXPECT_LT(steps, 2400);
+  const Eigen::Isometry3d pose = scene.ObjectPose(id);
+  // Mesh origin is the box centre: resting at its half height (plus the 1 mm collision margin).
+  EXPECT_NEAR(pose.translation().z(), 0.015, 0.0025);
+  EXPECT_NEAR(pose.translation().x(), 0.05, 1e-3);
+  EXPECT_NEAR(scene.ObjectBounds(id).min().z(), 0.0, 0.0025);
+}
+
+Eigen::Isometry3d DropTiltedObject() {
+  SimScene scene;
+  auto box = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.05f, 0.01f, 0.02f)));
+  const Eigen::Matrix3d tilt =
+      (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()))
+          .toRotationMatrix();
+  const uint32_t id = scene.AddObject({"bar", "handle", box, {1, 1, 1}, 0.05, 0.6}, 0, 0, tilt, 0.08);
+  scene.Settle();
+  return scene.ObjectPose(id);
+}
+
+TEST(PhysicsWorld, SameCallsGiveBitIdenticalPoses) {
+  const Eigen::Isometry3d a = DropTiltedObject();
+  const Eigen::Isometry3d b = DropTiltedObject();
+  EXPECT_EQ(a.matrix(), b.matrix());
+  // It fell over onto a face: the lowest point is on the table.
+  EXPECT_LT(a.translation().z(), 0.03);
+}
+
+TEST(PhysicsWorld, ConvexMeshCentreOfMassOffsetIsRespected) {
+  PhysicsWorld world;
+  TriangleMesh mesh = MakeBox(Eigen::Vector3f(0.02f, 0.02f, 0.02f));
+  for (auto& p : mesh.positions) p.z() += 0.02f;  // origin at the bottom face
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.1, 0.2, 0.3);
+  const int body = world.AddConvexMesh(mesh, 0.1, 0.5, pose, "bottom-origin box");
+  EXPECT_NEAR((world.Pose(body).translation() - pose.translation()).norm(), 0.0, 1e-6);
+  EXPECT_NEAR(world.CentreOfMassOffset(body).z(), 0.02, 1e-6);
+}
+
+TEST(PhysicsWorld, BadBodiesAreRejectedWithContext) {
+  PhysicsWorld world;
+  TriangleMesh empty;
+  try {
+    world.AddConvexMesh(empty, 0.1, 0.5, Eigen::Isometry3d::Identity(), "missing_mesh.obj");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing_mesh.obj"), std::string::npos);
+  }
+  EXPECT_THROW(world.AddConvexMesh(MakeBox(Eigen::Vector3f::Constant(0.01f)), -1.0, 0.5,
+                                   Eigen::Isometry3d::Identity(), "neg"),
+               Error);
+  EXPECT_THROW(world.Pose(17), Error);
+  EXPECT_THROW(world.AddBox(Eigen::Vector3d(0, 1, 1), 0, 0.5, Eigen::Isometry3d::Identity()), Error);
+}
+
+}  // namespace
+}  // namespace eta::sim
