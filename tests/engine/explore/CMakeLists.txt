@@ -1,0 +1,1 @@
+eta_test(eta_explore_tests SOURCES viewpoints_test.cpp start_strategy_test.cpp DEPS eta_explore)
