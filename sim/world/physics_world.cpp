@@ -44,6 +44,7 @@ struct PhysicsWorld::Impl {
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
   std::vector<Body> bodies;
+  std::vector<std::unique_ptr<btSliderConstraint>> joints;
 
   Body& Get(int index) {
     if (index < 0 || index >= static_cast<int>(bodies.size()) || bodies[index].removed) {
@@ -86,6 +87,7 @@ PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings) : impl_(std::make_un
 }
 
 PhysicsWorld::~PhysicsWorld() {
+  for (auto& joint : impl_->joints) impl_->world.removeConstraint(joint.get());
   for (auto& body : impl_->bodies) {
     if (!body.removed) impl_->world.removeRigidBody(body.rigid.get());
   }
@@ -97,6 +99,9 @@ int PhysicsWorld::AddBox(const Eigen::Vector3d& half_extents, double mass, doubl
     Fail(ErrorKind::kInvalid, "physics world", "box half extents must be positive and finite");
   }
   auto shape = std::make_unique<btBoxShape>(ToBt(half_extents));
+  // btBoxShape keeps the margin inside its extents; the 4 cm default exceeds thin boxes (fingers,
+  // the table top) and breaks their collisions.
+  shape->setMargin(btScalar(impl_->settings.collision_margin_m));
   return impl_->Add(std::move(shape), mass, friction, pose, Eigen::Vector3d::Zero());
 }
 
@@ -138,6 +143,53 @@ void PhysicsWorld::RemoveBody(int index) {
   auto& body = impl_->Get(index);
   impl_->world.removeRigidBody(body.rigid.get());
   body.removed = true;
+}
+
+int PhysicsWorld::AddPrismaticJoint(int parent, int child, const Eigen::Isometry3d& frame_in_parent,
+                                    const Eigen::Isometry3d& frame_in_child, double lower_m,
+                                    double upper_m) {
+  auto& a = impl_->Get(parent);
+  auto& b = impl_->Get(child);
+  // Bullet frames are relative to the body (centre-of-mass) frame, ours to the mesh frame.
+  Eigen::Isometry3d in_a = frame_in_parent, in_b = frame_in_child;
+  in_a.translation() -= a.com_offset;
+  in_b.translation() -= b.com_offset;
+  auto joint = std::make_unique<btSliderConstraint>(*a.rigid, *b.rigid, ToBt(in_a), ToBt(in_b), true);
+  joint->setLowerLinLimit(btScalar(lower_m));
+  joint->setUpperLinLimit(btScalar(upper_m));
+  joint->setLowerAngLimit(0.0f);
+  joint->setUpperAngLimit(0.0f);
+  impl_->world.addConstraint(joint.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
+  impl_->joints.push_back(std::move(joint));
+  return static_cast<int>(impl_->joints.size()) - 1;
+}
+
+void PhysicsWorld::DriveJoint(int joint, double velocity_mps, double max_force_n) {
+  if (joint < 0 || joint >= static_cast<int>(impl_->joints.size())) {
+    Fail(ErrorKind::kInvalid, "physics world", "no joint with index " + std::to_string(joint));
+  }
+  auto& slider = *impl_->joints[joint];
+  slider.setPoweredLinMotor(true);
+  slider.setTargetLinMotorVelocity(btScalar(velocity_mps));
+  slider.setMaxLinMotorForce(btScalar(max_force_n));
+}
+
+double PhysicsWorld::JointPosition(int joint) const {
+  if (joint < 0 || joint >= static_cast<int>(impl_->joints.size())) {
+    Fail(ErrorKind::kInvalid, "physics world", "no joint with index " + std::to_string(joint));
+  }
+  auto& slider = *impl_->joints[joint];
+  slider.calculateTransforms(slider.getRigidBodyA().getCenterOfMassTransform(),
+                             slider.getRigidBodyB().getCenterOfMassTransform());
+  return slider.getLinearPos();
+}
+
+void PhysicsWorld::SetCollisions(int index, bool enabled) {
+  btRigidBody* rigid = impl_->Get(index).rigid.get();
+  int flags = rigid->getCollisionFlags();
+  flags = enabled ? (flags & ~btCollisionObject::CF_NO_CONTACT_RESPONSE)
+                  : (flags | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+  rigid->setCollisionFlags(flags);
 }
 
 void PhysicsWorld::Step(int steps) {

@@ -39,6 +39,17 @@ class PhysicsWorld {
   void SetKinematic(int body, bool kinematic);
   void RemoveBody(int body);
 
+  // A prismatic joint between two bodies sliding along the x axis of `frame_in_parent` (parent
+  // body frame, i.e. mesh frame for boxes). Position limits in metres. Linked bodies do not collide.
+  int AddPrismaticJoint(int parent, int child, const Eigen::Isometry3d& frame_in_parent,
+                        const Eigen::Isometry3d& frame_in_child, double lower_m, double upper_m);
+  // Velocity motor with a force limit: the joint moves at `velocity_mps` unless that takes more than
+  // `max_force_n` (a force-limited gripper finger).
+  void DriveJoint(int joint, double velocity_mps, double max_force_n);
+  double JointPosition(int joint) const;
+  // Body-level collision switch (e.g. fingers parked away from the scene).
+  void SetCollisions(int body, bool enabled);
+
   void Step(int steps = 1);
   // Steps until every dynamic body has been slower than the thresholds for 60 consecutive steps,
   // or `max_steps` passed. Returns the steps taken.

@@ -1,0 +1,339 @@
+#include "sim/robot/sim_robot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "engine/core/error.hpp"
+#include "sim/world/scene_renderer.hpp"
+
+namespace eta::sim {
+namespace {
+
+// Gripper geometry in the TCP frame (z = approach, x = closing axis); metres.
+constexpr double kFingerHalfThickness = 0.006;  // along x
+constexpr double kFingerHalfWidth = 0.011;      // along y: the jaw pad
+constexpr double kFingerHalfLength = 0.022;     // along z
+constexpr double kFingerCentreZ = -0.010;       // fingertips reach 12 mm past the TCP
+const Eigen::Vector3d kPalmHalfExtents(0.055, 0.02, 0.02);
+constexpr double kPalmCentreZ = kFingerCentreZ - kFingerHalfLength - 0.02;
+constexpr double kFingerMass = 0.05;
+constexpr double kClose = -1.0;  // StepGripper: close with the force limit instead of holding
+
+uint64_t MixSeed(uint64_t seed, uint64_t sequence) {
+  // splitmix64 of the pair: decorrelated noise streams per frame.
+  uint64_t z = seed * 0x9E3779B97F4A7C15ull + sequence + 0x632BE59BD9B4E019ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+Eigen::Isometry3d Translated(const Eigen::Isometry3d& pose, const Eigen::Vector3d& world_offset) {
+  Eigen::Isometry3d out = pose;
+  out.translation() += world_offset;
+  return out;
+}
+
+JointVector HomeJoints() {
+  JointVector q;
+  q << std::numbers::pi / 2, -std::numbers::pi / 2, std::numbers::pi / 2, -std::numbers::pi / 2,
+      -std::numbers::pi / 2, 0.0;
+  return q;
+}
+
+}  // namespace
+
+SimCamera::SimCamera(const SimScene& scene, const SimRobotSettings& settings)
+    : scene_(scene),
+      intrinsics_(settings.intrinsics),
+      noise_(settings.depth_noise),
+      light_(settings.light),
+      seed_(settings.seed) {}
+
+SimCamera::~SimCamera() = default;
+
+Frame SimCamera::Capture() {
+  if (!renderer_) renderer_ = std::make_unique<SceneRenderer>();
+  RenderRequest request;
+  request.intrinsics = intrinsics_;
+  request.pose = pose_;
+  request.light = light_;
+  RenderImages images = renderer_->Render(scene_.Drawables(), request);
+  Frame frame;
+  frame.rgb = std::move(images.rgb);
+  frame.depth = noise_.enabled
+                    ? ApplyDepthNoise(images.depth, noise_, MixSeed(seed_, static_cast<uint64_t>(sequence_)))
+                    : std::move(images.depth);
+  frame.instance_ids = std::move(images.instance_ids);
+  frame.intrinsics = intrinsics_;
+  frame.pose = pose_;
+  frame.stamp_s = scene_.physics().time_s();
+  frame.sequence = sequence_++;
+  return frame;
+}
+
+SimRobot::SimRobot(SimScene& scene, const SimRobotSettings& settings)
+    : scene_(scene), settings_(settings), camera_(scene, settings) {
+  if (!(settings.gripper.max_opening_m > 0.01 && settings.gripper.max_opening_m < 0.5)) {
+    Fail(ErrorKind::kInvalid, "gripper settings",
+         "max opening must be within 0.01..0.5 m, got " + std::to_string(settings.gripper.max_opening_m));
+  }
+  arm_.set_base_to_world(settings.base_to_world);
+  arm_.set_flange_to_tcp(Eigen::Isometry3d(Eigen::Translation3d(0, 0, settings.flange_to_tcp_m)));
+  home_ = HomeJoints();
+  joints_ = home_;
+  tcp_to_palm_ = Eigen::Translation3d(0, 0, kPalmCentreZ);
+
+  palm_mesh_ = std::make_shared<TriangleMesh>(MakeBox(kPalmHalfExtents.cast<float>()));
+  finger_mesh_ = std::make_shared<TriangleMesh>(MakeBox(
+      Eigen::Vector3f(kFingerHalfThickness, kFingerHalfWidth, kFingerHalfLength)));
+  // Consecutive DH frame origins are rigidly connected: one box per link, sized once.
+  const auto frames = arm_.FramesInBase(home_);
+  Eigen::Vector3d previous = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const double length = (frames[i].translation() - previous).norm();
+    if (length > 1e-6) {
+      link_meshes_[i] = std::make_shared<TriangleMesh>(
+          MakeBox(Eigen::Vector3f(0.035f, 0.035f, static_cast<float>(length / 2))));
+    }
+    previous = frames[i].translation();
+  }
+
+  PhysicsWorld& world = scene_.physics();
+  const Eigen::Isometry3d tcp = arm_.Forward(home_);
+  palm_ = world.AddBox(kPalmHalfExtents, 0.0, 0.8, tcp * tcp_to_palm_);
+  world.SetKinematic(palm_, true);
+  const double half_gap = settings.gripper.max_opening_m / 2 + kFingerHalfThickness;
+  const Eigen::Vector3d finger_half(kFingerHalfThickness, kFingerHalfWidth, kFingerHalfLength);
+  const Eigen::Isometry3d palm_pose = tcp * tcp_to_palm_;
+  const double finger_z_in_palm = kFingerCentreZ - kPalmCentreZ;
+  left_finger_ = world.AddBox(finger_half, kFingerMass, settings.gripper.finger_friction,
+                              palm_pose * Eigen::Translation3d(-half_gap, 0, finger_z_in_palm));
+  right_finger_ = world.AddBox(finger_half, kFingerMass, settings.gripper.finger_friction,
+                               palm_pose * Eigen::Translation3d(half_gap, 0, finger_z_in_palm));
+  const Eigen::Isometry3d slide_frame(Eigen::Translation3d(0, 0, finger_z_in_palm));
+  const double t = kFingerHalfThickness, open = settings.gripper.max_opening_m / 2 + t;
+  left_joint_ = world.AddPrismaticJoint(palm_, left_finger_, slide_frame,
+                                        Eigen::Isometry3d::Identity(), -open, -t);
+  right_joint_ = world.AddPrismaticJoint(palm_, right_finger_, slide_frame,
+                                         Eigen::Isometry3d::Identity(), t, open);
+  world.DriveJoint(left_joint_, 0.0, settings.gripper.finger_force_n);
+  world.DriveJoint(right_joint_, 0.0, settings.gripper.finger_force_n);
+  camera_.set_pose(CameraPoseForFlange(arm_.Forward(home_) *
+                                       arm_.flange_to_tcp().inverse()));
+}
+
+SimRobot::~SimRobot() = default;
+
+CameraPose SimRobot::CameraPoseForFlange(const Eigen::Isometry3d& flange_in_world) const {
+  CameraPose pose;
+  pose.camera_to_world = flange_in_world * settings_.flange_to_camera;
+  return pose;
+}
+
+bool SimRobot::CameraPoseReachable(const CameraPose& pose) const {
+  return !arm_.SolveFlange(pose.camera_to_world * settings_.flange_to_camera.inverse()).empty();
+}
+
+Eigen::Isometry3d SimRobot::GraspTcpPose(const WorldGrasp& grasp) const {
+  const Eigen::Vector3d z = grasp.approach.normalized();
+  Eigen::Vector3d x = grasp.closing_axis - grasp.closing_axis.dot(z) * z;
+  if (x.norm() < 1e-6) x = z.unitOrthogonal();
+  x.normalize();
+  Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
+  tcp.linear().col(0) = x;
+  tcp.linear().col(1) = z.cross(x);
+  tcp.linear().col(2) = z;
+  tcp.translation() = grasp.centre + z * settings_.gripper.insertion_m;
+  // Keep the fingertips (at full opening, the worst case) clear of the table top (z = 0).
+  const double half = settings_.gripper.max_opening_m / 2 + 2 * kFingerHalfThickness;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (double sx : {-half, half}) {
+    for (double sy : {-kFingerHalfWidth, kFingerHalfWidth}) {
+      lowest = std::min(lowest, (tcp * Eigen::Vector3d(sx, sy, kFingerCentreZ + kFingerHalfLength)).z());
+    }
+  }
+  const double deficit = settings_.gripper.table_clearance_m - lowest;
+  if (deficit > 0.0) {
+    const double rise_per_metre_back = -z.z();
+    if (rise_per_metre_back > 0.2) {
+      tcp.translation() -= z * (deficit / rise_per_metre_back);
+    } else {
+      tcp.translation().z() += deficit;
+    }
+  }
+  return tcp;
+}
+
+bool SimRobot::GraspReachable(const WorldGrasp& grasp) const {
+  const Eigen::Isometry3d tcp = GraspTcpPose(grasp);
+  const Eigen::Isometry3d pre =
+      Translated(tcp, -tcp.linear().col(2) * settings_.gripper.pre_grasp_distance_m);
+  const Eigen::Isometry3d lift = Translated(tcp, Eigen::Vector3d(0, 0, settings_.gripper.lift_m));
+  return arm_.Reachable(pre) && arm_.Reachable(tcp) && arm_.Reachable(lift);
+}
+
+MotionResult SimRobot::MoveCameraTo(const CameraPose& pose) {
+  const Eigen::Isometry3d flange = pose.camera_to_world * settings_.flange_to_camera.inverse();
+  const auto q = arm_.SolveFlangeNearest(flange, joints_);
+  if (!q) return {false, "camera pose unreachable by the arm (no IK solution within joint limits)"};
+  joints_ = *q;
+  camera_.set_pose(CameraPoseForFlange(arm_.Forward(joints_) * arm_.flange_to_tcp().inverse()));
+  // The gripper rides along, open, so the 3D view shows it where the arm is.
+  PlaceGripper(arm_.Forward(joints_), settings_.gripper.max_opening_m);
+  return {true, ""};
+}
+
+MotionResult SimRobot::Home() {
+  joints_ = home_;
+  PlaceGripper(arm_.Forward(joints_), settings_.gripper.max_opening_m);
+  camera_.set_pose(CameraPoseForFlange(arm_.Forward(joints_) * arm_.flange_to_tcp().inverse()));
+  return {true, ""};
+}
+
+void SimRobot::PlaceGripper(const Eigen::Isometry3d& tcp, double opening_m) {
+  PhysicsWorld& world = scene_.physics();
+  const Eigen::Isometry3d palm = tcp * tcp_to_palm_;
+  const double half_gap = std::clamp(opening_m, 0.0, settings_.gripper.max_opening_m) / 2 +
+                          kFingerHalfThickness;
+  const double finger_z = kFingerCentreZ - kPalmCentreZ;
+  world.SetPose(palm_, palm);
+  world.SetPose(left_finger_, palm * Eigen::Translation3d(-half_gap, 0, finger_z));
+  world.SetPose(right_finger_, palm * Eigen::Translation3d(half_gap, 0, finger_z));
+}
+
+void SimRobot::StepGripper(const Eigen::Isometry3d& tcp, double open_gap_m) {
+  // The two fingers of a 2F gripper are mechanically coupled: servo their mid-point to the palm
+  // centre line, and either hold an opening (open_gap_m >= 0) or close at the set speed with the
+  // force limit (open_gap_m < 0).
+  PhysicsWorld& world = scene_.physics();
+  const GripperSettings& g = settings_.gripper;
+  const double left = world.JointPosition(left_joint_), right = world.JointPosition(right_joint_);
+  const double centre_correction = -20.0 * 0.5 * (left + right);
+  double left_velocity, right_velocity, force;
+  if (open_gap_m >= 0.0) {
+    const double target = open_gap_m / 2 + kFingerHalfThickness;
+    left_velocity = std::clamp(20.0 * (-target - left), -0.3, 0.3);
+    right_velocity = std::clamp(20.0 * (target - right), -0.3, 0.3);
+    force = 4.0 * g.finger_force_n;
+  } else {
+    left_velocity = g.closing_speed_mps;
+    right_velocity = -g.closing_speed_mps;
+    force = g.finger_force_n;
+  }
+  world.DriveJoint(left_joint_, left_velocity + centre_correction, force);
+  world.DriveJoint(right_joint_, right_velocity + centre_correction, force);
+  world.SetPose(palm_, tcp * tcp_to_palm_);
+  world.Step();
+}
+
+void SimRobot::MovePalmLinear(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to,
+                              double seconds, double open_gap_m) {
+  const int steps = std::max(1, static_cast<int>(std::lround(seconds / 0.0041666666666666667)));
+  const Eigen::Quaterniond qa(from.linear()), qb(to.linear());
+  for (int i = 1; i <= steps; ++i) {
+    const double s = static_cast<double>(i) / steps;
+    Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
+    tcp.linear() = qa.slerp(s, qb).toRotationMatrix();
+    tcp.translation() = (1 - s) * from.translation() + s * to.translation();
+    StepGripper(tcp, open_gap_m);
+  }
+  if (const auto q = arm_.SolveNearest(to, joints_)) joints_ = *q;
+}
+
+double SimRobot::FingerGap() const {
+  const PhysicsWorld& world = scene_.physics();
+  return world.JointPosition(right_joint_) - world.JointPosition(left_joint_) -
+         2 * kFingerHalfThickness;
+}
+
+GraspOutcome SimRobot::ExecuteGrasp(const WorldGrasp& grasp) {
+  GraspOutcome outcome;
+  if (!grasp.centre.allFinite() || !grasp.approach.allFinite() || !grasp.closing_axis.allFinite() ||
+      grasp.approach.norm() < 1e-9) {
+    outcome.message = "grasp has non-finite or zero axes";
+    return outcome;
+  }
+  const GripperSettings& g = settings_.gripper;
+  const Eigen::Isometry3d tcp = GraspTcpPose(grasp);
+  const Eigen::Isometry3d pre = Translated(tcp, -tcp.linear().col(2) * g.pre_grasp_distance_m);
+  const Eigen::Isometry3d lift = Translated(tcp, Eigen::Vector3d(0, 0, g.lift_m));
+  if (!arm_.Reachable(pre) || !arm_.Reachable(tcp) || !arm_.Reachable(lift)) {
+    outcome.message = "grasp, pre-grasp or lift pose unreachable by the arm";
+    return outcome;
+  }
+  if (grasp.opening_m > g.max_opening_m) {
+    outcome.message = "grasp needs a wider opening than the gripper has";
+    return outcome;
+  }
+  outcome.attempted = true;
+  if (const auto q = arm_.SolveNearest(pre, joints_)) joints_ = *q;
+  // Objects the fingers might touch: remember where each was.
+  std::vector<double> start_height;
+  for (const auto& o : scene_.objects()) start_height.push_back(scene_.ObjectPose(o.instance_id).translation().z());
+
+  const double approach_gap = std::min(g.max_opening_m, grasp.opening_m + 0.02);
+  PlaceGripper(pre, approach_gap);
+  MovePalmLinear(pre, tcp, 0.5, approach_gap);
+  // Close with the force limit until the fingers stall (on the object) or meet.
+  double previous_gap = FingerGap();
+  int stalled = 0;
+  for (int step = 0; step < 360 && stalled < 24; ++step) {
+    StepGripper(tcp, kClose);
+    const double gap = FingerGap();
+    stalled = std::abs(gap - previous_gap) < 2e-5 ? stalled + 1 : 0;
+    previous_gap = gap;
+  }
+  MovePalmLinear(tcp, lift, g.lift_m / 0.1, kClose);  // 0.1 m/s, still squeezing
+  const int hold_steps = static_cast<int>(std::lround(g.hold_s * 240.0));
+  for (int i = 0; i < hold_steps; ++i) StepGripper(lift, kClose);
+  outcome.finger_gap_m = FingerGap();
+  // Success: some object is off the table and still between the fingers.
+  const Eigen::Isometry3d palm = lift * tcp_to_palm_;
+  for (size_t i = 0; i < scene_.objects().size(); ++i) {
+    const uint32_t id = scene_.objects()[i].instance_id;
+    const Eigen::AlignedBox3d bounds = scene_.ObjectBounds(id);
+    const double rise = scene_.ObjectPose(id).translation().z() - start_height[i];
+    const Eigen::Vector3d in_palm = palm.inverse() * bounds.center();
+    const bool off_table = bounds.min().z() > 0.01 && rise > 0.5 * g.lift_m;
+    const bool between = std::abs(in_palm.x()) < outcome.finger_gap_m / 2 + 0.01 &&
+                         std::abs(in_palm.y()) < 0.06 && outcome.finger_gap_m > 0.001;
+    outcome.lifted_m = std::max(outcome.lifted_m, rise);
+    if (off_table && between) outcome.success = true;
+  }
+  outcome.message = outcome.success ? "lifted and held"
+                    : outcome.finger_gap_m <= 0.001 ? "fingers closed on nothing"
+                                                    : "object not held after lift";
+  // Release and park the gripper: the attempt is over, the object falls where it falls.
+  for (int i = 0; i < 120; ++i) StepGripper(lift, g.max_opening_m);
+  return outcome;
+}
+
+std::vector<Drawable> SimRobot::Drawables() const {
+  std::vector<Drawable> items;
+  const Eigen::Vector3f link_colour(0.55f, 0.62f, 0.72f);
+  const auto frames = arm_.FramesInBase(joints_);
+  Eigen::Vector3d previous = arm_.base_to_world().translation();
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const Eigen::Vector3d next = arm_.base_to_world() * frames[i].translation();
+    const Eigen::Vector3d segment = next - previous;
+    if (link_meshes_[i] && segment.norm() > 1e-6) {
+      Drawable d;
+      d.mesh = link_meshes_[i];
+      d.pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), segment)
+                            .toRotationMatrix();
+      d.pose.translation() = 0.5 * (previous + next);
+      d.colour = link_colour;
+      items.push_back(d);
+    }
+    previous = next;
+  }
+  const PhysicsWorld& world = scene_.physics();
+  const Eigen::Vector3f dark(0.15f, 0.15f, 0.15f);
+  items.push_back({palm_mesh_, world.Pose(palm_), {0.25f, 0.25f, 0.28f}, 0, SurfacePattern::kFlat, 0.05f});
+  items.push_back({finger_mesh_, world.Pose(left_finger_), dark, 0, SurfacePattern::kFlat, 0.05f});
+  items.push_back({finger_mesh_, world.Pose(right_finger_), dark, 0, SurfacePattern::kFlat, 0.05f});
+  return items;
+}
+
+}  // namespace eta::sim
