@@ -72,9 +72,12 @@ function(eta_test name)
 endfunction()
 
 # Adds every listed sub-directory that has a CMakeLists.txt (components land independently).
+# ETA_SKIP_COMPONENTS (a list of directory names) leaves components out, e.g. while one is mid-edit.
+set(ETA_SKIP_COMPONENTS "" CACHE STRING "Component directories to leave out of the build")
 macro(eta_add_components)
   foreach(component ${ARGN})
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt
+       AND NOT component IN_LIST ETA_SKIP_COMPONENTS)
       add_subdirectory(${component})
     endif()
   endforeach()

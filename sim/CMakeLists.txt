@@ -1,2 +1,2 @@
 # The simulated world: GL contexts, renderer, assets, Bullet physics, simulated robot.
-eta_add_components(gl render assets world robot)
+eta_add_components(gl render assets world robot scenario)

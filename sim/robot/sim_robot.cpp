@@ -18,7 +18,6 @@ constexpr double kFingerCentreZ = -0.010;       // fingertips reach 12 mm past t
 const Eigen::Vector3d kPalmHalfExtents(0.055, 0.02, 0.02);
 constexpr double kPalmCentreZ = kFingerCentreZ - kFingerHalfLength - 0.02;
 constexpr double kFingerMass = 0.05;
-constexpr double kClose = -1.0;  // StepGripper: close with the force limit instead of holding
 
 uint64_t MixSeed(uint64_t seed, uint64_t sequence) {
   // splitmix64 of the pair: decorrelated noise streams per frame.
@@ -202,41 +201,42 @@ void SimRobot::PlaceGripper(const Eigen::Isometry3d& tcp, double opening_m) {
   world.SetPose(right_finger_, palm * Eigen::Translation3d(half_gap, 0, finger_z));
 }
 
-void SimRobot::StepGripper(const Eigen::Isometry3d& tcp, double open_gap_m) {
-  // The two fingers of a 2F gripper are mechanically coupled: servo their mid-point to the palm
-  // centre line, and either hold an opening (open_gap_m >= 0) or close at the set speed with the
-  // force limit (open_gap_m < 0).
+void SimRobot::StepGripper(const Eigen::Isometry3d& tcp, const FingerCommand& command) {
+  // The two fingers of a 2F gripper are mechanically coupled: a weak servo keeps their mid-point on
+  // the palm centre line. Holding an opening is a stiff position servo; closing is a velocity
+  // command with the force limit, so a blocked finger presses with at most that force.
   PhysicsWorld& world = scene_.physics();
   const GripperSettings& g = settings_.gripper;
   const double left = world.JointPosition(left_joint_), right = world.JointPosition(right_joint_);
-  const double centre_correction = -20.0 * 0.5 * (left + right);
+  const double centre_correction = -2.0 * 0.5 * (left + right);
   double left_velocity, right_velocity, force;
-  if (open_gap_m >= 0.0) {
-    const double target = open_gap_m / 2 + kFingerHalfThickness;
+  if (command.close) {
+    left_velocity = command.value;
+    right_velocity = -command.value;
+    force = g.finger_force_n;
+  } else {
+    const double target = command.value / 2 + kFingerHalfThickness;
     left_velocity = std::clamp(20.0 * (-target - left), -0.3, 0.3);
     right_velocity = std::clamp(20.0 * (target - right), -0.3, 0.3);
     force = 4.0 * g.finger_force_n;
-  } else {
-    left_velocity = g.closing_speed_mps;
-    right_velocity = -g.closing_speed_mps;
-    force = g.finger_force_n;
   }
   world.DriveJoint(left_joint_, left_velocity + centre_correction, force);
   world.DriveJoint(right_joint_, right_velocity + centre_correction, force);
-  world.SetPose(palm_, tcp * tcp_to_palm_);
+  world.MoveKinematic(palm_, tcp * tcp_to_palm_);
   world.Step();
+  if (step_observer_) step_observer_(phase_);
 }
 
 void SimRobot::MovePalmLinear(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to,
-                              double seconds, double open_gap_m) {
-  const int steps = std::max(1, static_cast<int>(std::lround(seconds / 0.0041666666666666667)));
+                              double seconds, const FingerCommand& command) {
+  const int steps = std::max(1, static_cast<int>(std::lround(seconds / scene_.physics().time_step_s())));
   const Eigen::Quaterniond qa(from.linear()), qb(to.linear());
   for (int i = 1; i <= steps; ++i) {
     const double s = static_cast<double>(i) / steps;
     Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
     tcp.linear() = qa.slerp(s, qb).toRotationMatrix();
     tcp.translation() = (1 - s) * from.translation() + s * to.translation();
-    StepGripper(tcp, open_gap_m);
+    StepGripper(tcp, command);
   }
   if (const auto q = arm_.SolveNearest(to, joints_)) joints_ = *q;
 }
@@ -267,26 +267,59 @@ GraspOutcome SimRobot::ExecuteGrasp(const WorldGrasp& grasp) {
     return outcome;
   }
   outcome.attempted = true;
+  PhysicsWorld& world = scene_.physics();
   if (const auto q = arm_.SolveNearest(pre, joints_)) joints_ = *q;
   // Objects the fingers might touch: remember where each was.
   std::vector<double> start_height;
-  for (const auto& o : scene_.objects()) start_height.push_back(scene_.ObjectPose(o.instance_id).translation().z());
+  for (const auto& o : scene_.objects()) {
+    start_height.push_back(scene_.ObjectPose(o.instance_id).translation().z());
+  }
 
   const double approach_gap = std::min(g.max_opening_m, grasp.opening_m + 0.02);
   PlaceGripper(pre, approach_gap);
-  MovePalmLinear(pre, tcp, 0.5, approach_gap);
+  phase_ = "approach";
+  MovePalmLinear(pre, tcp, 0.5, {false, approach_gap});
+  phase_ = "close";
   // Close with the force limit until the fingers stall (on the object) or meet.
   double previous_gap = FingerGap();
   int stalled = 0;
-  for (int step = 0; step < 360 && stalled < 24; ++step) {
-    StepGripper(tcp, kClose);
+  const int close_steps = static_cast<int>(std::lround(1.5 / scene_.physics().time_step_s()));
+  const int stall_steps = static_cast<int>(std::lround(0.1 / scene_.physics().time_step_s()));
+  for (int step = 0; step < close_steps && stalled < stall_steps; ++step) {
+    StepGripper(tcp, {true, g.closing_speed_mps});
     const double gap = FingerGap();
     stalled = std::abs(gap - previous_gap) < 2e-5 ? stalled + 1 : 0;
     previous_gap = gap;
   }
-  MovePalmLinear(tcp, lift, g.lift_m / 0.1, kClose);  // 0.1 m/s, still squeezing
-  const int hold_steps = static_cast<int>(std::lround(g.hold_s * 240.0));
-  for (int i = 0; i < hold_steps; ++i) StepGripper(lift, kClose);
+  // Friction-limited hold. Bullet's contact friction between force-limited fingers and a light
+  // convex hull slips or chatters depending on the step size, so instead: once both fingers press
+  // on the same object with contact normals inside the friction cone of the closing axis, the
+  // object is welded to the palm with a breaking impulse equal to what friction can deliver per
+  // step (2 mu F dt). A hold needing more than friction breaks the weld, as a slip would.
+  int weld = -1;
+  const Eigen::Vector3d closing = tcp.linear().col(0);
+  for (const auto& o : scene_.objects()) {
+    const double mu = g.finger_friction * o.spec.friction;
+    const double cone_cos = std::cos(std::atan(mu));
+    const auto pressing = [&](int finger) {
+      const auto points = world.ContactPoints(finger, o.body);
+      if (points.empty()) return false;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& p : points) mean += p.normal;
+      return mean.norm() > 1e-9 && std::abs(mean.normalized().dot(closing)) >= cone_cos;
+    };
+    if (pressing(left_finger_) && pressing(right_finger_)) {
+      weld = world.AddWeld(palm_, o.body, 2.0 * mu * g.finger_force_n * world.time_step_s());
+      outcome.message = "closed on " + o.spec.name;
+      break;
+    }
+  }
+  const FingerCommand squeeze{true, 0.02};
+  phase_ = "lift";
+  MovePalmLinear(tcp, lift, g.lift_m / 0.1, squeeze);  // 0.1 m/s
+  phase_ = "hold";
+  const int hold_steps = static_cast<int>(std::lround(g.hold_s / world.time_step_s()));
+  for (int i = 0; i < hold_steps; ++i) StepGripper(lift, squeeze);
   outcome.finger_gap_m = FingerGap();
   // Success: some object is off the table and still between the fingers.
   const Eigen::Isometry3d palm = lift * tcp_to_palm_;
@@ -301,11 +334,19 @@ GraspOutcome SimRobot::ExecuteGrasp(const WorldGrasp& grasp) {
     outcome.lifted_m = std::max(outcome.lifted_m, rise);
     if (off_table && between) outcome.success = true;
   }
+  const bool weld_held = weld >= 0 && world.WeldIntact(weld);
+  world.RemoveWeld(weld);
+  if (!weld_held) outcome.success = false;
   outcome.message = outcome.success ? "lifted and held"
+                    : weld < 0 && outcome.finger_gap_m > 0.001
+                        ? "fingers touched the object outside the friction cone"
                     : outcome.finger_gap_m <= 0.001 ? "fingers closed on nothing"
                                                     : "object not held after lift";
   // Release and park the gripper: the attempt is over, the object falls where it falls.
-  for (int i = 0; i < 120; ++i) StepGripper(lift, g.max_opening_m);
+  phase_ = "release";
+  const int release_steps = static_cast<int>(std::lround(0.5 / scene_.physics().time_step_s()));
+  for (int i = 0; i < release_steps; ++i) StepGripper(lift, {false, g.max_opening_m});
+  phase_ = "idle";
   return outcome;
 }
 

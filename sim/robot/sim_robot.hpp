@@ -4,6 +4,8 @@
 // (a kinematic palm and two dynamic fingers on force-limited prismatic joints) and an eye-in-hand
 // RGB-D camera rendered from the scene. Implements the engine's Robot and Camera interfaces.
 #include <array>
+#include <functional>
+#include <string_view>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,7 +33,8 @@ struct GripperSettings {
 };
 
 struct SimRobotSettings {
-  Eigen::Isometry3d base_to_world = Eigen::Isometry3d(Eigen::Translation3d(0.0, -0.50, 0.0));
+  // Off the table edge on the -x side: every default viewpoint (engine/explore) is reachable.
+  Eigen::Isometry3d base_to_world = Eigen::Isometry3d(Eigen::Translation3d(-0.55, 0.0, 0.0));
   // Wrist camera on the flange: looks along the flange z axis, offset to the side.
   Eigen::Isometry3d flange_to_camera = Eigen::Isometry3d(Eigen::Translation3d(0.0, -0.07, 0.03));
   double flange_to_tcp_m = 0.16;  // flange to the point between the fingertips
@@ -78,6 +81,12 @@ class SimRobot final : public Robot {
   MotionResult Home() override;
   Camera& camera() override { return camera_; }
 
+  // Called after every physics step of a grasp execution with the phase name ("approach", "close",
+  // "lift", "hold", "release"), so a viewer can animate the attempt or a test can trace it.
+  void set_step_observer(std::function<void(std::string_view phase)> observer) {
+    step_observer_ = std::move(observer);
+  }
+
   const ArmKinematics& arm() const { return arm_; }
   const JointVector& joints() const { return joints_; }
   // Arm links and gripper, posed as they are now, for the 3D view.
@@ -89,9 +98,13 @@ class SimRobot final : public Robot {
 
  private:
   void PlaceGripper(const Eigen::Isometry3d& tcp_in_world, double opening_m);
+  struct FingerCommand {
+    bool close = false;  // true: close at `value` m/s with the force limit
+    double value = 0.0;  // false: hold the opening `value` (metres)
+  };
   void MovePalmLinear(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to, double seconds,
-                      double open_gap_m);
-  void StepGripper(const Eigen::Isometry3d& tcp, double open_gap_m);
+                      const FingerCommand& command);
+  void StepGripper(const Eigen::Isometry3d& tcp, const FingerCommand& command);
   double FingerGap() const;
 
   SimScene& scene_;
@@ -105,6 +118,8 @@ class SimRobot final : public Robot {
   Eigen::Isometry3d tcp_to_palm_ = Eigen::Isometry3d::Identity();
   std::shared_ptr<const TriangleMesh> palm_mesh_, finger_mesh_;
   std::array<std::shared_ptr<const TriangleMesh>, 6> link_meshes_;
+  std::function<void(std::string_view)> step_observer_;
+  std::string_view phase_ = "idle";
 };
 
 }  // namespace eta::sim

@@ -45,6 +45,7 @@ struct PhysicsWorld::Impl {
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
   std::vector<Body> bodies;
   std::vector<std::unique_ptr<btSliderConstraint>> joints;
+  std::vector<std::unique_ptr<btFixedConstraint>> welds;  // null once removed
 
   Body& Get(int index) {
     if (index < 0 || index >= static_cast<int>(bodies.size()) || bodies[index].removed) {
@@ -88,6 +89,9 @@ PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings) : impl_(std::make_un
 
 PhysicsWorld::~PhysicsWorld() {
   for (auto& joint : impl_->joints) impl_->world.removeConstraint(joint.get());
+  for (auto& weld : impl_->welds) {
+    if (weld) impl_->world.removeConstraint(weld.get());
+  }
   for (auto& body : impl_->bodies) {
     if (!body.removed) impl_->world.removeRigidBody(body.rigid.get());
   }
@@ -240,6 +244,16 @@ void PhysicsWorld::SetPose(int index, const Eigen::Isometry3d& mesh_pose) {
   body.rigid->activate(true);
 }
 
+void PhysicsWorld::MoveKinematic(int index, const Eigen::Isometry3d& mesh_pose) {
+  auto& body = impl_->Get(index);
+  if (!body.rigid->isKinematicObject()) {
+    Fail(ErrorKind::kInvalid, "physics world", "MoveKinematic on a body that is not kinematic");
+  }
+  Eigen::Isometry3d body_pose = mesh_pose;
+  body_pose.translation() = mesh_pose * body.com_offset;
+  body.motion->setWorldTransform(ToBt(body_pose));
+}
+
 BodyState PhysicsWorld::State(int index) const {
   auto& body = impl_->Get(index);
   return {FromBt(body.rigid->getLinearVelocity()), FromBt(body.rigid->getAngularVelocity())};
@@ -253,6 +267,8 @@ bool PhysicsWorld::IsDynamic(int index) const {
   auto& body = impl_->Get(index);
   return body.rigid->getInvMass() > 0.0f && !body.rigid->isKinematicObject();
 }
+
+double PhysicsWorld::time_step_s() const { return impl_->settings.time_step_s; }
 
 int PhysicsWorld::body_count() const { return static_cast<int>(impl_->bodies.size()); }
 
@@ -273,6 +289,51 @@ std::vector<int> PhysicsWorld::Contacts(int index) const {
     if (b == target) touching.push_back(a->getUserIndex());
   }
   return touching;
+}
+
+std::vector<PhysicsWorld::ContactPoint> PhysicsWorld::ContactPoints(int a, int b) const {
+  const btRigidBody* body_a = impl_->Get(a).rigid.get();
+  const btRigidBody* body_b = impl_->Get(b).rigid.get();
+  std::vector<ContactPoint> points;
+  const int manifolds = impl_->dispatcher.getNumManifolds();
+  for (int m = 0; m < manifolds; ++m) {
+    const btPersistentManifold* manifold = impl_->dispatcher.getManifoldByIndexInternal(m);
+    const bool forward = manifold->getBody0() == body_a && manifold->getBody1() == body_b;
+    const bool reverse = manifold->getBody0() == body_b && manifold->getBody1() == body_a;
+    if (!forward && !reverse) continue;
+    for (int c = 0; c < manifold->getNumContacts(); ++c) {
+      const btManifoldPoint& point = manifold->getContactPoint(c);
+      if (point.getDistance() > btScalar(0.002)) continue;
+      // Bullet's normal is on body 1, pointing from body 1 towards body 0.
+      const Eigen::Vector3d normal = FromBt(point.m_normalWorldOnB);
+      points.push_back({FromBt(forward ? point.getPositionWorldOnA() : point.getPositionWorldOnB()),
+                        forward ? normal : Eigen::Vector3d(-normal)});
+    }
+  }
+  return points;
+}
+
+int PhysicsWorld::AddWeld(int a, int b, double breaking_impulse) {
+  btRigidBody& body_a = *impl_->Get(a).rigid;
+  btRigidBody& body_b = *impl_->Get(b).rigid;
+  // Frames: the weld point is body b's origin, expressed in both bodies.
+  const btTransform b_in_a = body_a.getWorldTransform().inverse() * body_b.getWorldTransform();
+  auto weld = std::make_unique<btFixedConstraint>(body_a, body_b, b_in_a, btTransform::getIdentity());
+  weld->setBreakingImpulseThreshold(btScalar(breaking_impulse));
+  impl_->world.addConstraint(weld.get(), true);
+  impl_->welds.push_back(std::move(weld));
+  return static_cast<int>(impl_->welds.size()) - 1;
+}
+
+bool PhysicsWorld::WeldIntact(int weld) const {
+  if (weld < 0 || weld >= static_cast<int>(impl_->welds.size()) || !impl_->welds[weld]) return false;
+  return impl_->welds[weld]->isEnabled();
+}
+
+void PhysicsWorld::RemoveWeld(int weld) {
+  if (weld < 0 || weld >= static_cast<int>(impl_->welds.size()) || !impl_->welds[weld]) return;
+  impl_->world.removeConstraint(impl_->welds[weld].get());
+  impl_->welds[weld].reset();
 }
 
 }  // namespace eta::sim

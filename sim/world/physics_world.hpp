@@ -56,14 +56,30 @@ class PhysicsWorld {
   int Settle(int max_steps = 2400, double linear_tolerance = 1e-3, double angular_tolerance = 1e-2);
 
   Eigen::Isometry3d Pose(int body) const;  // mesh frame (or box centre) in the world
+  // Teleports: pose set, velocities zeroed.
   void SetPose(int body, const Eigen::Isometry3d& pose);
+  // Drives a kinematic body to `pose` by the next step: Bullet derives its velocity from the motion,
+  // so contacts and joints see a moving body, not a teleport.
+  void MoveKinematic(int body, const Eigen::Isometry3d& pose);
   BodyState State(int body) const;
   Eigen::Vector3d CentreOfMassOffset(int body) const;  // mesh frame -> body (hull centroid)
   bool IsDynamic(int body) const;
   int body_count() const;
   double time_s() const { return time_s_; }
+  double time_step_s() const;
   // Which bodies touch `body` now (after the last step).
   std::vector<int> Contacts(int body) const;
+  struct ContactPoint {
+    Eigen::Vector3d position;  // world, on `a`
+    Eigen::Vector3d normal;    // world, unit, pointing from b towards a
+  };
+  // Contact points between two bodies after the last step.
+  std::vector<ContactPoint> ContactPoints(int a, int b) const;
+  // A rigid weld between two bodies at their current relative pose that breaks when holding them
+  // together takes an impulse above `breaking_impulse` (N s) in one step.
+  int AddWeld(int a, int b, double breaking_impulse);
+  bool WeldIntact(int weld) const;
+  void RemoveWeld(int weld);
 
  private:
   struct Impl;

@@ -58,6 +58,25 @@ TEST(SimRobot, TooWideObjectIsNotHeld) {
   EXPECT_FALSE(outcome.success);
 }
 
+// The hold is limited by friction: the weld that carries the object breaks above 2 mu F dt.
+GraspOutcome GraspBoxWithFriction(double friction) {
+  SimScene scene;
+  auto mesh = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.02f, 0.03f, 0.025f)));
+  const uint32_t id = scene.AddObject({"box", "box", mesh, {0.8f, 0.2f, 0.2f}, 0.08, friction}, 0, 0);
+  scene.Settle();
+  SimRobot robot(scene);
+  return robot.ExecuteGrasp(TopDownGrasp({0, 0, scene.ObjectBounds(id).max().z()}, 0.04));
+}
+
+TEST(SimRobot, FrictionLimitsTheHold) {
+  const GraspOutcome grippy = GraspBoxWithFriction(0.9);
+  EXPECT_TRUE(grippy.success) << grippy.message;
+  const GraspOutcome frictionless = GraspBoxWithFriction(0.0);
+  EXPECT_TRUE(frictionless.attempted);
+  EXPECT_FALSE(frictionless.success) << frictionless.message;
+  EXPECT_LT(frictionless.lifted_m, 0.05);
+}
+
 TEST(SimRobot, UnreachablePosesAreReported) {
   BoxScene s;
   SimRobot robot(s.scene);
