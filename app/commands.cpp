@@ -4,6 +4,8 @@ namespace eta::app {
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
+      {"gui", "[--screenshot FILE.png] [--size WxH] [--object NAME] [--domain source|target]",
+       "the workbench window (the default); --screenshot draws it offscreen into a PNG", RunGui},
       {"demo", "[--out DIR]", "headless: render the default scene, write images and a report",
        RunDemo},
       {"screenshot", "--out FILE.png [--object NAME] [--view N] [--what rgb|depth|mask|scene]",

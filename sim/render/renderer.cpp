@@ -309,8 +309,9 @@ int Renderer::UploadMesh(const TriangleMesh& mesh, const std::string& name) {
   return static_cast<int>(impl_->meshes.size()) - 1;
 }
 
-RenderImages Renderer::Render(const std::vector<DrawItem>& items, const RenderRequest& request) {
-  impl_->Draw(items, {}, request);
+RenderImages Renderer::Render(const std::vector<DrawItem>& items, const RenderRequest& request,
+                              const std::vector<LineBatch>& lines) {
+  impl_->Draw(items, lines, request);
   const int w = request.intrinsics.width, h = request.intrinsics.height;
   RenderImages out;
   glPixelStorei(GL_PACK_ALIGNMENT, 1);

@@ -70,7 +70,8 @@ class Renderer {
   int UploadMesh(const TriangleMesh& mesh, const std::string& name = "mesh");
 
   // Renders the items and reads back what the request asks for.
-  RenderImages Render(const std::vector<DrawItem>& items, const RenderRequest& request);
+  RenderImages Render(const std::vector<DrawItem>& items, const RenderRequest& request,
+                      const std::vector<LineBatch>& lines = {});
 
   // Renders into the internal colour target only and returns its GL texture name (for the GUI's
   // ImGui::Image); valid until the next call.

@@ -80,6 +80,7 @@ class SimRobot final : public Robot {
   GraspOutcome ExecuteGrasp(const WorldGrasp& grasp) override;
   MotionResult Home() override;
   Camera& camera() override { return camera_; }
+  const SimCamera& sim_camera() const { return camera_; }
 
   // Called after every physics step of a grasp execution with the phase name ("approach", "close",
   // "lift", "hold", "release"), so a viewer can animate the attempt or a test can trace it.

@@ -24,8 +24,9 @@ std::vector<DrawItem> SceneRenderer::ToItems(const std::vector<Drawable>& drawab
 }
 
 RenderImages SceneRenderer::Render(const std::vector<Drawable>& drawables,
-                                   const RenderRequest& request) {
-  return renderer_.Render(ToItems(drawables), request);
+                                   const RenderRequest& request,
+                                   const std::vector<LineBatch>& lines) {
+  return renderer_.Render(ToItems(drawables), request, lines);
 }
 
 unsigned SceneRenderer::RenderToTexture(const std::vector<Drawable>& drawables,

@@ -13,7 +13,8 @@ class SceneRenderer {
  public:
   SceneRenderer() = default;
 
-  RenderImages Render(const std::vector<Drawable>& drawables, const RenderRequest& request);
+  RenderImages Render(const std::vector<Drawable>& drawables, const RenderRequest& request,
+                      const std::vector<LineBatch>& lines = {});
   unsigned RenderToTexture(const std::vector<Drawable>& drawables,
                            const std::vector<LineBatch>& lines, const RenderRequest& request);
   Renderer& renderer() { return renderer_; }

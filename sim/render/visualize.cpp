@@ -1,0 +1,98 @@
+#include "sim/render/visualize.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/core/error.hpp"
+
+namespace eta::sim {
+
+cv::Mat ColouriseDepth(const cv::Mat& depth, double min_m, double max_m, bool scale_bar) {
+  if (depth.type() != CV_32FC1) Fail(ErrorKind::kInvalid, "depth image", "expects CV_32FC1 metres");
+  const cv::Mat valid = (depth > 0.0f) & (depth == depth);  // NaN != NaN
+  if (!(min_m < max_m)) {
+    double lo = 0.0, hi = 0.0;
+    if (cv::countNonZero(valid) > 0) cv::minMaxLoc(depth, &lo, &hi, nullptr, nullptr, valid);
+    min_m = lo;
+    max_m = hi > lo ? hi : lo + 1e-3;
+  }
+  cv::Mat scaled;
+  // Near = 255 so the colour map puts near objects in warm colours.
+  depth.convertTo(scaled, CV_8U, -255.0 / (max_m - min_m), 255.0 * max_m / (max_m - min_m));
+  cv::Mat bgr;
+  cv::applyColorMap(scaled, bgr, cv::COLORMAP_TURBO);
+  bgr.setTo(cv::Scalar(0, 0, 0), ~valid);
+  if (scale_bar) {
+    const int bar_width = 14, margin = 8, top = 24, bottom = depth.rows - 24;
+    const int x0 = depth.cols - bar_width - margin - 48;
+    for (int y = top; y < bottom; ++y) {
+      const double t = 1.0 - static_cast<double>(y - top) / (bottom - top - 1);  // top = far
+      cv::Mat one(1, 1, CV_8U, cv::Scalar(static_cast<int>(std::lround(255 * (1 - t)))));
+      cv::Mat colour;
+      cv::applyColorMap(one, colour, cv::COLORMAP_TURBO);
+      cv::line(bgr, {x0, y}, {x0 + bar_width, y}, cv::Scalar(colour.at<cv::Vec3b>(0)), 1);
+    }
+    cv::rectangle(bgr, {x0, top}, {x0 + bar_width, bottom}, cv::Scalar(255, 255, 255), 1);
+    char label[32];
+    std::snprintf(label, sizeof(label), "%.3f m", max_m);
+    cv::putText(bgr, label, {x0 - 10, top - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {255, 255, 255}, 1,
+                cv::LINE_AA);
+    std::snprintf(label, sizeof(label), "%.3f m", min_m);
+    cv::putText(bgr, label, {x0 - 10, bottom + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {255, 255, 255},
+                1, cv::LINE_AA);
+  }
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  return rgb;
+}
+
+cv::Mat MaskToRgb(const cv::Mat& mask) {
+  cv::Mat binary = mask != 0;
+  cv::Mat rgb;
+  cv::cvtColor(binary, rgb, cv::COLOR_GRAY2RGB);
+  return rgb;
+}
+
+void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
+  if (image.empty()) Fail(ErrorKind::kInvalid, path.string(), "nothing to write (empty image)");
+  std::error_code ec;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+  cv::Mat out = image;
+  if (image.type() == CV_8UC3) cv::cvtColor(image, out, cv::COLOR_RGB2BGR);
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path.string(), out);
+  } catch (const cv::Exception& e) {
+    Fail(ErrorKind::kIo, path.string(), std::string("cannot write PNG: ") + e.what());
+  }
+  if (!ok) Fail(ErrorKind::kIo, path.string(), "cannot write PNG (directory missing or not writable?)");
+}
+
+LineBatch FrustumLines(const Intrinsics& k, const CameraPose& pose, double depth_m,
+                       const Eigen::Vector3f& colour) {
+  LineBatch batch;
+  batch.colour = colour;
+  const Eigen::Vector3f apex = pose.position().cast<float>();
+  const Eigen::Vector2d corners[4] = {
+      {-0.5, -0.5}, {k.width - 0.5, -0.5}, {k.width - 0.5, k.height - 0.5}, {-0.5, k.height - 0.5}};
+  Eigen::Vector3f far[4];
+  for (int i = 0; i < 4; ++i) {
+    far[i] = DeprojectWorld(k, pose, corners[i], depth_m).cast<float>();
+    batch.points.push_back(apex);
+    batch.points.push_back(far[i]);
+  }
+  for (int i = 0; i < 4; ++i) {
+    batch.points.push_back(far[i]);
+    batch.points.push_back(far[(i + 1) % 4]);
+  }
+  // A tick on the top edge shows which way is up in the image.
+  const Eigen::Vector3f top_mid = 0.5f * (far[0] + far[1]);
+  const Eigen::Vector3f up = (far[0] - far[3]).normalized() * static_cast<float>(depth_m * 0.15);
+  batch.points.push_back(top_mid);
+  batch.points.push_back(top_mid + up);
+  return batch;
+}
+
+}  // namespace eta::sim
