@@ -34,7 +34,7 @@ struct GripperSettings {
 
 struct SimRobotSettings {
   // Off the table edge on the -x side: every default viewpoint (engine/explore) is reachable.
-  Eigen::Isometry3d base_to_world = Eigen::Isometry3d(Eigen::Translation3d(-0.55, 0.0, 0.0));
+  Eigen::Isometry3d base_to_world = Eigen::Isometry3d(Eigen::Translation3d(-0.60, 0.0, 0.0));
   // Wrist camera on the flange: looks along the flange z axis, offset to the side.
   Eigen::Isometry3d flange_to_camera = Eigen::Isometry3d(Eigen::Translation3d(0.0, -0.07, 0.03));
   double flange_to_tcp_m = 0.16;  // flange to the point between the fingertips
