@@ -18,11 +18,9 @@ namespace {
 // A surface must explain at least this share of the valid samples to count as "the table".
 constexpr double kMinSurfaceInlierFraction = 0.15;
 
-// One strided depth sample: normalised ray coordinates and the depth reading.
-struct Sample {
-  double x, y, z;
-  Eigen::Vector3d point() const { return {z * x, z * y, z}; }
-};
+// One strided depth sample: (normalised ray x, ray y, depth reading).
+using Sample = Eigen::Vector3d;
+Eigen::Vector3d Point(const Sample& s) { return {s.z() * s.x(), s.z() * s.y(), s.z()}; }
 
 Eigen::Matrix<double, 6, 1> QuadricFeatures(double x, double y) {
   Eigen::Matrix<double, 6, 1> f;
@@ -60,11 +58,11 @@ size_t DrawIndex(std::mt19937_64& rng, size_t n) {
 bool FitPlane(const std::vector<const Sample*>& samples, Eigen::Vector3d& normal, double& offset) {
   if (samples.size() < 3) return false;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Sample* s : samples) mean += s->point();
+  for (const Sample* s : samples) mean += Point(*s);
   mean /= static_cast<double>(samples.size());
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const Sample* s : samples) {
-    const Eigen::Vector3d d = s->point() - mean;
+    const Eigen::Vector3d d = Point(*s) - mean;
     cov += d * d.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov);
@@ -80,9 +78,9 @@ bool FitQuadric(const std::vector<const Sample*>& samples, Eigen::Matrix<double,
   Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
   for (const Sample* s : samples) {
-    const auto f = QuadricFeatures(s->x, s->y);
+    const auto f = QuadricFeatures(s->x(), s->y());
     ata += f * f.transpose();
-    atb += f * s->z;
+    atb += f * s->z();
   }
   const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(ata);
   if (ldlt.info() != Eigen::Success) return false;
@@ -91,8 +89,8 @@ bool FitQuadric(const std::vector<const Sample*>& samples, Eigen::Matrix<double,
 }
 
 double Residual(const SurfaceFit& fit, const Sample& s) {
-  if (fit.model == SurfaceModel::kPlane) return std::abs(fit.normal.dot(s.point()) + fit.offset);
-  return std::abs(QuadricFeatures(s.x, s.y).dot(fit.quadric) - s.z);
+  if (fit.model == SurfaceModel::kPlane) return std::abs(fit.normal.dot(Point(s)) + fit.offset);
+  return std::abs(QuadricFeatures(s.x(), s.y()).dot(fit.quadric) - s.z());
 }
 
 // RANSAC over the samples for one model, then two least-squares refits on all inliers.
@@ -108,9 +106,9 @@ std::optional<SurfaceFit> FitSurface(SurfaceModel model, const std::vector<Sampl
   for (size_t i = 0; i < eval_count; ++i) {
     const Sample& s = samples[DrawIndex(rng, n)];
     if (is_plane) {
-      eval[i] << s.point(), 1.0, 0.0, 0.0, 0.0;
+      eval[i] << Point(s), 1.0, 0.0, 0.0, 0.0;
     } else {
-      eval[i] << QuadricFeatures(s.x, s.y), s.z;
+      eval[i] << QuadricFeatures(s.x(), s.y()), s.z();
     }
   }
 
@@ -123,9 +121,9 @@ std::optional<SurfaceFit> FitSurface(SurfaceModel model, const std::vector<Sampl
   for (int it = 0; it < std::min(needed, max_iterations); ++it) {
     Eigen::Matrix<double, 7, 1> h;  // residual = |h . e| on the precomputed rows above
     if (is_plane) {
-      const Eigen::Vector3d a = samples[DrawIndex(rng, n)].point();
-      const Eigen::Vector3d b = samples[DrawIndex(rng, n)].point();
-      const Eigen::Vector3d c = samples[DrawIndex(rng, n)].point();
+      const Eigen::Vector3d a = Point(samples[DrawIndex(rng, n)]);
+      const Eigen::Vector3d b = Point(samples[DrawIndex(rng, n)]);
+      const Eigen::Vector3d c = Point(samples[DrawIndex(rng, n)]);
       Eigen::Vector3d normal = (b - a).cross(c - a);
       const double norm = normal.norm();
       if (!(norm > 1e-9)) continue;  // collinear or repeated points
@@ -136,8 +134,8 @@ std::optional<SurfaceFit> FitSurface(SurfaceModel model, const std::vector<Sampl
       Eigen::Matrix<double, 6, 1> b;
       for (int r = 0; r < 6; ++r) {
         const Sample& s = samples[DrawIndex(rng, n)];
-        a.row(r) = QuadricFeatures(s.x, s.y).transpose();
-        b[r] = s.z;
+        a.row(r) = QuadricFeatures(s.x(), s.y()).transpose();
+        b[r] = s.z();
       }
       const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 6, 6>> qr(a);
       if (qr.rank() < 6) continue;
@@ -203,14 +201,17 @@ void RefineLocally(const cv::Mat& heights, const DepthPlaneSettings& s, cv::Mat&
                        cv::Rect(0, 0, mask.cols, mask.rows);
   cv::Mat near_blob;
   cv::dilate(mask(roi), near_blob, cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7}));
-  // Table candidates: close to the global surface (other objects stand clearly higher).
+  // Table candidates: close to the global surface (other objects stand clearly higher). A
+  // strided grid of at most ~4000 of them is plenty for three parameters.
   const double table_band = 2.5 * s.min_height_m;
+  const int stride = std::max(1, static_cast<int>(std::sqrt(roi.area() / 4000.0)));
   std::vector<Eigen::Vector3d> rows;  // (u, v, h), u and v relative to the roi centre
+  rows.reserve(static_cast<size_t>(roi.area() / (stride * stride) + roi.width + roi.height));
   const double cu = roi.width / 2.0, cv_ = roi.height / 2.0;
-  for (int v = 0; v < roi.height; ++v) {
+  for (int v = 0; v < roi.height; v += stride) {
     const float* h = heights.ptr<float>(roi.y + v) + roi.x;
     const uint8_t* excluded = near_blob.ptr<uint8_t>(v);
-    for (int u = 0; u < roi.width; ++u) {
+    for (int u = 0; u < roi.width; u += stride) {
       if (!excluded[u] && std::isfinite(h[u]) && std::abs(h[u]) < table_band) {
         rows.emplace_back(u - cu, v - cv_, h[u]);
       }
@@ -234,6 +235,7 @@ void RefineLocally(const cv::Mat& heights, const DepthPlaneSettings& s, cv::Mat&
     if (!coeff.allFinite()) return;
     // Trim at 3 robust sigmas (at least the RANSAC inlier distance) and refit.
     std::vector<double> residuals;
+    residuals.reserve(rows.size());
     for (const auto& r : rows) {
       residuals.push_back(std::abs(r.z() - coeff.dot(Eigen::Vector3d(1.0, r.x(), r.y()))));
     }
@@ -250,8 +252,9 @@ void RefineLocally(const cv::Mat& heights, const DepthPlaneSettings& s, cv::Mat&
   for (int v = 0; v < roi.height; ++v) {
     const float* h = heights.ptr<float>(roi.y + v) + roi.x;
     float* out = local.ptr<float>(v);
+    const double row_offset = coeff[0] + coeff[2] * (v - cv_);
     for (int u = 0; u < roi.width; ++u) {
-      out[u] = static_cast<float>(h[u] - coeff.dot(Eigen::Vector3d(1.0, u - cu, v - cv_)));
+      out[u] = static_cast<float>(h[u] - (row_offset + coeff[1] * (u - cu)));
     }
   }
   cv::Mat foreground = Threshold(local, s.min_height_m, s.max_height_m);
@@ -273,10 +276,9 @@ void RefineLocally(const cv::Mat& heights, const DepthPlaneSettings& s, cv::Mat&
   }
   const auto best = std::max_element(overlap.begin(), overlap.end());
   if (best == overlap.end() || *best == 0) return;
-  cv::Mat refined = cv::Mat::zeros(mask.size(), CV_8UC1);
-  cv::compare(labels, cv::Scalar(static_cast<int>(best - overlap.begin())), refined(roi),
-              cv::CMP_EQ);
-  mask = refined;
+  mask.setTo(0);
+  cv::Mat mask_roi = mask(roi);
+  cv::compare(labels, cv::Scalar(static_cast<int>(best - overlap.begin())), mask_roi, cv::CMP_EQ);
 }
 
 }  // namespace
@@ -408,12 +410,13 @@ cv::Mat DepthPlaneSegmenter::Segment(const Frame& frame) {
   for (int u = 0; u < width; ++u) rx[u] = (u - k.cx) / k.fx;
   for (int v = 0; v < height; ++v) ry[v] = (v - k.cy) / k.fy;
 
-  std::vector<Sample> samples;
+  std::vector<Sample>& samples = samples_;
+  samples.clear();
   samples.reserve((width / s.sample_stride_px + 1) * (height / s.sample_stride_px + 1));
   for (int v = 0; v < height; v += s.sample_stride_px) {
     const float* row = depth.ptr<float>(v);
     for (int u = 0; u < width; u += s.sample_stride_px) {
-      if (valid(row[u])) samples.push_back({rx[u], ry[v], row[u]});
+      if (valid(row[u])) samples.emplace_back(rx[u], ry[v], row[u]);
     }
   }
   if (samples.size() < 10) return empty;
@@ -434,13 +437,18 @@ cv::Mat DepthPlaneSegmenter::Segment(const Frame& frame) {
   last_surface_ = fit;
 
   // Height above the surface for every pixel, towards the camera (NaN without a reading).
-  cv::Mat heights(depth.size(), CV_32FC1);
+  // Buffers are members: re-used across frames of the same size (no page faults per call).
+  heights_.create(depth.size(), CV_32FC1);
+  foreground_.create(depth.size(), CV_8UC1);
+  cv::Mat& heights = heights_;
+  cv::Mat& foreground = foreground_;
   const bool plane = fit->model == SurfaceModel::kPlane;
   const Eigen::Vector3d& n = fit->normal;
   const Eigen::Matrix<double, 6, 1>& c = fit->quadric;
   for (int v = 0; v < height; ++v) {
     const float* row = depth.ptr<float>(v);
     float* out = heights.ptr<float>(v);
+    uint8_t* fg = foreground.ptr<uint8_t>(v);
     const double y = ry[v];
     // plane: z * (nx x + ny y + nz) + offset; quadric: (a + b x + c3 x^2) - z.
     const double plane_row = n.y() * y + n.z();
@@ -448,19 +456,21 @@ cv::Mat DepthPlaneSegmenter::Segment(const Frame& frame) {
     for (int u = 0; u < width; ++u) {
       const float z = row[u];
       const double x = rx[u];
-      out[u] = !valid(z) ? std::numeric_limits<float>::quiet_NaN()
-                         : static_cast<float>(plane ? z * (n.x() * x + plane_row) + fit->offset
-                                                    : quad_a + x * (quad_b + c[3] * x) - z);
+      const double h =
+          plane ? z * (n.x() * x + plane_row) + fit->offset : quad_a + x * (quad_b + c[3] * x) - z;
+      const bool ok = valid(z);
+      out[u] = ok ? static_cast<float>(h) : std::numeric_limits<float>::quiet_NaN();
+      fg[u] = (ok && h >= s.min_height_m && h <= s.max_height_m) ? 255 : 0;
     }
   }
-  cv::Mat foreground = Threshold(heights, s.min_height_m, s.max_height_m);
   if (s.open_radius_px > 0) {
     const int r = s.open_radius_px;
     cv::morphologyEx(foreground, foreground, cv::MORPH_OPEN,
                      cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}));
   }
 
-  cv::Mat labels, stats, centroids;
+  cv::Mat& labels = labels_;
+  cv::Mat stats, centroids;
   const int count =
       cv::connectedComponentsWithStats(foreground, labels, stats, centroids, 8, CV_32S);
   const double image_area = static_cast<double>(width) * height;
@@ -488,15 +498,21 @@ cv::Mat DepthPlaneSegmenter::Segment(const Frame& frame) {
   cv::Mat mask;
   cv::compare(labels, cv::Scalar(best), mask, cv::CMP_EQ);
   if (s.local_refine) RefineLocally(heights, s, mask);
-  if (s.close_radius_px > 0) {
-    const int r = s.close_radius_px;
-    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
-                     cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}));
+  // Close and fill holes inside the blob's box only (dark or specular patches on the object).
+  const int r = s.close_radius_px;
+  const cv::Rect blob = cv::boundingRect(mask);
+  const cv::Rect box =
+      cv::Rect(blob.x - r - 1, blob.y - r - 1, blob.width + 2 * r + 2, blob.height + 2 * r + 2) &
+      cv::Rect(0, 0, width, height);
+  cv::Mat mask_box = mask(box);
+  if (r > 0) {
+    cv::morphologyEx(mask_box, mask_box, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}), {-1, -1},
+                     1, cv::BORDER_CONSTANT, cv::Scalar(0));
   }
-  // Fill interior holes (dark or specular patches without depth on top of the object).
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  cv::drawContours(mask, contours, -1, cv::Scalar(255), cv::FILLED);
+  cv::findContours(mask_box, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::drawContours(mask_box, contours, -1, cv::Scalar(255), cv::FILLED);
   return mask;
 }
 

@@ -19,6 +19,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -93,6 +94,9 @@ class DepthPlaneSegmenter : public Segmenter {
  private:
   DepthPlaneSettings settings_;
   std::optional<SurfaceFit> last_surface_;
+  // Scratch kept between frames to avoid re-allocating (and page-faulting) every call.
+  cv::Mat heights_, foreground_, labels_;
+  std::vector<Eigen::Vector3d> samples_;
 };
 
 }  // namespace eta

@@ -11,9 +11,11 @@ namespace eta {
 ObjectHull ComputeObjectHull(const cv::Mat& mask, HullSource source) {
   ValidateMask(mask, "ComputeObjectHull");
   ObjectHull out;
+  // Work inside the mask's bounding box: objects cover a small part of the image.
+  const cv::Rect box = cv::boundingRect(mask);
+  if (box.area() == 0) return out;
   cv::Mat binary;
-  cv::compare(mask, cv::Scalar(0), binary, cv::CMP_NE);
-  if (cv::countNonZero(binary) == 0) return out;
+  cv::compare(mask(box), cv::Scalar(0), binary, cv::CMP_NE);
 
   cv::Mat labels, stats, centroids;
   const int count = cv::connectedComponentsWithStats(binary, labels, stats, centroids, 8, CV_32S);
@@ -30,7 +32,7 @@ ObjectHull ComputeObjectHull(const cv::Mat& mask, HullSource source) {
 
   // The outer contours carry every hull vertex; no need to pass all interior pixels.
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(chosen, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::findContours(chosen, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, box.tl());
   std::vector<cv::Point> points;
   for (const auto& c : contours) points.insert(points.end(), c.begin(), c.end());
   cv::convexHull(points, out.polygon);
@@ -44,7 +46,8 @@ ObjectHull ComputeObjectHull(const cv::Mat& mask, HullSource source) {
     // A line or a single pixel: the polygon has no area, use the pixels' own centroid.
     out.degenerate = true;
     const cv::Moments pixel_moments = cv::moments(chosen, /*binaryImage=*/true);
-    out.centroid = {pixel_moments.m10 / pixel_moments.m00, pixel_moments.m01 / pixel_moments.m00};
+    out.centroid = {box.x + pixel_moments.m10 / pixel_moments.m00,
+                    box.y + pixel_moments.m01 / pixel_moments.m00};
   }
   return out;
 }

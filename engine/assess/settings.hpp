@@ -1,0 +1,61 @@
+#pragma once
+// Every parameter of the embodied constraints (SPEC section 5) and the quality assessment
+// (SPEC section 6) in one structure, with the paper's defaults, read from and written to JSON.
+#include <nlohmann/json_fwd.hpp>
+
+#include "engine/perception/hull.hpp"
+
+namespace eta {
+
+struct EmbodiedParameters {
+  // W_max, the gripper's maximum opening: Robotiq 2F-85 = 0.085 m (2F-140: 0.140 m).
+  double gripper_max_opening_m = 0.085;
+  // Metric opening w_r must lie in [W_max * min_fraction, W_max * max_fraction] (paper: 1/10,
+  // 1/4).
+  double width_min_fraction = 0.1;
+  double width_max_fraction = 0.25;
+  // Camera working range [CL_min, CL_max] for the depth of the grasp point. D435-like: its
+  // minimum depth at 640x480 is about 0.2 m (0.28 m at 1280x720), and beyond ~1.5 m its depth
+  // error (~2 % of range) exceeds a finger width. The viewpoints sit at 0.4 m.
+  double camera_min_range_m = 0.2;
+  double camera_max_range_m = 1.5;
+  // Ask the injected reachability model (sim IK or the real robot); without one the criterion
+  // is recorded as skipped.
+  bool check_reachability = true;
+  // The TCP target is the de-projected surface point moved this far further along the
+  // approach (into the object), e.g. to close the fingers around its middle.
+  double tcp_depth_offset_m = 0.0;
+
+  double width_min_m() const { return gripper_max_opening_m * width_min_fraction; }
+  double width_max_m() const { return gripper_max_opening_m * width_max_fraction; }
+};
+
+struct QualitySettings {
+  double lambda1 = 90.0;   // weight of 1 / ||q - m|| (pixels)
+  double lambda2 = 122.0;  // weight of 1 / ||w|| (pixels)
+  double epsilon = 4.0;    // grasp when the best S >= epsilon
+  // Division guard: ||q - m|| is clamped to at least this many pixels, so a centre exactly on
+  // the centroid scores lambda1 / 1 px = 90 for that term (finite, and the mask's own pixel
+  // resolution is no finer than this anyway).
+  double min_centroid_distance_px = 1.0;
+  // Widths below this (and zero, negative or NaN widths) are rejected, not scored.
+  double min_width_px = 1.0;
+  HullSource hull_source = HullSource::kLargestComponent;
+  // Depth of the grasp point: 0 = the reading at the centre pixel; r > 0 = the median of the
+  // valid readings in the (2r + 1)^2 window around it (for sensors with holes).
+  int depth_window_px = 0;
+};
+
+struct AssessSettings {
+  EmbodiedParameters embodied;
+  QualitySettings quality;
+
+  // Throws Error(kInvalid) naming the field ("assess.embodied.camera_min_range_m", ...).
+  void Validate() const;
+};
+
+nlohmann::json ToJson(const AssessSettings& settings);
+// Missing keys keep their defaults; wrong types -> Error(kParse); bad values -> Error(kInvalid).
+AssessSettings AssessSettingsFromJson(const nlohmann::json& json);
+
+}  // namespace eta
