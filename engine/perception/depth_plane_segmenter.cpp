@@ -286,6 +286,7 @@ void RefineLocally(const cv::Mat& heights, const DepthPlaneSettings& s, cv::Mat&
 void DepthPlaneSettings::Validate() const {
   Require(sample_stride_px >= 1 && sample_stride_px <= 64, "sample_stride_px",
           "must be in [1, 64]");
+  Require(downsample == 1 || downsample == 2 || downsample == 4, "downsample", "must be 1, 2 or 4");
   Require(ransac_iterations >= 1, "ransac_iterations", "must be >= 1");
   Require(quadric_iterations >= 1, "quadric_iterations", "must be >= 1");
   Require(ransac_eval_points >= 10, "ransac_eval_points", "must be >= 10");
@@ -331,6 +332,7 @@ SurfaceModel ParseSurfaceModel(const std::string& name) {
 
 nlohmann::json ToJson(const DepthPlaneSettings& s) {
   return {{"surface", ToString(s.surface)},
+          {"downsample", s.downsample},
           {"sample_stride_px", s.sample_stride_px},
           {"ransac_iterations", s.ransac_iterations},
           {"quadric_iterations", s.quadric_iterations},
@@ -357,6 +359,7 @@ DepthPlaneSettings DepthPlaneSettingsFromJson(const nlohmann::json& json) {
   std::string surface = ToString(s.surface);
   ReadField(json, "surface", surface);
   s.surface = ParseSurfaceModel(surface);
+  ReadField(json, "downsample", s.downsample);
   ReadField(json, "sample_stride_px", s.sample_stride_px);
   ReadField(json, "ransac_iterations", s.ransac_iterations);
   ReadField(json, "quadric_iterations", s.quadric_iterations);
@@ -399,6 +402,22 @@ cv::Mat DepthPlaneSegmenter::Segment(const Frame& frame) {
              std::to_string(depth.rows) + ")");
   }
   last_surface_.reset();
+  if (s.downsample == 1) return SegmentDepth(depth, k, s.sample_stride_px);
+  // Work at 1/downsample resolution (nearest-neighbour: no depth mixing across edges), then
+  // bring the mask back to the frame's size.
+  const Intrinsics small_k = k.Scaled(1.0 / s.downsample);
+  cv::Mat small_depth;
+  cv::resize(depth, small_depth, cv::Size(small_k.width, small_k.height), 0, 0, cv::INTER_NEAREST);
+  const cv::Mat small_mask =
+      SegmentDepth(small_depth, small_k, std::max(1, s.sample_stride_px / s.downsample));
+  cv::Mat mask;
+  cv::resize(small_mask, mask, depth.size(), 0, 0, cv::INTER_NEAREST);
+  return mask;
+}
+
+cv::Mat DepthPlaneSegmenter::SegmentDepth(const cv::Mat& depth, const Intrinsics& k,
+                                          int sample_stride) {
+  const DepthPlaneSettings& s = settings_;
   const int width = depth.cols, height = depth.rows;
   cv::Mat empty = cv::Mat::zeros(depth.size(), CV_8UC1);
   const auto valid = [&](float z) {
@@ -412,10 +431,10 @@ cv::Mat DepthPlaneSegmenter::Segment(const Frame& frame) {
 
   std::vector<Sample>& samples = samples_;
   samples.clear();
-  samples.reserve((width / s.sample_stride_px + 1) * (height / s.sample_stride_px + 1));
-  for (int v = 0; v < height; v += s.sample_stride_px) {
+  samples.reserve((width / sample_stride + 1) * (height / sample_stride + 1));
+  for (int v = 0; v < height; v += sample_stride) {
     const float* row = depth.ptr<float>(v);
-    for (int u = 0; u < width; u += s.sample_stride_px) {
+    for (int u = 0; u < width; u += sample_stride) {
       if (valid(row[u])) samples.emplace_back(rx[u], ry[v], row[u]);
     }
   }

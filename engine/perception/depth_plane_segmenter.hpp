@@ -31,6 +31,10 @@ enum class SurfaceModel { kPlane, kQuadric, kAuto };
 
 struct DepthPlaneSettings {
   SurfaceModel surface = SurfaceModel::kAuto;
+  // 1 = full resolution; 2 or 4 = work on a nearest-neighbour down-sampled depth image (about
+  // 4x / 16x less work; the mask edge is then quantised to 2 / 4 px). Pixel radii below are in
+  // the working resolution; area fractions are resolution-free.
+  int downsample = 1;
   int sample_stride_px = 4;  // surface fit on every 4th pixel in x and y
   // RANSAC stops early once an all-inlier minimal sample is 99.9 % likely; these are the caps.
   int ransac_iterations = 200;   // plane hypotheses (3-point samples)
@@ -92,6 +96,8 @@ class DepthPlaneSegmenter : public Segmenter {
   const std::optional<SurfaceFit>& last_surface() const { return last_surface_; }
 
  private:
+  cv::Mat SegmentDepth(const cv::Mat& depth, const Intrinsics& k, int sample_stride);
+
   DepthPlaneSettings settings_;
   std::optional<SurfaceFit> last_surface_;
   // Scratch kept between frames to avoid re-allocating (and page-faulting) every call.

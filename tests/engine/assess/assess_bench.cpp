@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <opencv2/imgcodecs.hpp>
@@ -22,10 +23,18 @@ using Clock = std::chrono::steady_clock;
 
 struct Stats {
   double mean_ms = 0, min_ms = 0, p90_ms = 0;
+  double cpu_ms = 0;  // process CPU time per call (all threads): less sensitive to other load
 };
+
+double ProcessCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
 
 Stats Time(int repetitions, const std::function<void()>& work) {
   std::vector<double> ms;
+  const double cpu0 = ProcessCpuMs();
   for (int i = 0; i < repetitions; ++i) {
     const auto t0 = Clock::now();
     work();
@@ -33,6 +42,7 @@ Stats Time(int repetitions, const std::function<void()>& work) {
   }
   std::sort(ms.begin(), ms.end());
   Stats s;
+  s.cpu_ms = (ProcessCpuMs() - cpu0) / repetitions;
   for (double v : ms) s.mean_ms += v / ms.size();
   s.min_ms = ms.front();
   s.p90_ms = ms[static_cast<size_t>(0.9 * (ms.size() - 1))];
@@ -40,8 +50,8 @@ Stats Time(int repetitions, const std::function<void()>& work) {
 }
 
 void Print(const char* what, const Stats& s) {
-  std::printf("  %-44s mean %6.3f ms   min %6.3f ms   p90 %6.3f ms\n", what, s.mean_ms, s.min_ms,
-              s.p90_ms);
+  std::printf("  %-44s wall mean %6.3f  min %6.3f  p90 %6.3f   cpu %6.3f ms\n", what, s.mean_ms,
+              s.min_ms, s.p90_ms, s.cpu_ms);
 }
 
 // An oblique tabletop: plane z = 0 seen from 0.4 m at 60 degrees elevation, a 10x6x4 cm box.
@@ -109,6 +119,11 @@ int main(int argc, char** argv) {
   Print("segment: instance ids", Time(repetitions, [&] { instance.Segment(frame); }));
   Print("segment: depth plane (RANSAC + CC + refine)",
         Time(repetitions, [&] { depth_plane.Segment(frame); }));
+  eta::DepthPlaneSettings half;
+  half.downsample = 2;
+  eta::DepthPlaneSegmenter depth_plane_half(half);
+  Print("segment: depth plane at 1/2 resolution",
+        Time(repetitions, [&] { depth_plane_half.Segment(frame); }));
   Print("hull + centroid", Time(repetitions, [&] { eta::ComputeObjectHull(mask); }));
   Print("assess 10 candidates (incl. hull, IK)",
         Time(repetitions, [&] { assessor.Assess(frame, candidates, mask); }));
@@ -116,6 +131,9 @@ int main(int argc, char** argv) {
         Time(repetitions, [&] { assessor.Assess(frame, candidates, instance.Segment(frame)); }));
   Print("depth-plane mask + assess 10 candidates",
         Time(repetitions, [&] { assessor.Assess(frame, candidates, depth_plane.Segment(frame)); }));
+  const Eigen::Isometry3d tcp =
+      arm.Forward((eta::JointVector() << 0.3, -1.2, 1.4, -1.7, -1.5, 0.4).finished());
+  Print("IK: all analytic solutions for one pose", Time(repetitions * 10, [&] { arm.Solve(tcp); }));
   const eta::ViewDecision d = assessor.Assess(frame, candidates, mask);
   int kept = 0;
   for (const auto& r : d.candidates) kept += r.kept ? 1 : 0;
@@ -130,6 +148,8 @@ int main(int argc, char** argv) {
       std::printf("Cornell pcd0100 (quadric surface):\n");
       Print("segment: depth plane (auto -> quadric)",
             Time(repetitions, [&] { depth_plane.Segment(cornell); }));
+      Print("segment: depth plane at 1/2 resolution",
+            Time(repetitions, [&] { depth_plane_half.Segment(cornell); }));
     }
   }
   return 0;

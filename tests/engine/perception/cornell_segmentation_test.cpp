@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <ostream>
 
 #include "engine/perception/depth_plane_segmenter.hpp"
 #include "engine/perception/hull.hpp"
@@ -18,6 +19,8 @@ struct CornellCase {
   const char* name;
   cv::Rect object;  // hand-located in the RGB image (the remote / the glasses case)
 };
+
+void PrintTo(const CornellCase& c, std::ostream* os) { *os << c.name; }
 
 class CornellSegmentation : public ::testing::TestWithParam<CornellCase> {};
 

@@ -107,6 +107,19 @@ TEST(DepthPlaneSegmenter, RobustToSensorNoiseAndHoles) {
   EXPECT_EQ(cv::countNonZero(mask != DepthPlaneSegmenter().Segment(scene.frame)), 0);
 }
 
+TEST(DepthPlaneSegmenter, DownsampledWorkingResolution) {
+  const Scene scene = Render(0.001);
+  for (int factor : {2, 4}) {
+    DepthPlaneSettings settings;
+    settings.downsample = factor;
+    DepthPlaneSegmenter seg(settings);
+    const cv::Mat mask = seg.Segment(scene.frame);
+    ASSERT_EQ(mask.size(), scene.frame.depth.size());
+    EXPECT_GT(IoU(mask, scene.truth), factor == 2 ? 0.9 : 0.85) << factor;
+  }
+  EXPECT_THROW(DepthPlaneSegmenter(DepthPlaneSettings{.downsample = 3}), Error);
+}
+
 TEST(DepthPlaneSegmenter, QuadricModelHandlesRangeImages) {
   // Depth stored as range along the ray (not camera z): the table is no longer planar in 3D.
   const Scene scene = Render(0.0, /*range_instead_of_z=*/true);
@@ -152,11 +165,13 @@ TEST(DepthPlaneSegmenter, SettingsJsonRoundTripAndValidation) {
   s.min_height_m = 0.012;
   s.seed = 99;
   s.local_refine = false;
+  s.downsample = 2;
   const DepthPlaneSettings back = DepthPlaneSettingsFromJson(ToJson(s));
   EXPECT_EQ(back.surface, SurfaceModel::kQuadric);
   EXPECT_DOUBLE_EQ(back.min_height_m, 0.012);
   EXPECT_EQ(back.seed, 99u);
   EXPECT_FALSE(back.local_refine);
+  EXPECT_EQ(back.downsample, 2);
   EXPECT_THROW(DepthPlaneSettingsFromJson({{"surface", "cone"}}), Error);
   EXPECT_THROW(DepthPlaneSettingsFromJson({{"inlier_m", "thin"}}), Error);
   EXPECT_THROW(DepthPlaneSettingsFromJson({{"min_height_m", 0.5}, {"max_height_m", 0.1}}), Error);
