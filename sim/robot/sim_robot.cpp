@@ -322,15 +322,16 @@ GraspOutcome SimRobot::ExecuteGrasp(const WorldGrasp& grasp) {
   for (int i = 0; i < hold_steps; ++i) StepGripper(lift, squeeze);
   outcome.finger_gap_m = FingerGap();
   // Success: some object is off the table and still between the fingers.
-  const Eigen::Isometry3d palm = lift * tcp_to_palm_;
   for (size_t i = 0; i < scene_.objects().size(); ++i) {
     const uint32_t id = scene_.objects()[i].instance_id;
     const Eigen::AlignedBox3d bounds = scene_.ObjectBounds(id);
     const double rise = scene_.ObjectPose(id).translation().z() - start_height[i];
-    const Eigen::Vector3d in_palm = palm.inverse() * bounds.center();
     const bool off_table = bounds.min().z() > 0.01 && rise > 0.5 * g.lift_m;
-    const bool between = std::abs(in_palm.x()) < outcome.finger_gap_m / 2 + 0.01 &&
-                         std::abs(in_palm.y()) < 0.06 && outcome.finger_gap_m > 0.001;
+    // Still between the fingers: touching them (the bounding-box centre of a ring or a mug is not
+    // between the fingers even when it is held).
+    const bool between = outcome.finger_gap_m > 0.001 &&
+                         (!world.ContactPoints(left_finger_, scene_.objects()[i].body).empty() ||
+                          !world.ContactPoints(right_finger_, scene_.objects()[i].body).empty());
     outcome.lifted_m = std::max(outcome.lifted_m, rise);
     if (off_table && between) outcome.success = true;
   }

@@ -18,18 +18,44 @@ Domain ParseDomain(std::string_view text) {
   Fail(ErrorKind::kInvalid, "domain", "expected 'source' or 'target', got '" + std::string(text) + "'");
 }
 
-std::shared_ptr<const TriangleMesh> MeshLibrary::Get(const ObjectEntry& entry) {
+LoadedObject MeshLibrary::Get(const ObjectEntry& entry) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string key = entry.mesh_path.string() + "@" + std::to_string(entry.scale);
-  auto it = meshes_.find(key);
-  if (it != meshes_.end()) return it->second;
-  TriangleMesh mesh = LoadMesh(entry.mesh_path);
-  if (entry.scale != 1.0) {
-    for (auto& p : mesh.positions) p *= static_cast<float>(entry.scale);
+  auto it = objects_.find(key);
+  if (it != objects_.end()) return it->second;
+  std::vector<MeshPart> parts = LoadMeshParts(entry.mesh_path);
+  TriangleMesh merged;
+  std::vector<TriangleMesh> part_meshes;
+  for (auto& part : parts) {
+    if (entry.scale != 1.0) {
+      for (auto& p : part.mesh.positions) p *= static_cast<float>(entry.scale);
+    }
+    const uint32_t base = static_cast<uint32_t>(merged.positions.size());
+    merged.positions.insert(merged.positions.end(), part.mesh.positions.begin(), part.mesh.positions.end());
+    merged.normals.insert(merged.normals.end(), part.mesh.normals.begin(), part.mesh.normals.end());
+    for (uint32_t i : part.mesh.indices) merged.indices.push_back(base + i);
+    part_meshes.push_back(std::move(part.mesh));
   }
-  auto shared = std::make_shared<const TriangleMesh>(std::move(mesh));
-  meshes_.emplace(key, shared);
-  return shared;
+  merged.Validate(entry.mesh_path.string());
+  LoadedObject loaded;
+  loaded.mesh = std::make_shared<const TriangleMesh>(std::move(merged));
+  loaded.collision = std::make_shared<const std::vector<ConvexPiece>>(DecomposeParts(part_meshes));
+  objects_.emplace(key, loaded);
+  return loaded;
+}
+
+ObjectSpec MeshLibrary::Spec(const ObjectEntry& entry) {
+  const LoadedObject loaded = Get(entry);
+  ObjectSpec spec;
+  spec.name = entry.name;
+  spec.category = entry.category;
+  spec.mesh = loaded.mesh;
+  spec.collision = loaded.collision;
+  spec.colour = Eigen::Vector3f(static_cast<float>(entry.colour[0]), static_cast<float>(entry.colour[1]),
+                                static_cast<float>(entry.colour[2]));
+  spec.mass_kg = entry.mass;
+  spec.friction = entry.friction;
+  return spec;
 }
 
 Scenario::Scenario(const ObjectCatalogue& catalogue, MeshLibrary& meshes,
@@ -60,15 +86,7 @@ Scenario::Scenario(const ObjectCatalogue& catalogue, MeshLibrary& meshes,
     robot.light.diffuse = static_cast<float>(0.55 + 0.25 * unit(rng));
   }
   scene_ = std::make_unique<SimScene>(table);
-  ObjectSpec spec;
-  spec.name = object_.name;
-  spec.category = object_.category;
-  spec.mesh = meshes.Get(object_);
-  spec.colour = Eigen::Vector3f(static_cast<float>(object_.colour[0]),
-                                static_cast<float>(object_.colour[1]),
-                                static_cast<float>(object_.colour[2]));
-  spec.mass_kg = object_.mass;
-  spec.friction = object_.friction;
+  const ObjectSpec spec = meshes.Spec(object_);
   const double yaw = 2 * std::numbers::pi * unit(rng);
   const double x = (2 * unit(rng) - 1) * settings.position_jitter_m;
   const double y = (2 * unit(rng) - 1) * settings.position_jitter_m;

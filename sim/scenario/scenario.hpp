@@ -11,6 +11,7 @@
 
 #include "sim/assets/catalogue.hpp"
 #include "sim/robot/sim_robot.hpp"
+#include "sim/world/convex_decomposition.hpp"
 #include "sim/world/scene.hpp"
 
 namespace eta::sim {
@@ -20,14 +21,23 @@ std::string_view ToString(Domain domain);
 // "source" | "target" (also "cross-domain" target); throws Error(kInvalid) otherwise.
 Domain ParseDomain(std::string_view text);
 
-// Loads each catalogue mesh once (scaled to metres) and shares it between scenes. Thread-safe.
+// What a scene needs of a catalogue object: its render mesh and its collision pieces.
+struct LoadedObject {
+  std::shared_ptr<const TriangleMesh> mesh;
+  std::shared_ptr<const std::vector<ConvexPiece>> collision;
+};
+
+// Loads each catalogue mesh once (scaled to metres), decomposes it into convex pieces once, and
+// shares both between scenes. Thread-safe.
 class MeshLibrary {
  public:
-  std::shared_ptr<const TriangleMesh> Get(const ObjectEntry& entry);
+  LoadedObject Get(const ObjectEntry& entry);
+  // The ObjectSpec a scene takes for this entry.
+  ObjectSpec Spec(const ObjectEntry& entry);
 
  private:
   std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<const TriangleMesh>> meshes_;
+  std::map<std::string, LoadedObject> objects_;
 };
 
 struct ScenarioSettings {

@@ -44,6 +44,8 @@ struct PhysicsWorld::Impl {
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
   std::vector<Body> bodies;
+  // Children of compound shapes (the compound holds raw pointers).
+  std::vector<std::vector<std::unique_ptr<btCollisionShape>>> child_shapes;
   std::vector<std::unique_ptr<btSliderConstraint>> joints;
   std::vector<std::unique_ptr<btFixedConstraint>> welds;  // null once removed
 
@@ -129,6 +131,56 @@ int PhysicsWorld::AddConvexMesh(const TriangleMesh& mesh, double mass, double fr
   Eigen::Isometry3d body_pose = mesh_pose;
   body_pose.translation() = mesh_pose * centroid;
   return impl_->Add(std::move(shape), mass, friction, body_pose, centroid);
+}
+
+int PhysicsWorld::AddCompound(const std::vector<std::vector<Eigen::Vector3f>>& pieces, double mass,
+                              double friction, const Eigen::Isometry3d& mesh_pose,
+                              const std::string& name) {
+  if (pieces.empty()) Fail(ErrorKind::kInvalid, name, "no collision pieces");
+  if (!(mass > 0.0) || !std::isfinite(mass)) {
+    Fail(ErrorKind::kInvalid, name, "mass must be positive and finite, got " + std::to_string(mass));
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  size_t count = 0;
+  for (const auto& piece : pieces) {
+    for (const auto& p : piece) {
+      if (!p.allFinite()) Fail(ErrorKind::kInvalid, name, "collision piece with a non-finite vertex");
+      centroid += p.cast<double>();
+      ++count;
+    }
+  }
+  centroid /= static_cast<double>(count);
+  auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(pieces.size()));
+  auto& children = impl_->child_shapes.emplace_back();
+  for (const auto& piece : pieces) {
+    Eigen::AlignedBox3f box;
+    for (const auto& p : piece) box.extend(p);
+    bool is_box = piece.size() == 8;
+    for (const auto& p : piece) {
+      for (int axis = 0; axis < 3 && is_box; ++axis) {
+        is_box = std::abs(p[axis] - box.min()[axis]) < 1e-7f || std::abs(p[axis] - box.max()[axis]) < 1e-7f;
+      }
+    }
+    btTransform local = btTransform::getIdentity();
+    if (is_box) {
+      const Eigen::Vector3d half = box.sizes().cast<double>() / 2.0;
+      auto shape = std::make_unique<btBoxShape>(ToBt(half));
+      shape->setMargin(btScalar(std::min(impl_->settings.collision_margin_m, half.minCoeff() * 0.5)));
+      local.setOrigin(ToBt(box.center().cast<double>() - centroid));
+      compound->addChildShape(local, shape.get());
+      children.push_back(std::move(shape));
+    } else {
+      auto shape = std::make_unique<btConvexHullShape>();
+      for (const auto& p : piece) shape->addPoint(ToBt(p.cast<double>() - centroid), false);
+      shape->recalcLocalAabb();
+      shape->setMargin(btScalar(impl_->settings.collision_margin_m));
+      compound->addChildShape(local, shape.get());
+      children.push_back(std::move(shape));
+    }
+  }
+  Eigen::Isometry3d body_pose = mesh_pose;
+  body_pose.translation() = mesh_pose * centroid;
+  return impl_->Add(std::move(compound), mass, friction, body_pose, centroid);
 }
 
 void PhysicsWorld::SetKinematic(int index, bool kinematic) {

@@ -35,6 +35,11 @@ class PhysicsWorld {
   // A dynamic convex hull of the mesh; `mesh_pose` places the mesh frame in the world.
   int AddConvexMesh(const TriangleMesh& mesh, double mass, double friction,
                     const Eigen::Isometry3d& mesh_pose, const std::string& name = "mesh");
+  // A dynamic body made of convex pieces (vertices in the mesh frame, see convex_decomposition),
+  // for non-convex objects.
+  int AddCompound(const std::vector<std::vector<Eigen::Vector3f>>& pieces, double mass,
+                  double friction, const Eigen::Isometry3d& mesh_pose,
+                  const std::string& name = "compound");
   // Kinematic bodies are moved by SetPose only (fingers, a pushed probe); they push dynamics.
   void SetKinematic(int body, bool kinematic);
   void RemoveBody(int body);

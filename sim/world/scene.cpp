@@ -28,7 +28,9 @@ uint32_t SimScene::AddObject(const ObjectSpec& spec, double x, double y,
   SceneObject object;
   object.spec = spec;
   object.instance_id = static_cast<uint32_t>(objects_.size() + 1);
-  object.body = physics_.AddConvexMesh(*spec.mesh, spec.mass_kg, spec.friction, pose, spec.name);
+  object.body = spec.collision && spec.collision->size() > 1
+                    ? physics_.AddCompound(*spec.collision, spec.mass_kg, spec.friction, pose, spec.name)
+                    : physics_.AddConvexMesh(*spec.mesh, spec.mass_kg, spec.friction, pose, spec.name);
   objects_.push_back(object);
   return object.instance_id;
 }

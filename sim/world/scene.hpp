@@ -27,6 +27,8 @@ struct ObjectSpec {
   Eigen::Vector3f colour{0.8f, 0.3f, 0.2f};
   double mass_kg = 0.1;
   double friction = 0.8;
+  // Convex pieces for collision (sim/world/convex_decomposition); empty: the mesh's convex hull.
+  std::shared_ptr<const std::vector<std::vector<Eigen::Vector3f>>> collision;
 };
 
 struct SceneObject {

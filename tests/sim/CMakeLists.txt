@@ -1,1 +1,1 @@
-eta_add_components(gl render assets world robot scenario)
+eta_add_components(gl render assets world robot truth scenario)

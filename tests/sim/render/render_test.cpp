@@ -93,8 +93,8 @@ TEST_F(RenderTest, ObliqueViewDepthMatchesRayPlaneIntersection) {
 TEST_F(RenderTest, InstanceIdsSeparateObjects) {
   SimScene scene;
   auto cube = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.02f, 0.02f, 0.02f)));
-  const uint32_t a = scene.AddObject({"a", "box", cube, {1, 0, 0}, 0.1, 0.8}, -0.06, 0.0);
-  const uint32_t b = scene.AddObject({"b", "box", cube, {0, 1, 0}, 0.1, 0.8}, 0.06, 0.0);
+  const uint32_t a = scene.AddObject({"a", "box", cube, {1, 0, 0}, 0.1, 0.8, nullptr}, -0.06, 0.0);
+  const uint32_t b = scene.AddObject({"b", "box", cube, {0, 1, 0}, 0.1, 0.8, nullptr}, 0.06, 0.0);
   scene.Settle();
   SceneRenderer renderer;
   RenderRequest request;
@@ -116,7 +116,7 @@ TEST_F(RenderTest, GoldenTexturedTableScene) {
   table.colour = {0.55f, 0.42f, 0.30f};
   SimScene scene(table);
   auto box = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.04f, 0.025f, 0.03f)));
-  scene.AddObject({"box", "box", box, {0.2f, 0.4f, 0.8f}, 0.2, 0.8}, 0.0, 0.0,
+  scene.AddObject({"box", "box", box, {0.2f, 0.4f, 0.8f}, 0.2, 0.8, nullptr}, 0.0, 0.0,
                   Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix());
   scene.Settle();
   SceneRenderer renderer;

@@ -21,7 +21,7 @@ struct BoxScene {
   uint32_t box = 0;
   explicit BoxScene(const Eigen::Vector3f& half = {0.02f, 0.03f, 0.025f}) {
     auto mesh = std::make_shared<TriangleMesh>(MakeBox(half));
-    box = scene.AddObject({"box", "box", mesh, {0.8f, 0.2f, 0.2f}, 0.08, 0.9}, 0.0, 0.0);
+    box = scene.AddObject({"box", "box", mesh, {0.8f, 0.2f, 0.2f}, 0.08, 0.9, nullptr}, 0.0, 0.0);
     scene.Settle();
   }
 };
@@ -62,7 +62,7 @@ TEST(SimRobot, TooWideObjectIsNotHeld) {
 GraspOutcome GraspBoxWithFriction(double friction) {
   SimScene scene;
   auto mesh = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.02f, 0.03f, 0.025f)));
-  const uint32_t id = scene.AddObject({"box", "box", mesh, {0.8f, 0.2f, 0.2f}, 0.08, friction}, 0, 0);
+  const uint32_t id = scene.AddObject({"box", "box", mesh, {0.8f, 0.2f, 0.2f}, 0.08, friction, nullptr}, 0, 0);
   scene.Settle();
   SimRobot robot(scene);
   return robot.ExecuteGrasp(TopDownGrasp({0, 0, scene.ObjectBounds(id).max().z()}, 0.04));

@@ -13,7 +13,7 @@ namespace {
 TEST(PhysicsWorld, BoxSettlesOnTheTable) {
   SimScene scene;
   auto box = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.03f, 0.02f, 0.015f)));
-  const uint32_t id = scene.AddObject({"box", "box", box, {1, 1, 1}, 0.1, 0.8}, 0.05, -0.02,
+  const uint32_t id = scene.AddObject({"box", "box", box, {1, 1, 1}, 0.1, 0.8, nullptr}, 0.05, -0.02,
                                       Eigen::Matrix3d::Identity(), 0.05);
   const int steps = scene.Settle();
   EXPECT_LT(steps, 2400);
@@ -30,7 +30,7 @@ Eigen::Isometry3d DropTiltedObject() {
   const Eigen::Matrix3d tilt =
       (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()))
           .toRotationMatrix();
-  const uint32_t id = scene.AddObject({"bar", "handle", box, {1, 1, 1}, 0.05, 0.6}, 0, 0, tilt, 0.08);
+  const uint32_t id = scene.AddObject({"bar", "handle", box, {1, 1, 1}, 0.05, 0.6, nullptr}, 0, 0, tilt, 0.08);
   scene.Settle();
   return scene.ObjectPose(id);
 }

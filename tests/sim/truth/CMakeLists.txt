@@ -1,0 +1,1 @@
+eta_test(eta_truth_tests SOURCES antipodal_test.cpp DEPS eta_truth eta_scenario)

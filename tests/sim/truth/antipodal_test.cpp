@@ -1,0 +1,104 @@
+#include "sim/truth/antipodal.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/scenario/scenario.hpp"
+
+namespace eta::sim {
+namespace {
+
+TEST(Antipodal, BoxGivesGraspsAcrossItsFaces) {
+  const TriangleMesh box = MakeBox(Eigen::Vector3f(0.02f, 0.03f, 0.025f));
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation().z() = 0.025;
+  AntipodalSettings settings;
+  const auto grasps = SampleAntipodalGrasps(box, pose, settings);
+  ASSERT_FALSE(grasps.empty());
+  int across_x = 0, across_y = 0;
+  for (const auto& g : grasps) {
+    EXPECT_NEAR(g.quality, 1.0, 1e-9);  // box faces are exactly antipodal
+    EXPECT_NEAR(g.approach.dot(g.closing_axis), 0.0, 1e-9);
+    EXPECT_LT(g.approach.z(), -0.99);  // straight down for horizontal closing axes
+    if (std::abs(g.closing_axis.x()) > 0.99) {
+      EXPECT_NEAR(g.width_m, 0.04, 1e-6);
+      ++across_x;
+    }
+    if (std::abs(g.closing_axis.y()) > 0.99) {
+      EXPECT_NEAR(g.width_m, 0.06, 1e-6);
+      ++across_y;
+    }
+    EXPECT_GE(g.centre.z(), settings.min_centre_height_m);
+  }
+  EXPECT_GT(across_x, 3);
+  EXPECT_GT(across_y, 3);
+  // Vertical closing (top-bottom, 5 cm) is never a top grasp.
+  for (const auto& g : grasps) EXPECT_LT(std::abs(g.closing_axis.z()), 0.5);
+}
+
+TEST(Antipodal, SamplingIsDeterministicPerSeed) {
+  const TriangleMesh box = MakeBox(Eigen::Vector3f(0.02f, 0.03f, 0.025f));
+  AntipodalSettings settings;
+  settings.seed = 4;
+  const auto a = SampleAntipodalGrasps(box, Eigen::Isometry3d::Identity(), settings);
+  const auto b = SampleAntipodalGrasps(box, Eigen::Isometry3d::Identity(), settings);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].centre, b[i].centre);
+}
+
+TEST(Antipodal, PhysicsKeepsOnlyGraspsThatHold) {
+  auto box = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.02f, 0.03f, 0.025f)));
+  ObjectSpec spec{"box", "box", box, {0.8f, 0.2f, 0.2f}, 0.08, 0.9, nullptr};
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation().z() = 0.025;
+  const auto candidates = SampleAntipodalGrasps(*box, pose, AntipodalSettings{});
+  const auto held = CheckGraspsInPhysics(candidates, spec, pose, TableSettings{}, SimRobotSettings{},
+                                         8, 4);
+  ASSERT_FALSE(held.empty());
+  for (const auto& g : held) {
+    EXPECT_TRUE(g.checked);
+    EXPECT_TRUE(g.held);
+  }
+}
+
+TEST(Antipodal, ProjectionMatchesThePinholeModel) {
+  TruthGrasp g;
+  g.centre = {0.0, 0.0, 0.05};
+  g.closing_axis = {1.0, 0.0, 0.0};
+  g.width_m = 0.04;
+  const Intrinsics k = Intrinsics::D435();
+  const CameraPose top = CameraPose::LookAt({0, 0, 0.45}, {0, 0, 0}, Eigen::Vector3d::UnitY());
+  const auto rectangles = ProjectTruthGrasps({g}, k, top, 0.01);
+  ASSERT_EQ(rectangles.size(), 1u);
+  EXPECT_NEAR(rectangles[0].centre().x(), k.cx, 1e-6);
+  EXPECT_NEAR(rectangles[0].centre().y(), k.cy, 1e-6);
+  EXPECT_NEAR(rectangles[0].length(), 0.05 * k.fx / 0.40, 1e-6);
+  EXPECT_NEAR(rectangles[0].jaw(), rectangles[0].length() / 2, 1e-9);
+  // Behind the camera: left out.
+  const CameraPose away = CameraPose::LookAt({0, 0, 0.45}, {0, 0, 1.0});
+  EXPECT_TRUE(ProjectTruthGrasps({g}, k, away).empty());
+}
+
+TEST(Antipodal, CatalogueTapeRollHasPhysicallyCheckedGrasps) {
+  const auto catalogue = ObjectCatalogue::Load(DefaultCataloguePath());
+  MeshLibrary meshes;
+  ScenarioSettings settings;
+  settings.object = "adhesive_tape";
+  Scenario scenario(catalogue, meshes, settings);
+  const auto& object = scenario.scene().object(scenario.object_id());
+  AntipodalSettings antipodal;
+  antipodal.friction = 1.2 * object.spec.friction;
+  const auto candidates =
+      SampleAntipodalGrasps(*object.spec.mesh, scenario.scene().ObjectPose(scenario.object_id()), antipodal);
+  ASSERT_FALSE(candidates.empty());
+  const auto held = CheckGraspsInPhysics(candidates, object.spec,
+                                         scenario.scene().ObjectPose(scenario.object_id()),
+                                         scenario.scene().table(), SimRobotSettings{}, 12, 3);
+  EXPECT_FALSE(held.empty());
+  // The tape's wall is thin: its grasps are narrow.
+  for (const auto& g : held) EXPECT_LT(g.width_m, 0.03);
+}
+
+}  // namespace
+}  // namespace eta::sim
