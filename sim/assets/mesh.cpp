@@ -1,6 +1,10 @@
 #include "sim/assets/mesh.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <map>
+#include <unordered_map>
 
 #include "engine/core/error.hpp"
 
@@ -71,6 +75,189 @@ TriangleMesh MakeBox(const Eigen::Vector3f& h) {
     }
   }
   return mesh;
+}
+
+void AppendMesh(TriangleMesh& into, const TriangleMesh& part) {
+  const uint32_t base = static_cast<uint32_t>(into.positions.size());
+  into.positions.insert(into.positions.end(), part.positions.begin(), part.positions.end());
+  into.normals.insert(into.normals.end(), part.normals.begin(), part.normals.end());
+  into.indices.reserve(into.indices.size() + part.indices.size());
+  for (uint32_t i : part.indices) into.indices.push_back(base + i);
+}
+
+void TransformMesh(TriangleMesh& mesh, const Eigen::Affine3f& transform) {
+  const Eigen::Matrix3f linear = transform.linear();
+  const Eigen::Matrix3f normal_matrix = linear.inverse().transpose();
+  for (auto& p : mesh.positions) p = transform * p;
+  for (auto& n : mesh.normals) {
+    const Eigen::Vector3f m = normal_matrix * n;
+    const float len = m.norm();
+    n = len > 1e-20f ? Eigen::Vector3f(m / len) : Eigen::Vector3f::UnitZ();
+  }
+  if (linear.determinant() < 0.0f) {
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+      std::swap(mesh.indices[t + 1], mesh.indices[t + 2]);
+    }
+  }
+}
+
+double SignedVolume(const TriangleMesh& mesh) {
+  double six_volume = 0.0;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const Eigen::Vector3d a = mesh.positions[mesh.indices[t]].cast<double>();
+    const Eigen::Vector3d b = mesh.positions[mesh.indices[t + 1]].cast<double>();
+    const Eigen::Vector3d c = mesh.positions[mesh.indices[t + 2]].cast<double>();
+    six_volume += a.dot(b.cross(c));
+  }
+  return six_volume / 6.0;
+}
+
+MeshTopology AnalyzeTopology(const TriangleMesh& mesh, float weld_tolerance) {
+  MeshTopology topology;
+  // Weld on a grid of `weld_tolerance` cells; ordered map keeps the result independent of hashing.
+  std::map<std::array<int64_t, 3>, uint32_t> cell_to_vertex;
+  std::vector<uint32_t> welded(mesh.positions.size());
+  const double inverse_cell = 1.0 / static_cast<double>(weld_tolerance);
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    std::array<int64_t, 3> key;
+    for (int k = 0; k < 3; ++k) key[k] = std::llround(mesh.positions[i][k] * inverse_cell);
+    const auto [it, inserted] =
+        cell_to_vertex.emplace(key, static_cast<uint32_t>(cell_to_vertex.size()));
+    welded[i] = it->second;
+  }
+  topology.welded_vertices = cell_to_vertex.size();
+
+  struct EdgeUse {
+    uint32_t forward = 0;   // traversed low -> high index
+    uint32_t backward = 0;  // traversed high -> low index
+  };
+  std::unordered_map<uint64_t, EdgeUse> edges;
+  const double min_area = 0.5 * static_cast<double>(weld_tolerance) * weld_tolerance;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const uint32_t v[3] = {welded[mesh.indices[t]], welded[mesh.indices[t + 1]],
+                           welded[mesh.indices[t + 2]]};
+    const Eigen::Vector3d a = mesh.positions[mesh.indices[t]].cast<double>();
+    const Eigen::Vector3d b = mesh.positions[mesh.indices[t + 1]].cast<double>();
+    const Eigen::Vector3d c = mesh.positions[mesh.indices[t + 2]].cast<double>();
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2] ||
+        0.5 * (b - a).cross(c - a).norm() < min_area) {
+      ++topology.degenerate_triangles;
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t from = v[k], to = v[(k + 1) % 3];
+      const uint64_t key = (static_cast<uint64_t>(std::min(from, to)) << 32) | std::max(from, to);
+      EdgeUse& use = edges[key];
+      if (from < to) {
+        ++use.forward;
+      } else {
+        ++use.backward;
+      }
+    }
+  }
+  topology.edges = edges.size();
+  for (const auto& [key, use] : edges) {
+    const uint32_t total = use.forward + use.backward;
+    if (total == 1) {
+      ++topology.boundary_edges;
+    } else if (total > 2) {
+      ++topology.non_manifold_edges;
+    } else if (use.forward != 1) {
+      ++topology.misoriented_edges;
+    }
+  }
+  topology.signed_volume = SignedVolume(mesh);
+  return topology;
+}
+
+namespace {
+
+struct PositionKey {
+  uint32_t bits[3];
+  bool operator==(const PositionKey& other) const {
+    return std::memcmp(bits, other.bits, sizeof(bits)) == 0;
+  }
+};
+struct PositionKeyHash {
+  size_t operator()(const PositionKey& key) const {
+    uint64_t h = 1469598103934665603ull;
+    for (uint32_t b : key.bits) h = (h ^ b) * 1099511628211ull;
+    return static_cast<size_t>(h);
+  }
+};
+
+}  // namespace
+
+TriangleMesh WithCreaseNormals(const TriangleMesh& mesh, float crease_degrees) {
+  const size_t triangles = mesh.triangle_count();
+  std::unordered_map<PositionKey, uint32_t, PositionKeyHash> weld;
+  std::vector<uint32_t> welded(mesh.positions.size());
+  std::vector<Eigen::Vector3f> welded_positions;
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    PositionKey key;
+    for (int k = 0; k < 3; ++k) {
+      const float value = mesh.positions[i][k] == 0.0f ? 0.0f : mesh.positions[i][k];  // -0 == 0
+      std::memcpy(&key.bits[k], &value, sizeof(float));
+    }
+    const auto [it, inserted] = weld.emplace(key, static_cast<uint32_t>(welded_positions.size()));
+    if (inserted) welded_positions.push_back(mesh.positions[i]);
+    welded[i] = it->second;
+  }
+  std::vector<Eigen::Vector3f> face_normal(triangles), face_unit(triangles);
+  std::vector<std::vector<uint32_t>> incident(welded_positions.size());
+  for (size_t f = 0; f < triangles; ++f) {
+    const Eigen::Vector3f& a = mesh.positions[mesh.indices[3 * f]];
+    face_normal[f] = (mesh.positions[mesh.indices[3 * f + 1]] - a)
+                         .cross(mesh.positions[mesh.indices[3 * f + 2]] - a);
+    const float length = face_normal[f].norm();
+    face_unit[f] =
+        length > 0.0f ? Eigen::Vector3f(face_normal[f] / length) : Eigen::Vector3f::Zero();
+    for (int k = 0; k < 3; ++k)
+      incident[welded[mesh.indices[3 * f + k]]].push_back(static_cast<uint32_t>(f));
+  }
+  const float cos_limit = std::cos(crease_degrees * 3.14159265358979f / 180.0f);
+  struct CornerKey {
+    uint32_t vertex;
+    int32_t n[3];
+    bool operator==(const CornerKey& o) const {
+      return vertex == o.vertex && n[0] == o.n[0] && n[1] == o.n[1] && n[2] == o.n[2];
+    }
+  };
+  struct CornerKeyHash {
+    size_t operator()(const CornerKey& key) const {
+      uint64_t h = 1469598103934665603ull ^ key.vertex;
+      for (int32_t v : key.n) h = (h ^ static_cast<uint32_t>(v)) * 1099511628211ull;
+      return static_cast<size_t>(h);
+    }
+  };
+  std::unordered_map<CornerKey, uint32_t, CornerKeyHash> corners;
+  TriangleMesh out;
+  out.indices.reserve(mesh.indices.size());
+  for (size_t f = 0; f < triangles; ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = welded[mesh.indices[3 * f + k]];
+      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+      for (uint32_t g : incident[v]) {
+        if (face_unit[f].dot(face_unit[g]) >= cos_limit) sum += face_normal[g];
+      }
+      const float length = sum.norm();
+      const Eigen::Vector3f normal =
+          length > 1e-30f
+              ? Eigen::Vector3f(sum / length)
+              : (face_unit[f].squaredNorm() > 0.0f ? face_unit[f] : Eigen::Vector3f::UnitZ());
+      CornerKey key{v,
+                    {static_cast<int32_t>(std::lround(normal.x() * 1e6f)),
+                     static_cast<int32_t>(std::lround(normal.y() * 1e6f)),
+                     static_cast<int32_t>(std::lround(normal.z() * 1e6f))}};
+      const auto [it, inserted] = corners.emplace(key, static_cast<uint32_t>(out.positions.size()));
+      if (inserted) {
+        out.positions.push_back(welded_positions[v]);
+        out.normals.push_back(normal);
+      }
+      out.indices.push_back(it->second);
+    }
+  }
+  return out;
 }
 
 }  // namespace eta::sim

@@ -26,4 +26,43 @@ struct TriangleMesh {
 // An axis-aligned box centred at the origin with flat-shaded faces (24 vertices).
 TriangleMesh MakeBox(const Eigen::Vector3f& half_extents);
 
+// ---- Operations on meshes (added for the procedural object library) ----
+
+// Appends `part` to `into` (indices shifted). Parts stay separate closed shells: a union by
+// concatenation, which renders and collides correctly as long as each shell is closed.
+void AppendMesh(TriangleMesh& into, const TriangleMesh& part);
+
+// Applies an affine transform to positions, normals (inverse transpose, renormalised) and, when the
+// transform mirrors, flips the winding so faces stay outward.
+void TransformMesh(TriangleMesh& mesh, const Eigen::Affine3f& transform);
+
+// Volume enclosed by the triangles (divergence theorem, double precision). Positive for a closed
+// mesh whose faces are wound counter-clockwise seen from outside.
+double SignedVolume(const TriangleMesh& mesh);
+
+// Edge structure of a mesh after welding vertices that share a position (within `weld_tolerance`
+// metres): flat-shaded meshes duplicate vertices per face, so closedness is a property of
+// positions, not of vertex indices.
+struct MeshTopology {
+  size_t welded_vertices = 0;
+  size_t edges = 0;                 // undirected edges
+  size_t boundary_edges = 0;        // used by one triangle: a hole
+  size_t non_manifold_edges = 0;    // used by more than two triangles
+  size_t misoriented_edges = 0;     // two triangles traverse it in the same direction
+  size_t degenerate_triangles = 0;  // two corners weld together or zero area
+  double signed_volume = 0.0;
+
+  bool closed() const {
+    return boundary_edges == 0 && non_manifold_edges == 0 && misoriented_edges == 0 &&
+           degenerate_triangles == 0;
+  }
+};
+MeshTopology AnalyzeTopology(const TriangleMesh& mesh, float weld_tolerance = 1e-6f);
+
+// The same surface with normals rebuilt from the faces: faces meeting at a vertex share its normal
+// only when they differ by less than `crease_degrees`, otherwise the vertex is split (a cube keeps
+// flat faces, a sphere stays smooth). Normals of shared vertices in indexed files (PLY, glTF) are
+// otherwise averaged over sharp corners.
+TriangleMesh WithCreaseNormals(const TriangleMesh& mesh, float crease_degrees = 60.0f);
+
 }  // namespace eta::sim

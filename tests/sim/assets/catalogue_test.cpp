@@ -18,7 +18,8 @@ using nlohmann::json;
 
 // A small valid catalogue with real mesh files, written into `dir`.
 json WriteSmallCatalogue(const ScratchDir& dir) {
-  WriteObj(dir / "block.obj", Translated(MakeBox(Eigen::Vector3f(0.02f, 0.02f, 0.02f)), Eigen::Vector3f(0, 0, 0.02f)));
+  WriteObj(dir / "block.obj",
+           Translated(MakeBox(Eigen::Vector3f(0.02f, 0.02f, 0.02f)), Eigen::Vector3f(0, 0, 0.02f)));
   WriteObj(dir / "puck.obj", MakeCylinder(0.03f, 0.02f, 24));
   WriteObj(dir / "mug.obj", MakeCylinder(0.04f, 0.09f, 24));
   json catalogue = {{"format_version", 1}, {"objects", json::array()}};
@@ -89,12 +90,14 @@ TEST(Catalogue, EmptyNewerAndMalformedCatalogues) {
   json empty = catalogue;
   empty["objects"] = json::array();
   WriteJson(path, empty);
-  ExpectError(ErrorKind::kInvalid, [&] { ObjectCatalogue::Load(path); }, {"catalogue.json", "catalogue has no objects"});
+  ExpectError(ErrorKind::kInvalid, [&] { ObjectCatalogue::Load(path); },
+              {"catalogue.json", "catalogue has no objects"});
 
   json newer = catalogue;
   newer["format_version"] = kCatalogueFormatVersion + 1;
   WriteJson(path, newer);
-  ExpectError(ErrorKind::kUnsupported, [&] { ObjectCatalogue::Load(path); }, {"catalogue.json", "newer"});
+  ExpectError(ErrorKind::kUnsupported, [&] { ObjectCatalogue::Load(path); },
+              {"catalogue.json", "newer"});
 
   json no_version = catalogue;
   no_version.erase("format_version");
@@ -102,16 +105,19 @@ TEST(Catalogue, EmptyNewerAndMalformedCatalogues) {
   ExpectError(ErrorKind::kParse, [&] { ObjectCatalogue::Load(path); }, {"format_version"});
 
   std::ofstream(path) << "{\"format_version\": 1, \"objects\": [";
-  ExpectError(ErrorKind::kParse, [&] { ObjectCatalogue::Load(path); }, {"catalogue.json", "not valid JSON"});
+  ExpectError(ErrorKind::kParse, [&] { ObjectCatalogue::Load(path); },
+              {"catalogue.json", "not valid JSON"});
 
-  ExpectError(ErrorKind::kNotFound, [&] { ObjectCatalogue::Load(dir / "absent.json"); }, {"absent.json"});
+  ExpectError(ErrorKind::kNotFound, [&] { ObjectCatalogue::Load(dir / "absent.json"); },
+              {"absent.json"});
 }
 
 TEST(Catalogue, MissingOrMistypedFieldNamesTheObjectAndField) {
   ScratchDir dir("cat");
   const json catalogue = WriteSmallCatalogue(dir);
   const auto path = dir / "catalogue.json";
-  for (const char* field : {"name", "category", "set", "mesh", "mass", "friction", "scale", "colour"}) {
+  for (const char* field :
+       {"name", "category", "set", "mesh", "mass", "friction", "scale", "colour"}) {
     json broken = catalogue;
     broken["objects"][1].erase(field);
     WriteJson(path, broken);
@@ -121,7 +127,8 @@ TEST(Catalogue, MissingOrMistypedFieldNamesTheObjectAndField) {
   json mistyped = catalogue;
   mistyped["objects"][2]["mass"] = "heavy";
   WriteJson(path, mistyped);
-  ExpectError(ErrorKind::kParse, [&] { ObjectCatalogue::Load(path); }, {"objects[2] ('mug')", "'mass' must be a number"});
+  ExpectError(ErrorKind::kParse, [&] { ObjectCatalogue::Load(path); },
+              {"objects[2] ('mug')", "'mass' must be a number"});
   mistyped = catalogue;
   mistyped["objects"][0]["colour"] = {0.1, 0.2};
   WriteJson(path, mistyped);
@@ -137,15 +144,16 @@ TEST(Catalogue, OutOfRangeValuesAndDuplicates) {
     json value;
     const char* needle;
   };
-  const Case cases[] = {{"mass", -1.0, "mass"},          {"friction", 20.0, "friction"},
-                        {"scale", 0.0, "scale"},         {"colour", {0.5, 2.0, 0.1}, "colour"},
+  const Case cases[] = {{"mass", -1.0, "mass"},           {"friction", 20.0, "friction"},
+                        {"scale", 0.0, "scale"},          {"colour", {0.5, 2.0, 0.1}, "colour"},
                         {"category", "gadget", "handle"}, {"set", "test", "source"},
                         {"name", "bad name!", "name"}};
   for (const Case& c : cases) {
     json broken = catalogue;
     broken["objects"][1][c.field] = c.value;
     WriteJson(path, broken);
-    ExpectError(ErrorKind::kInvalid, [&] { ObjectCatalogue::Load(path); }, {"objects[1]", c.needle});
+    ExpectError(ErrorKind::kInvalid, [&] { ObjectCatalogue::Load(path); },
+                {"objects[1]", c.needle});
   }
   json duplicate = catalogue;
   duplicate["objects"][2]["name"] = "block";
@@ -166,8 +174,9 @@ TEST(Catalogue, FromMeshFolderReadsUserMeshesLikeYcb) {
   ScratchDir dir("cat");
   // YCB layout: <id>_<name>/google_16k/textured.obj, plus loose files.
   std::filesystem::create_directories(dir / "003_cracker_box/google_16k");
-  WriteObj(dir / "003_cracker_box/google_16k/textured.obj",
-           Translated(MakeBox(Eigen::Vector3f(0.08f, 0.03f, 0.105f)), Eigen::Vector3f(0, 0, 0.105f)));
+  WriteObj(
+      dir / "003_cracker_box/google_16k/textured.obj",
+      Translated(MakeBox(Eigen::Vector3f(0.08f, 0.03f, 0.105f)), Eigen::Vector3f(0, 0, 0.105f)));
   WriteObj(dir / "ring.obj", MakeTorus(0.03f, 0.01f, 32, 12));
   std::ofstream(dir / "notes.txt") << "not a mesh";
   MeshFolderDefaults defaults;
@@ -195,13 +204,17 @@ TEST(Catalogue, FromMeshFolderReadsUserMeshesLikeYcb) {
 
 TEST(Catalogue, FromMeshFolderErrors) {
   ScratchDir dir("cat");
-  ExpectError(ErrorKind::kNotFound, [&] { ObjectCatalogue::FromMeshFolder(dir / "absent"); }, {"absent"});
-  ExpectError(ErrorKind::kNotFound, [&] { ObjectCatalogue::FromMeshFolder(dir.path()); }, {"no mesh files"});
+  ExpectError(ErrorKind::kNotFound, [&] { ObjectCatalogue::FromMeshFolder(dir / "absent"); },
+              {"absent"});
+  ExpectError(ErrorKind::kNotFound, [&] { ObjectCatalogue::FromMeshFolder(dir.path()); },
+              {"no mesh files"});
   std::ofstream(dir / "broken.obj") << "v 0 0 0\nv 1 0 0\nf 1 2 3\n";
-  ExpectError(ErrorKind::kParse, [&] { ObjectCatalogue::FromMeshFolder(dir.path()); }, {"broken.obj"});
+  ExpectError(ErrorKind::kParse, [&] { ObjectCatalogue::FromMeshFolder(dir.path()); },
+              {"broken.obj"});
   MeshFolderDefaults bad;
   bad.category = "tools";
-  ExpectError(ErrorKind::kInvalid, [&] { ObjectCatalogue::FromMeshFolder(dir.path(), bad); }, {"tools"});
+  ExpectError(ErrorKind::kInvalid, [&] { ObjectCatalogue::FromMeshFolder(dir.path(), bad); },
+              {"tools"});
 }
 
 TEST(Catalogue, CategoryVocabularyIsFixed) {
@@ -213,7 +226,8 @@ TEST(Catalogue, CategoryVocabularyIsFixed) {
   EXPECT_EQ(ParseObjectSet("source", "x"), ObjectSet::kSource);
   EXPECT_EQ(ToString(ObjectSet::kTarget), "target");
   ExpectError(ErrorKind::kInvalid, [] { ParseObjectSet("train", "where"); }, {"where", "train"});
-  ExpectError(ErrorKind::kInvalid, [] { ObjectCatalogue(std::vector<ObjectEntry>{}); }, {"no objects"});
+  ExpectError(ErrorKind::kInvalid, [] { ObjectCatalogue(std::vector<ObjectEntry>{}); },
+              {"no objects"});
 }
 
 }  // namespace

@@ -58,7 +58,8 @@ TEST(MeshIo, ObjRoundTripKeepsPartsAndGeometry) {
   ScratchDir dir("io");
   const TriangleMesh box = Translated(MakeBox(Eigen::Vector3f(0.02f, 0.01f, 0.005f)),
                                       Eigen::Vector3f(0.0f, 0.0f, 0.005f));
-  const TriangleMesh post = Translated(MakeCylinder(0.004f, 0.03f, 16), Eigen::Vector3f(0.01f, 0.0f, 0.004f));
+  const TriangleMesh post =
+      Translated(MakeCylinder(0.004f, 0.03f, 16), Eigen::Vector3f(0.01f, 0.0f, 0.004f));
   const auto path = dir / "two_parts.obj";
   WriteObj(path, {{"base", box}, {"post", post}}, {"a test object"});
   const auto parts = LoadMeshParts(path);
@@ -148,12 +149,13 @@ TEST(MeshIo, GltfNodesAreTransformedAndTurnedZUp) {
   const uint16_t faces[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
   std::string buffer(reinterpret_cast<const char*>(positions), sizeof(positions));
   buffer.append(reinterpret_cast<const char*>(faces), sizeof(faces));
-  const std::string gltf = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+  const std::string gltf =
+      R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
     "nodes": [{"name": "near", "mesh": 0, "translation": [0.0, 1.0, 0.0]},
               {"name": "big", "mesh": 0, "scale": [2.0, 2.0, 2.0]}],
     "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
     "buffers": [{"byteLength": 72, "uri": "data:application/octet-stream;base64,)" +
-                           Base64(buffer) + R"("}],
+      Base64(buffer) + R"("}],
     "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48, "target": 34962},
                     {"buffer": 0, "byteOffset": 48, "byteLength": 24, "target": 34963}],
     "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
@@ -175,12 +177,14 @@ TEST(MeshIo, GltfNodesAreTransformedAndTurnedZUp) {
 
 TEST(MeshIo, MissingEmptyAndDirectoryPaths) {
   ScratchDir dir("io");
-  ExpectError(ErrorKind::kNotFound, [&] { LoadMesh(dir / "nope.obj"); }, {"nope.obj", "does not exist"});
+  ExpectError(ErrorKind::kNotFound, [&] { LoadMesh(dir / "nope.obj"); },
+              {"nope.obj", "does not exist"});
   ExpectError(ErrorKind::kInvalid, [&] { LoadMesh(dir.path()); }, {"directory"});
   WriteBytes(dir / "empty.obj", "");
   ExpectError(ErrorKind::kInvalid, [&] { LoadMesh(dir / "empty.obj"); }, {"empty.obj", "empty"});
   WriteBytes(dir / "points.obj", "# only vertices\nv 0 0 0\nv 1 0 0\nv 0 1 0\n");
-  ExpectError(ErrorKind::kInvalid, [&] { LoadMesh(dir / "points.obj"); }, {"points.obj", "no faces"});
+  ExpectError(ErrorKind::kInvalid, [&] { LoadMesh(dir / "points.obj"); },
+              {"points.obj", "no faces"});
 }
 
 TEST(MeshIo, CorruptFilesAreParseErrorsNamingTheFile) {
@@ -193,7 +197,8 @@ TEST(MeshIo, CorruptFilesAreParseErrorsNamingTheFile) {
     ExpectError(ErrorKind::kParse, [&] { LoadMesh(dir / name); }, {name});
   }
   WriteBytes(dir / "words.obj", "v 0 0 0\nthis is not an obj file\n");
-  ExpectError(ErrorKind::kParse, [&] { LoadMesh(dir / "words.obj"); }, {"words.obj", "line 2", "unknown keyword"});
+  ExpectError(ErrorKind::kParse, [&] { LoadMesh(dir / "words.obj"); },
+              {"words.obj", "line 2", "unknown keyword"});
   WriteBytes(dir / "badnumber.obj", "v 0 0 0\nv 1 0 zero\nv 0 1 0\nf 1 2 3\n");
   ExpectError(ErrorKind::kParse, [&] { LoadMesh(dir / "badnumber.obj"); }, {"line 2", "zero"});
   WriteBytes(dir / "range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
@@ -201,14 +206,17 @@ TEST(MeshIo, CorruptFilesAreParseErrorsNamingTheFile) {
   WriteBytes(dir / "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
   ExpectError(ErrorKind::kInvalid, [&] { LoadMesh(dir / "nan.obj"); }, {"nan.obj", "non-finite"});
   WriteBytes(dir / "garbage.ply", "ply\nformat ascii 1.0\nelement vertex 3\nthis is broken\n");
-  ExpectError(ErrorKind::kParse, [&] { LoadMesh(dir / "garbage.ply"); }, {"garbage.ply", "header line 4"});
-  WriteBytes(dir / "body.ply",
-             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-             "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
-             "0 0 0\n1 zz 0\n");
+  ExpectError(ErrorKind::kParse, [&] { LoadMesh(dir / "garbage.ply"); },
+              {"garbage.ply", "header line 4"});
+  WriteBytes(
+      dir / "body.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 zz 0\n");
   ExpectError(ErrorKind::kParse, [&] { LoadMesh(dir / "body.ply"); }, {"body.ply", "assimp"});
   WriteBytes(dir / "headless.ply", "ply\nformat ascii 1.0\nelement vertex 3\n");
-  ExpectError(ErrorKind::kParse, [&] { LoadMesh(dir / "headless.ply"); }, {"headless.ply", "end_header"});
+  ExpectError(ErrorKind::kParse, [&] { LoadMesh(dir / "headless.ply"); },
+              {"headless.ply", "end_header"});
 }
 
 TEST(MeshIo, TruncatedObjIsAParseErrorWithTheLine) {
@@ -226,7 +234,8 @@ TEST(MeshIo, TruncatedObjIsAParseErrorWithTheLine) {
   // Cut in the middle of a vertex line: the faces are gone, and so is the last coordinate.
   const size_t second_vertex = text.find("\nv ", text.find("\nv ") + 1);
   WriteBytes(dir / "cut_vertex.obj", text.substr(0, second_vertex + 6));
-  ExpectError(ErrorKind::kParse, [&] { LoadMesh(dir / "cut_vertex.obj"); }, {"cut_vertex.obj", "vertex"});
+  ExpectError(ErrorKind::kParse, [&] { LoadMesh(dir / "cut_vertex.obj"); },
+              {"cut_vertex.obj", "vertex"});
 }
 
 TEST(MeshIo, LimitsRefuseLargeMeshes) {
@@ -256,7 +265,8 @@ TEST(MeshIo, LimitsRefuseLargeMeshes) {
   }
   stl << "endsolid s\n";
   WriteBytes(dir / "sphere.stl", stl.str());
-  ExpectError(ErrorKind::kResource, [&] { LoadMesh(dir / "sphere.stl", few_triangles); }, {"sphere.stl"});
+  ExpectError(ErrorKind::kResource, [&] { LoadMesh(dir / "sphere.stl", few_triangles); },
+              {"sphere.stl"});
 }
 
 TEST(MeshIo, SupportedExtensions) {

@@ -15,7 +15,9 @@ using eta::sim::testing::IsClosedOutwardShell;
 constexpr double kPi = std::numbers::pi;
 
 // Relative error of `value` against `expected`.
-double RelativeError(double value, double expected) { return std::abs(value - expected) / expected; }
+double RelativeError(double value, double expected) {
+  return std::abs(value - expected) / expected;
+}
 
 TEST(Primitives, BoxFromSkeletonIsClosedWithTheRightVolume) {
   const TriangleMesh box = MakeBox(Eigen::Vector3f(0.05f, 0.02f, 0.01f));
@@ -80,21 +82,28 @@ TEST(Primitives, ClosedLatheMakesAnAnnulus) {
   const TriangleMesh ring =
       MakeLathe({{0.02f, 0.0f}, {0.03f, 0.0f}, {0.03f, 0.01f}, {0.02f, 0.01f}}, options);
   EXPECT_TRUE(IsClosedOutwardShell(ring));
-  const double n = 64, polygon = 0.5 * n * std::sin(2 * kPi / n) * (0.03 * 0.03 - 0.02 * 0.02) * 0.01;
+  const double n = 64,
+               polygon = 0.5 * n * std::sin(2 * kPi / n) * (0.03 * 0.03 - 0.02 * 0.02) * 0.01;
   EXPECT_LT(RelativeError(SignedVolume(ring), polygon), 1e-4);
 }
 
 TEST(Primitives, LatheRejectsBadProfiles) {
   ExpectError(ErrorKind::kInvalid, [] { MakeLathe({{0, 0}, {0.01f, 0}}); }, {"MakeLathe"});
-  ExpectError(ErrorKind::kInvalid, [] { MakeLathe({{0.01f, 0}, {0.02f, 0}, {0, 0.01f}}); },
+  ExpectError(ErrorKind::kInvalid,
+              [] {
+                MakeLathe({{0.01f, 0}, {0.02f, 0}, {0, 0.01f}});
+              },
               {"axis"});
-  ExpectError(ErrorKind::kInvalid, [] { MakeLathe({{0, 0}, {-0.01f, 0.01f}, {0, 0.02f}}); },
+  ExpectError(ErrorKind::kInvalid,
+              [] {
+                MakeLathe({{0, 0}, {-0.01f, 0.01f}, {0, 0.02f}});
+              },
               {"positive"});
 }
 
 TEST(Primitives, ExtrudedConcaveOutlineKeepsItsArea) {
   // An L with a notch: concave, so ear clipping must avoid the reflex corners.
-  const std::vector<Eigen::Vector2f> outline = {{0, 0},        {0.06f, 0},    {0.06f, 0.02f},
+  const std::vector<Eigen::Vector2f> outline = {{0, 0},         {0.06f, 0},     {0.06f, 0.02f},
                                                 {0.03f, 0.02f}, {0.03f, 0.05f}, {0.0f, 0.05f}};
   std::vector<Eigen::Vector2f> cleaned;
   const auto triangles = TriangulatePolygon(outline, &cleaned);
@@ -116,8 +125,8 @@ TEST(Primitives, ExtrudedConcaveOutlineKeepsItsArea) {
 }
 
 TEST(Primitives, ExtrusionDropsCollinearAndDuplicatePoints) {
-  const std::vector<Eigen::Vector2f> square = {{0, 0},        {0.01f, 0}, {0.02f, 0},    {0.02f, 0.02f},
-                                               {0.02f, 0.02f}, {0, 0.02f}, {0, 0}};
+  const std::vector<Eigen::Vector2f> square = {
+      {0, 0}, {0.01f, 0}, {0.02f, 0}, {0.02f, 0.02f}, {0.02f, 0.02f}, {0, 0.02f}, {0, 0}};
   std::vector<Eigen::Vector2f> cleaned;
   TriangulatePolygon(square, &cleaned);
   EXPECT_EQ(cleaned.size(), 4u);
@@ -126,9 +135,13 @@ TEST(Primitives, ExtrusionDropsCollinearAndDuplicatePoints) {
 
 TEST(Primitives, SelfIntersectingOutlineIsRejected) {
   const std::vector<Eigen::Vector2f> bow_tie = {{0, 0}, {0.02f, 0.02f}, {0.02f, 0}, {0, 0.02f}};
-  ExpectError(ErrorKind::kInvalid, [&] { MakeExtrusion(bow_tie, 0.0f, 0.01f); }, {"simple polygon"});
+  ExpectError(ErrorKind::kInvalid, [&] { MakeExtrusion(bow_tie, 0.0f, 0.01f); },
+              {"simple polygon"});
   ExpectError(ErrorKind::kInvalid, [] { MakeExtrusion({{0, 0}, {1, 0}}, 0.0f, 0.01f); }, {"3"});
-  ExpectError(ErrorKind::kInvalid, [] { MakeExtrusion({{0, 0}, {1, 0}, {0, 1}}, 0.01f, 0.01f); },
+  ExpectError(ErrorKind::kInvalid,
+              [] {
+                MakeExtrusion({{0, 0}, {1, 0}, {0, 1}}, 0.01f, 0.01f);
+              },
               {"heights"});
 }
 
@@ -136,7 +149,8 @@ TEST(Primitives, SweepTubeAndRingAreClosed) {
   std::vector<SweepSection> arc;
   for (int i = 0; i <= 12; ++i) {
     const float a = static_cast<float>(kPi) * i / 12;
-    arc.push_back({Eigen::Vector3f(0.05f * std::cos(a), 0.05f * std::sin(a), 0.01f), 0.006f, 0.004f});
+    arc.push_back(
+        {Eigen::Vector3f(0.05f * std::cos(a), 0.05f * std::sin(a), 0.01f), 0.006f, 0.004f});
   }
   EXPECT_TRUE(IsClosedOutwardShell(MakeSweep(arc)));
   SweepOptions ring;
@@ -152,7 +166,10 @@ TEST(Primitives, SweepTubeAndRingAreClosed) {
   EXPECT_LT(RelativeError(SignedVolume(torus), 2 * kPi * kPi * 0.04 * 0.01 * 0.01), 0.03);
   // A vertical path cannot use the default +Z up hint.
   ExpectError(ErrorKind::kInvalid,
-              [] { MakeSweep({{Eigen::Vector3f(0, 0, 0), 0.01f, 0.01f}, {Eigen::Vector3f(0, 0, 0.1f), 0.01f, 0.01f}}); },
+              [] {
+                MakeSweep({{Eigen::Vector3f(0, 0, 0), 0.01f, 0.01f},
+                           {Eigen::Vector3f(0, 0, 0.1f), 0.01f, 0.01f}});
+              },
               {"parallel"});
 }
 
@@ -167,7 +184,8 @@ TEST(Primitives, SuperellipsoidGoesFromEllipsoidTowardsBox) {
   EXPECT_GT(SignedVolume(boxy), 0.85 * box);
   EXPECT_LT(SignedVolume(boxy), box);
   // Very flat and boxy: non-planar quads must still split into outward triangles.
-  EXPECT_TRUE(IsClosedOutwardShell(MakeSuperellipsoid(Eigen::Vector3f(0.08f, 0.03f, 0.001f), 0.2f, 0.45f, 40, 6)));
+  EXPECT_TRUE(IsClosedOutwardShell(
+      MakeSuperellipsoid(Eigen::Vector3f(0.08f, 0.03f, 0.001f), 0.2f, 0.45f, 40, 6)));
 }
 
 TEST(MeshOps, MirrorTransformKeepsFacesOutward) {
@@ -189,8 +207,9 @@ TEST(MeshOps, CreaseNormalsSplitSharpCornersOnly) {
   EXPECT_TRUE(IsClosedOutwardShell(flat));
   for (size_t t = 0; t < flat.indices.size(); t += 3) {
     const Eigen::Vector3f& a = flat.positions[flat.indices[t]];
-    const Eigen::Vector3f face =
-        (flat.positions[flat.indices[t + 1]] - a).cross(flat.positions[flat.indices[t + 2]] - a).normalized();
+    const Eigen::Vector3f face = (flat.positions[flat.indices[t + 1]] - a)
+                                     .cross(flat.positions[flat.indices[t + 2]] - a)
+                                     .normalized();
     EXPECT_GT(face.dot(flat.normals[flat.indices[t]]), 0.9999f);
   }
   // A sphere keeps one smooth normal per position.
@@ -214,7 +233,8 @@ TEST(MeshOps, TopologyFindsHolesAndFlippedFaces) {
   AppendMesh(doubled, box);  // the same shell twice: every edge used four times
   EXPECT_EQ(AnalyzeTopology(doubled).non_manifold_edges, AnalyzeTopology(box).edges);
   TriangleMesh inside_out = box;
-  for (size_t t = 0; t < inside_out.indices.size(); t += 3) std::swap(inside_out.indices[t + 1], inside_out.indices[t + 2]);
+  for (size_t t = 0; t < inside_out.indices.size(); t += 3)
+    std::swap(inside_out.indices[t + 1], inside_out.indices[t + 2]);
   EXPECT_TRUE(AnalyzeTopology(inside_out).closed());
   EXPECT_LT(AnalyzeTopology(inside_out).signed_volume, 0.0);
 }

@@ -49,8 +49,8 @@ float NarrowestGraspableChord(const TriangleMesh& mesh, float min_width, float m
       const Eigen::Vector3f dir(std::cos(angle), std::sin(angle), 0.0f);
       const Eigen::Vector3f side(-dir.y(), dir.x(), 0.0f);
       for (int o = -20; o <= 20; ++o) {
-        const Eigen::Vector3f origin = Eigen::Vector3f(centre.x(), centre.y(), z) - reach * dir +
-                                       (reach * o / 20.0f) * side;
+        const Eigen::Vector3f origin =
+            Eigen::Vector3f(centre.x(), centre.y(), z) - reach * dir + (reach * o / 20.0f) * side;
         struct Hit {
           float t;
           Eigen::Vector3f normal;
@@ -116,7 +116,8 @@ TEST(ProceduralObjects, CommittedAssetsMatchTheGenerator) {
   for (const auto& [name, bytes] : FilesIn(fresh.path())) {
     const fs::path committed = DefaultObjectsDir() / name;
     ASSERT_TRUE(fs::exists(committed)) << committed << " missing: run `eta assets generate`";
-    EXPECT_TRUE(ReadFile(committed) == bytes) << committed << " is stale: run `eta assets generate`";
+    EXPECT_TRUE(ReadFile(committed) == bytes)
+        << committed << " is stale: run `eta assets generate`";
   }
 }
 
@@ -125,9 +126,11 @@ TEST(ProceduralObjects, CatalogueHasThePaperObjectsAndEnoughSources) {
   EXPECT_GE(catalogue.InSet(ObjectSet::kTarget).size(), 27u);
   EXPECT_GE(catalogue.InSet(ObjectSet::kSource).size(), 20u);
   for (const char* name :
-       {"adhesive_tape", "fuji_apple", "comb", "knife", "mug", "bottle", "banana", "scissors", "spoon",
-        "fork", "toothbrush", "screwdriver", "marker", "cup", "bowl", "box", "can", "lemon", "orange",
-        "ball", "hairbrush", "spatula", "wrench", "remote", "stapler", "glasses_case", "sponge"}) {
+       {"adhesive_tape", "fuji_apple",   "comb",      "knife",   "mug",        "bottle",
+        "banana",        "scissors",     "spoon",     "fork",    "toothbrush", "screwdriver",
+        "marker",        "cup",          "bowl",      "box",     "can",        "lemon",
+        "orange",        "ball",         "hairbrush", "spatula", "wrench",     "remote",
+        "stapler",       "glasses_case", "sponge"}) {
     const ObjectEntry* entry = catalogue.TryFind(name);
     ASSERT_NE(entry, nullptr) << name;
     EXPECT_EQ(entry->set, ObjectSet::kTarget) << name;

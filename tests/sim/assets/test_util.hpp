@@ -2,10 +2,10 @@
 // Helpers shared by the asset tests: scratch directories, error expectations, mesh checks.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <functional>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "engine/core/error.hpp"
@@ -59,7 +59,8 @@ inline ::testing::AssertionResult IsClosedOutwardShell(const TriangleMesh& mesh)
            << ", misoriented " << t.misoriented_edges << ", degenerate " << t.degenerate_triangles;
   }
   if (!(t.signed_volume > 0.0)) {
-    return ::testing::AssertionFailure() << "signed volume " << t.signed_volume << " is not positive";
+    return ::testing::AssertionFailure()
+           << "signed volume " << t.signed_volume << " is not positive";
   }
   for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
     const Eigen::Vector3f& a = mesh.positions[mesh.indices[i]];
