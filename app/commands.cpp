@@ -16,6 +16,15 @@ const std::vector<Command>& AllCommands() {
       {"assets generate", "[--out DIR]",
        "regenerate the procedural object meshes and the catalogue, deterministically",
        RunAssetsGenerate},
+      {"session info", "SESSION [--json] [--verify] [--min-votes N]",
+       "summarise a recorded session: format, steps, objects, models, annotations", RunSessionInfo},
+      {"session export-cornell",
+       "SESSION --out DIR [--min-votes N] [--annotated-only] [--overwrite]",
+       "write a session's steps as a Cornell-layout dataset (rgb, float depth, merged cpos)",
+       RunSessionExportCornell},
+      {"dataset generate", "--out DIR [--domain source|target] [--count N] [--seed S] [--objects a,b]",
+       "render a Cornell-layout dataset with physics-checked antipodal ground truth",
+       RunDatasetGenerate},
   };
   return commands;
 }

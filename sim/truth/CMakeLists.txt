@@ -1,1 +1,2 @@
-eta_library(eta_truth SOURCES antipodal.cpp DEPS eta_sim_robot eta_grasp)
+eta_library(eta_truth SOURCES antipodal.cpp dataset_generator.cpp
+            DEPS eta_sim_robot eta_grasp eta_scenario eta_dataset eta_explore)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "sim/gl/context.hpp"
 #include "sim/scenario/scenario.hpp"
 
 namespace eta::sim {
@@ -98,6 +99,36 @@ TEST(Antipodal, CatalogueTapeRollHasPhysicallyCheckedGrasps) {
   EXPECT_FALSE(held.empty());
   // The tape's wall is thin: its grasps are narrow.
   for (const auto& g : held) EXPECT_LT(g.width_m, 0.03);
+}
+
+}  // namespace
+}  // namespace eta::sim
+
+namespace eta::sim {
+namespace {
+
+TEST(Antipodal, ProjectedTruthLandsOnTheRenderedObject) {
+  auto context = CreateHeadlessContext();
+  SimScene scene;
+  auto box = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.02f, 0.035f, 0.02f)));
+  const ObjectSpec spec{"box", "box", box, {0.8f, 0.2f, 0.2f}, 0.08, 0.9, nullptr};
+  const uint32_t id = scene.AddObject(spec, 0.03, -0.02,
+                                      Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+  scene.Settle();
+  SimRobot robot(scene);
+  auto& camera = static_cast<SimCamera&>(robot.camera());
+  const Eigen::Vector3d centre = scene.ObjectBounds(id).center();
+  camera.set_pose(CameraPose::LookAt(centre + Eigen::Vector3d(0.05, 0.02, 0.5), centre));
+  const Frame frame = camera.Capture();
+  const cv::Mat mask = frame.instance_ids == static_cast<int>(id);
+  const auto grasps = SampleAntipodalGrasps(*box, scene.ObjectPose(id), AntipodalSettings{});
+  const auto rectangles = ProjectTruthGrasps(grasps, frame.intrinsics, frame.pose);
+  ASSERT_FALSE(rectangles.empty());
+  for (const auto& r : rectangles) {
+    const Eigen::Vector2d c = r.centre();
+    EXPECT_GT(mask.at<uint8_t>(static_cast<int>(std::lround(c.y())), static_cast<int>(std::lround(c.x()))), 0)
+        << "rectangle centre " << c.transpose() << " is off the object";
+  }
 }
 
 }  // namespace

@@ -1,0 +1,50 @@
+// eta dataset generate: a Cornell-layout folder rendered from the simulator with physics-checked
+// ground truth (the source-domain pre-training data, or target-environment data).
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "app/scene_options.hpp"
+#include "engine/core/error.hpp"
+#include "sim/gl/context.hpp"
+#include "sim/truth/dataset_generator.hpp"
+
+namespace eta::app {
+
+int RunDatasetGenerate(Args& args) {
+  sim::DatasetSettings settings;
+  settings.domain = sim::ParseDomain(args.ValueOr("--domain", "source"));
+  settings.count = args.Int("--count", 100);
+  const int seed = args.Int("--seed", 0);
+  const std::string out = args.Require("--out");
+  if (const auto list = args.Value("--objects")) {
+    std::stringstream stream(*list);
+    for (std::string name; std::getline(stream, name, ',');) {
+      if (!name.empty()) settings.objects.push_back(name);
+    }
+  }
+  const auto catalogue = LoadCatalogue(args);
+  args.Finish();
+  if (seed < 0) Fail(ErrorKind::kInvalid, "--seed", "must be >= 0");
+  settings.seed = static_cast<uint64_t>(seed);
+  auto context = sim::CreateHeadlessContext();
+  sim::MeshLibrary meshes;
+  const auto start = std::chrono::steady_clock::now();
+  const auto report = sim::GenerateDataset(
+      catalogue, meshes, settings, out, [&](int done, int total) {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double eta_s = elapsed / done * (total - done);
+        std::fprintf(stderr, "\r[%-30s] %d/%d  %.0f s left ", std::string(30 * done / total, '#').c_str(),
+                     done, total, eta_s);
+      });
+  std::fprintf(stderr, "\n");
+  std::printf("wrote %d samples to %s (%d skipped: no grasp held), %.1f rectangles per sample, "
+              "%zu objects, %s domain, seed %d\n",
+              report.written, out.c_str(), report.skipped, report.mean_rectangles,
+              report.objects.size(), std::string(sim::ToString(settings.domain)).c_str(), seed);
+  return 0;
+}
+
+}  // namespace eta::app

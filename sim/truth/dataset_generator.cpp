@@ -1,0 +1,84 @@
+#include "sim/truth/dataset_generator.hpp"
+
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+#include "engine/core/error.hpp"
+#include "engine/core/files.hpp"
+#include "engine/dataset/images.hpp"
+#include "engine/dataset/rectangles.hpp"
+#include "engine/explore/viewpoints.hpp"
+#include "sim/truth/antipodal.hpp"
+
+namespace eta::sim {
+
+DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& meshes,
+                              const DatasetSettings& settings, const std::filesystem::path& out,
+                              const std::function<void(int, int)>& progress) {
+  if (settings.count < 1) Fail(ErrorKind::kInvalid, "dataset", "--count must be >= 1");
+  DatasetReport report;
+  report.objects = settings.objects;
+  if (report.objects.empty()) {
+    const ObjectSet set = settings.domain == Domain::kSource ? ObjectSet::kSource : ObjectSet::kTarget;
+    for (const auto& e : catalogue.InSet(set)) report.objects.push_back(e.name);
+  }
+  if (report.objects.empty()) Fail(ErrorKind::kInvalid, "dataset", "no objects in the chosen set");
+  for (const auto& name : report.objects) catalogue.Find(name);
+  std::filesystem::create_directories(out);
+  std::mt19937_64 rng(settings.seed * 0x9E3779B97F4A7C15ull + 101);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int total_rectangles = 0;
+  for (int i = 0; i < settings.count; ++i) {
+    ScenarioSettings scenario_settings;
+    scenario_settings.domain = settings.domain;
+    scenario_settings.object = report.objects[static_cast<size_t>(i) % report.objects.size()];
+    scenario_settings.seed = settings.seed * 100003ull + static_cast<uint64_t>(i);
+    scenario_settings.position_jitter_m = 0.03;
+    Scenario scenario(catalogue, meshes, scenario_settings);
+    const Eigen::Vector3d centre = scenario.ObjectCentre();
+    CameraPose camera;
+    if (settings.domain == Domain::kSource) {
+      // Cornell-like: roughly top-down from 0.45-0.6 m, a few degrees of tilt, any image rotation.
+      const double height = 0.45 + 0.15 * unit(rng);
+      const double tilt = 0.12 * unit(rng), tilt_dir = 2 * std::numbers::pi * unit(rng);
+      const double roll = 2 * std::numbers::pi * unit(rng);
+      const Eigen::Vector3d eye = centre + height * Eigen::Vector3d(std::sin(tilt) * std::cos(tilt_dir),
+                                                                    std::sin(tilt) * std::sin(tilt_dir),
+                                                                    std::cos(tilt));
+      camera = CameraPose::LookAt(eye, centre, Eigen::Vector3d(std::cos(roll), std::sin(roll), 0));
+    } else {
+      const auto viewpoints = MakeViewpoints(ViewpointSettings{}, centre);
+      camera = viewpoints[static_cast<size_t>(unit(rng) * viewpoints.size()) % viewpoints.size()].pose;
+    }
+    scenario.robot().Home();
+    static_cast<SimCamera&>(scenario.robot().camera()).set_pose(camera);
+    const Frame frame = scenario.robot().camera().Capture();
+    const auto& object = scenario.scene().object(scenario.object_id());
+    AntipodalSettings antipodal;
+    antipodal.seed = scenario_settings.seed;
+    antipodal.friction = 1.2 * object.spec.friction;
+    const Eigen::Isometry3d pose = scenario.scene().ObjectPose(scenario.object_id());
+    const auto candidates = SampleAntipodalGrasps(*object.spec.mesh, pose, antipodal);
+    SimRobotSettings robot;
+    const auto held = CheckGraspsInPhysics(candidates, object.spec, pose, scenario.scene().table(),
+                                           robot, settings.max_checked, settings.max_kept);
+    const auto rectangles = ProjectTruthGrasps(held, frame.intrinsics, frame.pose);
+    if (rectangles.empty()) {
+      ++report.skipped;
+    } else {
+      char stem[32];
+      std::snprintf(stem, sizeof(stem), "pcd%04d", report.written);
+      WriteRgbImage(out / (std::string(stem) + "r.png"), frame.rgb);
+      WriteDepthTiff(out / (std::string(stem) + "d.tiff"), frame.depth);
+      WriteCornellRectangles(out / (std::string(stem) + "cpos.txt"), rectangles);
+      ++report.written;
+      total_rectangles += static_cast<int>(rectangles.size());
+    }
+    if (progress) progress(i + 1, settings.count);
+  }
+  report.mean_rectangles = report.written > 0 ? static_cast<double>(total_rectangles) / report.written : 0.0;
+  return report;
+}
+
+}  // namespace eta::sim

@@ -1,0 +1,39 @@
+#pragma once
+// Renders Cornell-layout grasp datasets from the simulator: pcdNNNNr.png, pcdNNNNd.tiff (float
+// metres) and pcdNNNNcpos.txt with ground truth from physics-checked antipodal grasps. The source
+// domain is Cornell-like (source objects, plain surface, clean depth, camera roughly top-down); the
+// target domain uses the target environment (textured table, noisy depth, the exploration
+// viewpoints) for the same-domain setting and the Finetune (GT) reference.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sim/assets/catalogue.hpp"
+#include "sim/scenario/scenario.hpp"
+
+namespace eta::sim {
+
+struct DatasetSettings {
+  Domain domain = Domain::kSource;
+  int count = 100;
+  uint64_t seed = 0;
+  std::vector<std::string> objects;  // empty: every object of the domain's set
+  int max_checked = 12;              // physics checks per sample
+  int max_kept = 8;                  // ground-truth grasps per sample
+};
+
+struct DatasetReport {
+  int written = 0;
+  int skipped = 0;  // samples whose object had no grasp that held
+  double mean_rectangles = 0.0;
+  std::vector<std::string> objects;
+};
+
+// Needs a current GL context. `progress(done, total)` is called after each sample.
+DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& meshes,
+                              const DatasetSettings& settings, const std::filesystem::path& out,
+                              const std::function<void(int, int)>& progress = {});
+
+}  // namespace eta::sim
