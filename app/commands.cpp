@@ -22,6 +22,10 @@ const std::vector<Command>& AllCommands() {
        "SESSION --out DIR [--min-votes N] [--annotated-only] [--overwrite]",
        "write a session's steps as a Cornell-layout dataset (rgb, float depth, merged cpos)",
        RunSessionExportCornell},
+      {"explore",
+       "--object NAME [--strategy SE|RV|RO|SO|knowledge] [--epsilon 4] [--seed S] [--weights W] "
+       "[--json]",
+       "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
       {"dataset generate", "--out DIR [--domain source|target] [--count N] [--seed S] [--objects a,b]",
        "render a Cornell-layout dataset with physics-checked antipodal ground truth",
        RunDatasetGenerate},

@@ -26,5 +26,6 @@ int RunAssetsGenerate(Args& args);
 int RunSessionInfo(Args& args);
 int RunSessionExportCornell(Args& args);
 int RunDatasetGenerate(Args& args);
+int RunExplore(Args& args);
 
 }  // namespace eta::app

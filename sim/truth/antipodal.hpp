@@ -62,6 +62,6 @@ WorldGrasp ToWorldGrasp(const TruthGrasp& grasp, const GripperSettings& gripper)
 std::vector<GraspRectangle> ProjectTruthGrasps(const std::vector<TruthGrasp>& grasps,
                                                const Intrinsics& intrinsics,
                                                const CameraPose& pose,
-                                               double opening_margin_m = 0.01);
+                                               double opening_margin_m = 0.005);
 
 }  // namespace eta::sim

@@ -70,7 +70,7 @@ TEST(Antipodal, ProjectionMatchesThePinholeModel) {
   g.width_m = 0.04;
   const Intrinsics k = Intrinsics::D435();
   const CameraPose top = CameraPose::LookAt({0, 0, 0.45}, {0, 0, 0}, Eigen::Vector3d::UnitY());
-  const auto rectangles = ProjectTruthGrasps({g}, k, top, 0.01);
+  const auto rectangles = ProjectTruthGrasps({g}, k, top, 0.01);  // explicit margin
   ASSERT_EQ(rectangles.size(), 1u);
   EXPECT_NEAR(rectangles[0].centre().x(), k.cx, 1e-6);
   EXPECT_NEAR(rectangles[0].centre().y(), k.cy, 1e-6);

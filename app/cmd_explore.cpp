@@ -1,0 +1,121 @@
+// eta explore: one object end to end — the exploration loop over the viewpoints, the grasp in
+// physics, the rectangle metric against the simulator's ground truth — with a per-step table.
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "app/scene_options.hpp"
+#include "engine/assess/reachability.hpp"
+#include "engine/core/error.hpp"
+#include "engine/eval/rectangle_metric.hpp"
+#include "engine/gnet/detector.hpp"
+#include "engine/loop/exploration_loop.hpp"
+#include "engine/perception/instance_segmenter.hpp"
+#include "sim/gl/context.hpp"
+#include "sim/truth/antipodal.hpp"
+
+namespace eta::app {
+namespace {
+
+std::filesystem::path DefaultWeights() {
+  return std::filesystem::path(ETA_SOURCE_DIR) / "assets" / "models" / "ggcnn_source.pt";
+}
+
+}  // namespace
+
+int RunExplore(Args& args) {
+  const auto catalogue = LoadCatalogue(args);
+  const auto scenario_settings = ReadScenarioSettings(args, catalogue);
+  LoopSettings settings;
+  settings.strategy = ParseStartStrategy(args.ValueOr("--strategy", "SE"));
+  settings.assess.quality.epsilon = args.Double("--epsilon", settings.assess.quality.epsilon);
+  settings.seed = scenario_settings.seed;
+  const int knowledge_group = args.Int("--knowledge-group", 0);
+  const std::filesystem::path weights = args.ValueOr("--weights", DefaultWeights().string());
+  const bool json = args.Flag("--json");
+  const bool no_execute = args.Flag("--no-execute");
+  args.Finish();
+  settings.execute_grasp = !no_execute;
+  settings.assess.Validate();
+  if (!std::filesystem::exists(weights)) {
+    Fail(ErrorKind::kNotFound, weights.string(),
+         "GG-CNN weights not found; pass --weights FILE (a project checkpoint or a PyTorch "
+         "state dict such as the Cornell reference weights)");
+  }
+  auto context = sim::CreateHeadlessContext();
+  sim::MeshLibrary meshes;
+  sim::Scenario scenario(catalogue, meshes, scenario_settings);
+  GraspDetector detector = GraspDetector::Load(weights);
+  InstanceMaskSegmenter segmenter(static_cast<int32_t>(scenario.object_id()));
+  auto reachability = std::make_shared<IkReachability>(scenario.robot().arm());
+  settings.assess.embodied.gripper_max_opening_m = scenario.robot().max_opening_m();
+  ExplorationLoop loop(scenario.robot(), detector, segmenter, reachability, settings);
+  loop.BeginObject(scenario.object().name, scenario.object().category, scenario.ObjectCentre(),
+                   knowledge_group);
+
+  // Ground truth before anything touches the object: antipodal grasps that held in physics.
+  const auto& object = scenario.scene().object(scenario.object_id());
+  const Eigen::Isometry3d object_pose = scenario.scene().ObjectPose(scenario.object_id());
+  sim::AntipodalSettings antipodal;
+  antipodal.seed = scenario_settings.seed;
+  antipodal.friction = 1.2 * object.spec.friction;
+  const auto truth = sim::CheckGraspsInPhysics(
+      sim::SampleAntipodalGrasps(*object.spec.mesh, object_pose, antipodal), object.spec,
+      object_pose, scenario.scene().table(), sim::SimRobotSettings{}, 16, 10);
+
+  if (!json) {
+    std::printf("object %s (%s), %s domain, strategy %s, epsilon %.2f, seed %llu, %zu ground-truth grasps\n",
+                scenario.object().name.c_str(), scenario.object().category.c_str(),
+                std::string(sim::ToString(scenario_settings.domain)).c_str(),
+                std::string(ToString(settings.strategy)).c_str(), settings.assess.quality.epsilon,
+                static_cast<unsigned long long>(settings.seed), truth.size());
+    std::printf("%4s %5s %4s %5s %6s %5s %8s  %s\n", "step", "view", "obs", "cands", "kept", "best S",
+                "ms", "decision");
+  }
+  bool rect_correct = false;
+  std::vector<double> perception_ms;
+  while (!loop.done()) {
+    const StepRecord step = loop.Step();
+    if (step.kind == StepKind::kView && step.reachable) {
+      perception_ms.push_back(step.timings.perception_ms());
+      int kept = 0;
+      std::map<std::string, int> drops;  // why candidates were dropped, for the table
+      for (const auto& c : step.decision.candidates) {
+        kept += c.kept ? 1 : 0;
+        if (!c.kept) ++drops[c.drop_reason.substr(0, c.drop_reason.find(':'))];
+      }
+      std::string why;
+      for (const auto& [reason, count] : drops) why += (why.empty() ? "" : ", ") + std::to_string(count) + " " + reason;
+      if (step.decision.action == ViewAction::kGrasp) {
+        const auto rectangles = sim::ProjectTruthGrasps(truth, step.frame.intrinsics, step.frame.pose);
+        rect_correct = MatchGrasp(step.decision.best_candidate()->grasp, rectangles).correct;
+      }
+      if (!json) {
+        std::printf("%4d %5s %4s %5zu %6d %6.2f %8.1f  %-8s %s\n", step.index,
+                    ("t" + std::to_string(step.viewpoint + 1)).c_str(),
+                    ("o" + std::to_string(step.group + 1)).c_str(), step.decision.candidates.size(),
+                    kept, std::isfinite(step.decision.best_score) ? step.decision.best_score : 0.0,
+                    step.timings.perception_ms(), ToString(step.decision.action),
+                    why.empty() ? "" : ("dropped: " + why).c_str());
+      }
+    } else if (!json) {
+      std::printf("%4d %5s %4s  %s\n", step.index, ("t" + std::to_string(step.viewpoint + 1)).c_str(),
+                  ("o" + std::to_string(step.group + 1)).c_str(), step.message.c_str());
+    }
+  }
+  const EpisodeSummary& summary = loop.summary();
+  nlohmann::json result = ToJson(summary);
+  result["rect_correct"] = rect_correct;
+  result["ground_truth_grasps"] = truth.size();
+  if (!json) {
+    std::printf("SG = %d, EE = %.3f, decided grasp: %s, physical success: %s, rectangle metric: %s\n",
+                summary.views_visited, summary.ee(), summary.decided_grasp ? "yes" : "no",
+                summary.grasp_success ? "yes" : "no", rect_correct ? "correct" : "wrong");
+  }
+  std::printf("%s\n", result.dump().c_str());
+  return 0;
+}
+
+}  // namespace eta::app
