@@ -1,0 +1,1 @@
+eta_test(eta_loop_tests SOURCES exploration_loop_test.cpp DEPS eta_loop eta_scenario eta_test_support)

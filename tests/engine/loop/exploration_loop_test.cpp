@@ -1,0 +1,135 @@
+// The loop's state machine on the simulated robot: view steps in the strategy's order, a grasp step
+// right after a grasp decision, an episode that ends, determinism per seed.
+#include "engine/loop/exploration_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/assess/reachability.hpp"
+#include "engine/core/error.hpp"
+#include "engine/perception/instance_segmenter.hpp"
+#include "sim/gl/context.hpp"
+#include "sim/scenario/scenario.hpp"
+#include "tests/support/golden.hpp"
+
+namespace eta {
+namespace {
+
+struct Rig {
+  std::unique_ptr<sim::GlContext> context = sim::CreateHeadlessContext();
+  sim::ObjectCatalogue catalogue = sim::ObjectCatalogue::Load(sim::DefaultCataloguePath());
+  sim::MeshLibrary meshes;
+  std::unique_ptr<sim::Scenario> scenario;
+  std::unique_ptr<GraspDetector> detector;
+  std::unique_ptr<InstanceMaskSegmenter> segmenter;
+
+  // Trained weights when the shared reference folder exists (real candidates), random otherwise.
+  explicit Rig(const std::string& object, uint64_t seed = 0, bool trained = false) {
+    sim::ScenarioSettings settings;
+    settings.object = object;
+    settings.seed = seed;
+    scenario = std::make_unique<sim::Scenario>(catalogue, meshes, settings);
+    const std::string shared = testing::SharedDir();
+    if (trained && !shared.empty()) {
+      detector = std::make_unique<GraspDetector>(GraspDetector::Load(
+          shared + "/reference/ggcnn-cornell/ggcnn_epoch_23_cornell_statedict.pt"));
+    } else {
+      detector = std::make_unique<GraspDetector>(GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 7));
+    }
+    segmenter = std::make_unique<InstanceMaskSegmenter>(static_cast<int32_t>(scenario->object_id()));
+  }
+  ExplorationLoop MakeLoop(const LoopSettings& settings) {
+    return ExplorationLoop(scenario->robot(), *detector, *segmenter,
+                           std::make_shared<IkReachability>(scenario->robot().arm()), settings);
+  }
+};
+
+TEST(ExplorationLoop, VisitsEveryViewInOrderWhenNothingPasses) {
+  Rig rig("comb");
+  LoopSettings settings;
+  settings.strategy = StartStrategy::kRandomViewpoint;
+  settings.seed = 3;
+  settings.assess.quality.epsilon = 1e9;  // nothing can pass
+  ExplorationLoop loop = rig.MakeLoop(settings);
+  loop.BeginObject("comb", "handle", rig.scenario->ObjectCentre());
+  std::vector<int> visited;
+  while (!loop.done()) {
+    const StepRecord step = loop.Step();
+    ASSERT_EQ(step.kind, StepKind::kView);
+    EXPECT_EQ(step.decision.action, ViewAction::kExplore);
+    EXPECT_GE(step.timings.capture_ms, 0.0);
+    EXPECT_FALSE(step.frame.rgb.empty());
+    EXPECT_EQ(step.mask.type(), CV_8UC1);
+    visited.push_back(step.viewpoint);
+  }
+  EXPECT_EQ(visited, loop.order());
+  EXPECT_EQ(visited.size(), 12u);
+  EXPECT_EQ(loop.summary().views_visited, 12);
+  EXPECT_FALSE(loop.summary().decided_grasp);
+  EXPECT_EQ(loop.summary().ee(), 0.0);
+  EXPECT_THROW(loop.Step(), Error);  // the episode is over
+}
+
+TEST(ExplorationLoop, GraspDecisionIsFollowedByExactlyOneGraspStep) {
+  Rig rig("knife", 0, /*trained=*/true);
+  LoopSettings settings;
+  settings.assess.quality.epsilon = 0.0;  // any kept candidate triggers the grasp
+  settings.assess.embodied.width_min_fraction = 0.0;
+  settings.assess.embodied.width_max_fraction = 1.0;
+  settings.assess.quality.min_width_px = 0.5;
+  ExplorationLoop loop = rig.MakeLoop(settings);
+  loop.BeginObject("knife", "handle", rig.scenario->ObjectCentre());
+  std::vector<StepRecord> steps;
+  while (!loop.done()) steps.push_back(loop.Step());
+  const EpisodeSummary& summary = loop.summary();
+  if (!summary.decided_grasp) GTEST_SKIP() << "random weights gave no candidate on the mask";
+  ASSERT_GE(steps.size(), 2u);
+  EXPECT_EQ(steps.back().kind, StepKind::kGrasp);
+  ASSERT_TRUE(steps.back().outcome.has_value());
+  EXPECT_EQ(steps[steps.size() - 2].decision.action, ViewAction::kGrasp);
+  EXPECT_EQ(summary.views_visited, static_cast<int>(steps.size()) - 1);
+  EXPECT_DOUBLE_EQ(summary.ee(), 1.0 / summary.views_visited);
+  EXPECT_EQ(summary.grasp_success, steps.back().outcome->success);
+}
+
+TEST(ExplorationLoop, SameSeedSameEpisode) {
+  const auto run = [] {
+    Rig rig("knife", 5);
+    LoopSettings settings;
+    settings.strategy = StartStrategy::kSequentialObservation;
+    settings.seed = 5;
+    settings.execute_grasp = false;
+    ExplorationLoop loop = rig.MakeLoop(settings);
+    loop.BeginObject("knife", "handle", rig.scenario->ObjectCentre());
+    std::vector<std::string> trace;
+    while (!loop.done()) {
+      const StepRecord step = loop.Step();
+      trace.push_back(ToJson(step.decision).dump() + std::to_string(step.viewpoint));
+    }
+    return trace;
+  };
+  EXPECT_EQ(run(), run());
+}
+
+TEST(ExplorationLoop, StepWithoutObjectIsAnError) {
+  Rig rig("comb");
+  ExplorationLoop loop = rig.MakeLoop(LoopSettings{});
+  EXPECT_THROW(loop.Step(), Error);
+}
+
+TEST(ExplorationLoop, SettingsRoundTripThroughJson) {
+  LoopSettings settings;
+  settings.strategy = StartStrategy::kKnowledge;
+  settings.candidates_per_view = 7;
+  settings.assess.quality.epsilon = 3.0;
+  const LoopSettings back = LoopSettingsFromJson(ToJson(settings));
+  EXPECT_EQ(back.strategy, StartStrategy::kKnowledge);
+  EXPECT_EQ(back.candidates_per_view, 7);
+  EXPECT_EQ(back.assess.quality.epsilon, 3.0);
+  EXPECT_THROW(LoopSettingsFromJson(nlohmann::json{{"candidates_per_view", 0}}), Error);
+  EXPECT_THROW(LoopSettingsFromJson(nlohmann::json{{"strategy", 3}}), Error);
+}
+
+}  // namespace
+}  // namespace eta
