@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
@@ -13,6 +14,7 @@
 #include "engine/gnet/detector.hpp"
 #include "engine/loop/exploration_loop.hpp"
 #include "engine/perception/instance_segmenter.hpp"
+#include "engine/session/session.hpp"
 #include "sim/gl/context.hpp"
 #include "sim/truth/antipodal.hpp"
 
@@ -36,6 +38,7 @@ int RunExplore(Args& args) {
   const std::filesystem::path weights = args.ValueOr("--weights", DefaultWeights().string());
   const bool json = args.Flag("--json");
   const bool no_execute = args.Flag("--no-execute");
+  const auto session_dir = args.Value("--session");
   args.Finish();
   settings.execute_grasp = !no_execute;
   settings.assess.Validate();
@@ -74,10 +77,35 @@ int RunExplore(Args& args) {
     std::printf("%4s %5s %4s %5s %6s %5s %8s  %s\n", "step", "view", "obs", "cands", "kept", "best S",
                 "ms", "decision");
   }
+  // Every step goes to the session as it happens (crash-safe: a kill loses at most that step).
+  std::optional<SessionWriter> session;
+  if (session_dir) {
+    SessionInfo info;
+    info.settings = ToJson(settings);
+    info.seed = scenario_settings.seed;
+    info.name = "explore " + scenario.object().name;
+    info.models = {{"gnet", weights.filename().string()}};
+    session.emplace(SessionWriter::Create(*session_dir, info));
+  }
   bool rect_correct = false;
   std::vector<double> perception_ms;
   while (!loop.done()) {
     const StepRecord step = loop.Step();
+    if (session) {
+      StepData data;
+      data.rgb = step.frame.rgb;
+      data.depth = step.frame.depth;
+      data.mask = step.mask;
+      nlohmann::json meta = ToJson(step);
+      if (meta.contains("decision")) {
+        data.candidates = meta["decision"]["candidates"];
+        meta["decision"].erase("candidates");
+      }
+      meta["object"] = scenario.object().name;
+      data.meta = meta;
+      data.summary = {{"kind", meta["kind"]}, {"viewpoint", step.viewpoint}, {"message", step.message}};
+      if (!step.frame.rgb.empty()) session->AppendStep(data);
+    }
     if (step.kind == StepKind::kView && step.reachable) {
       perception_ms.push_back(step.timings.perception_ms());
       int kept = 0;
@@ -109,6 +137,7 @@ int RunExplore(Args& args) {
   nlohmann::json result = ToJson(summary);
   result["rect_correct"] = rect_correct;
   result["ground_truth_grasps"] = truth.size();
+  if (session) session->SetObjects(nlohmann::json::array({result}));
   if (!json) {
     std::printf("SG = %d, EE = %.3f, decided grasp: %s, physical success: %s, rectangle metric: %s\n",
                 summary.views_visited, summary.ee(), summary.decided_grasp ? "yes" : "no",

@@ -24,7 +24,7 @@ const std::vector<Command>& AllCommands() {
        RunSessionExportCornell},
       {"explore",
        "--object NAME [--strategy SE|RV|RO|SO|knowledge] [--epsilon 4] [--seed S] [--weights W] "
-       "[--json]",
+       "[--session DIR] [--json]",
        "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
       {"dataset generate", "--out DIR [--domain source|target] [--count N] [--seed S] [--objects a,b]",
        "render a Cornell-layout dataset with physics-checked antipodal ground truth",
