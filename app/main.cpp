@@ -1,4 +1,6 @@
 // `eta`: the workbench GUI by default, subcommands for headless work.
+#include <malloc.h>
+
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -23,6 +25,11 @@ void PrintHelp() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Keep freed image buffers in the heap instead of returning them to the kernel: re-faulting
+  // fresh pages for every 640x480 frame cost ~7 ms of a 13 ms render pass here (measured), and
+  // libtorch's per-call tensors behave the same way.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   std::vector<std::string> words(argv + 1, argv + argc);
   if (!words.empty() && (words[0] == "--help" || words[0] == "-h" || words[0] == "help")) {
     PrintHelp();

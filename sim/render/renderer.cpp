@@ -16,63 +16,60 @@ layout(location = 1) in vec3 in_normal;
 uniform mat4 u_model;
 uniform mat4 u_view;
 uniform mat4 u_projection;
+uniform mat3 u_normal_matrix;
+uniform vec3 u_light_direction;
+uniform vec3 u_eye;
+uniform float u_ambient;
+uniform float u_diffuse;
+uniform float u_specular;
 out vec3 v_world_position;
-out vec3 v_world_normal;
+out float v_shade;
+out float v_highlight;
+// Lighting per vertex (Gouraud): on llvmpipe per-fragment lighting cost ~6 ms of a 640x480 frame.
 void main() {
   vec4 world = u_model * vec4(in_position, 1.0);
   v_world_position = world.xyz;
-  v_world_normal = mat3(transpose(inverse(u_model))) * in_normal;
+  vec3 n = normalize(u_normal_matrix * in_normal);
+  vec3 to_light = normalize(-u_light_direction);
+  vec3 to_eye = normalize(u_eye - world.xyz);
+  if (dot(n, to_eye) < 0.0) n = -n;  // two-sided lighting for thin or open meshes
+  v_shade = u_ambient + u_diffuse * max(dot(n, to_light), 0.0);
+  v_highlight = u_specular * pow(max(dot(reflect(-to_light, n), to_eye), 0.0), 24.0);
   gl_Position = u_projection * u_view * world;
 }
 )";
 
 constexpr const char* kMeshFragmentShader = R"(#version 330 core
 in vec3 v_world_position;
-in vec3 v_world_normal;
+in float v_shade;
+in float v_highlight;
 uniform vec3 u_colour;
 uniform uint u_instance_id;
 uniform int u_pattern;
 uniform float u_pattern_scale;
-uniform vec3 u_light_direction;
-uniform vec3 u_eye;
-uniform float u_ambient;
-uniform float u_diffuse;
-uniform float u_specular;
+uniform bool u_id_in_alpha;
+// The instance id travels in the alpha byte: one RGBA8 read gives colour and ids (a second colour
+// attachment made llvmpipe's depth read-back ~8 ms slower, measured).
 layout(location = 0) out vec4 out_colour;
-layout(location = 1) out uint out_id;
 
 float hash(vec2 p) { return fract(sin(dot(p, vec2(127.1, 311.7))) * 43758.5453); }
-float value_noise(vec2 p) {
-  vec2 i = floor(p), f = fract(p);
-  vec2 u = f * f * (3.0 - 2.0 * f);
-  return mix(mix(hash(i), hash(i + vec2(1, 0)), u.x), mix(hash(i + vec2(0, 1)), hash(i + vec2(1, 1)), u.x), u.y);
-}
 
 vec3 surface_colour() {
+  if (u_pattern == 0) return u_colour;
   vec2 p = v_world_position.xy / u_pattern_scale;
   if (u_pattern == 1) {
     float tile = mod(floor(p.x) + floor(p.y), 2.0);
-    float grain = value_noise(p * 8.0) * 0.12;
+    float grain = hash(floor(p * 10.0)) * 0.12;  // blocky cloth grain, one hash a fragment
     return u_colour * (0.78 + 0.22 * tile) + vec3(grain - 0.06);
   }
-  if (u_pattern == 2) {
-    float streak = sin(p.x * 6.2831 + value_noise(p * vec2(0.6, 3.0)) * 4.0);
-    float fine = value_noise(p * vec2(2.0, 40.0));
-    return u_colour * (0.82 + 0.12 * streak + 0.10 * fine);
-  }
-  return u_colour;
+  float streak = sin(p.x * 6.2831 + 2.0 * sin(p.y * 0.9));
+  float fine = hash(vec2(floor(p.x * 14.0), floor(p.y * 0.5)));
+  return u_colour * (0.82 + 0.12 * streak + 0.10 * fine);
 }
 
 void main() {
-  vec3 n = normalize(v_world_normal);
-  vec3 to_light = normalize(-u_light_direction);
-  vec3 to_eye = normalize(u_eye - v_world_position);
-  if (dot(n, to_eye) < 0.0) n = -n;  // two-sided lighting for thin or open meshes
-  float lambert = max(dot(n, to_light), 0.0);
-  float highlight = pow(max(dot(reflect(-to_light, n), to_eye), 0.0), 24.0);
-  vec3 shaded = surface_colour() * (u_ambient + u_diffuse * lambert) + vec3(u_specular * highlight);
-  out_colour = vec4(clamp(shaded, 0.0, 1.0), 1.0);
-  out_id = u_instance_id;
+  float alpha = u_id_in_alpha ? float(u_instance_id) / 255.0 : 1.0;
+  out_colour = vec4(clamp(surface_colour() * v_shade + vec3(v_highlight), 0.0, 1.0), alpha);
 }
 )";
 
@@ -85,9 +82,9 @@ void main() { gl_Position = u_projection * u_view * vec4(in_position, 1.0); }
 
 constexpr const char* kLineFragmentShader = R"(#version 330 core
 uniform vec3 u_colour;
+uniform bool u_id_in_alpha;
 layout(location = 0) out vec4 out_colour;
-layout(location = 1) out uint out_id;
-void main() { out_colour = vec4(u_colour, 1.0); out_id = 0u; }
+void main() { out_colour = vec4(u_colour, u_id_in_alpha ? 0.0 : 1.0); }
 )";
 
 GLuint CompileShader(GLenum type, const char* source, const char* label) {
@@ -137,9 +134,10 @@ struct Renderer::Impl {
   GLuint line_program = 0;
   GLuint line_vao = 0, line_vbo = 0;
   std::vector<GpuMesh> meshes;
-  GLuint framebuffer = 0, colour_texture = 0, id_texture = 0, depth_texture = 0;
+  GLuint framebuffer = 0, colour_texture = 0, depth_texture = 0;
   int target_width = 0, target_height = 0;
   std::vector<float> depth_scratch;
+  cv::Mat rgba_scratch;
 
   void EnsureTarget(int width, int height) {
     if (width == target_width && height == target_height && framebuffer != 0) return;
@@ -156,11 +154,10 @@ struct Renderer::Impl {
       glFramebufferTexture2D(GL_FRAMEBUFFER, attachment, GL_TEXTURE_2D, *texture, 0);
     };
     make_texture(&colour_texture, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_COLOR_ATTACHMENT0, GL_LINEAR);
-    make_texture(&id_texture, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, GL_COLOR_ATTACHMENT1, GL_NEAREST);
     make_texture(&depth_texture, GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT, GL_FLOAT,
                  GL_DEPTH_ATTACHMENT, GL_NEAREST);
-    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-    glDrawBuffers(2, buffers);
+    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0};
+    glDrawBuffers(1, buffers);
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
       Fail(ErrorKind::kResource, "renderer", "offscreen framebuffer incomplete (status 0x" +
@@ -172,7 +169,7 @@ struct Renderer::Impl {
 
   void ReleaseTarget() {
     if (framebuffer) glDeleteFramebuffers(1, &framebuffer);
-    for (GLuint* t : {&colour_texture, &id_texture, &depth_texture}) {
+    for (GLuint* t : {&colour_texture, &depth_texture}) {
       if (*t) glDeleteTextures(1, t);
       *t = 0;
     }
@@ -181,7 +178,7 @@ struct Renderer::Impl {
   }
 
   void Draw(const std::vector<DrawItem>& items, const std::vector<LineBatch>& lines,
-            const RenderRequest& request) {
+            const RenderRequest& request, bool id_in_alpha) {
     const Intrinsics& k = request.intrinsics;
     if (!k.Valid()) Fail(ErrorKind::kInvalid, "render request", "invalid camera intrinsics");
     if (k.width > 8192 || k.height > 8192) {
@@ -196,11 +193,9 @@ struct Renderer::Impl {
     glDepthFunc(GL_LESS);
     glDisable(GL_CULL_FACE);
     const float background[4] = {request.light.background.x(), request.light.background.y(),
-                                 request.light.background.z(), 1.0f};
-    const GLuint zero_id[4] = {0, 0, 0, 0};
+                                 request.light.background.z(), id_in_alpha ? 0.0f : 1.0f};
     const float far_depth = 1.0f;
     glClearBufferfv(GL_COLOR, 0, background);
-    glClearBufferuiv(GL_COLOR, 1, zero_id);
     glClearBufferfv(GL_DEPTH, 0, &far_depth);
 
     const Eigen::Matrix4f projection = OpenGlProjection(k, request.near_m, request.far_m);
@@ -217,16 +212,24 @@ struct Renderer::Impl {
     glUniform1f(loc("u_ambient"), request.light.ambient);
     glUniform1f(loc("u_diffuse"), request.light.diffuse);
     glUniform1f(loc("u_specular"), request.light.specular);
+    glUniform1i(loc("u_id_in_alpha"), id_in_alpha ? 1 : 0);
+    const GLint normal_loc = loc("u_normal_matrix");
     const GLint model_loc = loc("u_model"), colour_loc = loc("u_colour"),
                 id_loc = loc("u_instance_id"), pattern_loc = loc("u_pattern"),
                 scale_loc = loc("u_pattern_scale");
     for (const DrawItem& item : items) {
+      if (id_in_alpha && item.instance_id > 255) {
+        Fail(ErrorKind::kResource, "renderer", "instance id " + std::to_string(item.instance_id) +
+                                                   " above 255 (ids are 8-bit per view)");
+      }
       if (item.mesh < 0 || item.mesh >= static_cast<int>(meshes.size())) {
         Fail(ErrorKind::kInvalid, "renderer", "draw item names unknown mesh handle " +
                                                   std::to_string(item.mesh));
       }
       const GpuMesh& mesh = meshes[item.mesh];
       glUniformMatrix4fv(model_loc, 1, GL_FALSE, item.model.data());
+      const Eigen::Matrix3f normal_matrix = item.model.topLeftCorner<3, 3>().inverse().transpose();
+      glUniformMatrix3fv(normal_loc, 1, GL_FALSE, normal_matrix.data());
       glUniform3fv(colour_loc, 1, item.colour.data());
       glUniform1ui(id_loc, item.instance_id);
       glUniform1i(pattern_loc, static_cast<int>(item.pattern));
@@ -244,6 +247,7 @@ struct Renderer::Impl {
       for (const LineBatch& batch : lines) {
         if (batch.points.size() < 2) continue;
         glUniform3fv(glGetUniformLocation(line_program, "u_colour"), 1, batch.colour.data());
+      glUniform1i(glGetUniformLocation(line_program, "u_id_in_alpha"), id_in_alpha ? 1 : 0);
         glBufferData(GL_ARRAY_BUFFER, batch.points.size() * sizeof(Eigen::Vector3f),
                      batch.points.data(), GL_STREAM_DRAW);
         glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(batch.points.size() / 2 * 2));
@@ -311,23 +315,12 @@ int Renderer::UploadMesh(const TriangleMesh& mesh, const std::string& name) {
 
 RenderImages Renderer::Render(const std::vector<DrawItem>& items, const RenderRequest& request,
                               const std::vector<LineBatch>& lines) {
-  impl_->Draw(items, lines, request);
+  impl_->Draw(items, lines, request, /*id_in_alpha=*/true);
   const int w = request.intrinsics.width, h = request.intrinsics.height;
   RenderImages out;
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   // GL rows start at the bottom; images start at the top: read, then flip.
-  if (request.read_rgb) {
-    cv::Mat bottom_up(h, w, CV_8UC3);
-    glReadBuffer(GL_COLOR_ATTACHMENT0);
-    glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, bottom_up.data);
-    cv::flip(bottom_up, out.rgb, 0);
-  }
-  if (request.read_ids) {
-    cv::Mat bottom_up(h, w, CV_32SC1);
-    glReadBuffer(GL_COLOR_ATTACHMENT1);
-    glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, bottom_up.data);
-    cv::flip(bottom_up, out.instance_ids, 0);
-  }
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
   if (request.read_depth) {
     impl_->depth_scratch.resize(static_cast<size_t>(w) * h);
     glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, impl_->depth_scratch.data());
@@ -342,6 +335,29 @@ RenderImages Renderer::Render(const std::vector<DrawItem>& items, const RenderRe
       }
     }
   }
+  // One RGBA8 read (the format Mesa copies without conversion) gives colour and ids; one pass
+  // splits them and flips the rows.
+  if (request.read_rgb || request.read_ids) {
+    impl_->rgba_scratch.create(h, w, CV_8UC4);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, impl_->rgba_scratch.data);
+    if (request.read_rgb) out.rgb.create(h, w, CV_8UC3);
+    if (request.read_ids) out.instance_ids.create(h, w, CV_32SC1);
+    for (int row = 0; row < h; ++row) {
+      const uint8_t* src = impl_->rgba_scratch.ptr<uint8_t>(h - 1 - row);
+      if (request.read_rgb) {
+        uint8_t* dst = out.rgb.ptr<uint8_t>(row);
+        for (int col = 0; col < w; ++col) {
+          dst[3 * col] = src[4 * col];
+          dst[3 * col + 1] = src[4 * col + 1];
+          dst[3 * col + 2] = src[4 * col + 2];
+        }
+      }
+      if (request.read_ids) {
+        int32_t* ids = out.instance_ids.ptr<int32_t>(row);
+        for (int col = 0; col < w; ++col) ids[col] = src[4 * col + 3];
+      }
+    }
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   return out;
 }
@@ -349,7 +365,7 @@ RenderImages Renderer::Render(const std::vector<DrawItem>& items, const RenderRe
 unsigned Renderer::RenderToTexture(const std::vector<DrawItem>& items,
                                    const std::vector<LineBatch>& lines,
                                    const RenderRequest& request) {
-  impl_->Draw(items, lines, request);
+  impl_->Draw(items, lines, request, /*id_in_alpha=*/false);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   return impl_->colour_texture;
 }
