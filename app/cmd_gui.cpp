@@ -1,6 +1,7 @@
 // eta (no command) / eta gui: the workbench window; with --screenshot, the same UI drawn offscreen
 // (EGL, no display) into a PNG.
 #include <cstdio>
+#include <filesystem>
 
 #include "app/commands.hpp"
 #include "app/scene_options.hpp"
@@ -13,10 +14,17 @@ namespace eta::app {
 int RunGui(Args& args) {
   const auto screenshot = args.Value("--screenshot");
   const std::string size = args.ValueOr("--size", "1280x720");
+  const std::string weights = args.ValueOr("--weights", (std::filesystem::path(ETA_SOURCE_DIR) / "assets" /
+                                                        "models" / "ggcnn_source.pt").string());
+  const int steps = args.Int("--steps", 0);
+  const bool help = args.Flag("--help-overlay");
   const auto catalogue = LoadCatalogue(args);
   ui::WorkbenchOptions options;
   options.scenario = ReadScenarioSettings(args, catalogue);
   args.Finish();
+  options.weights = weights;
+  options.screenshot_steps = steps;
+  options.show_help = help;
   if (std::sscanf(size.c_str(), "%dx%d", &options.width, &options.height) != 2 ||
       options.width < 640 || options.height < 480 || options.width > 7680 || options.height > 4320) {
     Fail(ErrorKind::kInvalid, "--size", "expected WIDTHxHEIGHT between 640x480 and 7680x4320, got '" +

@@ -4,7 +4,9 @@ namespace eta::app {
 
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
-      {"gui", "[--screenshot FILE.png] [--size WxH] [--object NAME] [--domain source|target]",
+      {"gui",
+       "[--weights W] [--screenshot FILE.png [--steps N] [--help-overlay]] [--size WxH] "
+       "[--object NAME] [--domain source|target]",
        "the workbench window (the default); --screenshot draws it offscreen into a PNG", RunGui},
       {"demo", "[--out DIR]", "headless: render the default scene, write images and a report",
        RunDemo},
@@ -29,6 +31,18 @@ const std::vector<Command>& AllCommands() {
       {"dataset generate", "--out DIR [--domain source|target] [--count N] [--seed S] [--objects a,b]",
        "render a Cornell-layout dataset with physics-checked antipodal ground truth",
        RunDatasetGenerate},
+      {"predict", "--weights W --depth D.tiff [--rgb R.png] [--crop-origin X,Y] [--top N] [--json]",
+       "GNet grasps for one depth image (GG-CNN pipeline), best first", RunPredict},
+      {"train",
+       "--dataset DIR --out W [--arch ggcnn|ggcnn2] [--epochs N] [--rgb] [--batch 8] "
+       "[--batches-per-epoch N] [--lr 0.001] [--split 0.9] [--seed S] [--no-augment] [--json]",
+       "pretrain GNet on a Cornell- or Jacquard-layout folder (saves the best validation epoch)",
+       RunTrain},
+      {"eval", "--dataset DIR --weights W [--from 0] [--to 1] [--top N] [--json]",
+       "IoU accuracy of GNet weights on a Cornell- or Jacquard-layout folder", RunEval},
+      {"bench gnet", "[--iterations N] [--arch ggcnn|ggcnn2] [--weights W] [--depth D.tiff] [--json]",
+       "medians of the GNet forward pass, the whole predict call and one batch-8 training step",
+       RunBenchGnet},
   };
   return commands;
 }

@@ -4,12 +4,17 @@
 
 #include "engine/core/error.hpp"
 #include "sim/gl/context.hpp"
+#include "engine/assess/reachability.hpp"
+#include "engine/perception/instance_segmenter.hpp"
 #include "sim/render/visualize.hpp"
 
 namespace eta::ui {
 
-SimWorker::SimWorker(sim::ObjectCatalogue catalogue, const sim::ScenarioSettings& initial)
-    : catalogue_(std::move(catalogue)) {
+SimWorker::SimWorker(sim::ObjectCatalogue catalogue, const sim::ScenarioSettings& initial,
+                     std::filesystem::path weights, LoopSettings loop_settings)
+    : catalogue_(std::move(catalogue)),
+      weights_(std::move(weights)),
+      loop_settings_(std::move(loop_settings)) {
   latest_ = std::make_shared<WorkbenchSnapshot>();
   WorkerCommand load;
   load.kind = WorkerCommand::Kind::kLoadScenario;
@@ -119,6 +124,7 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
         state.reachable.push_back(scenario_->robot().CameraPoseReachable(v.pose));
       }
       state.intrinsics = scenario_->robot().camera().intrinsics();
+      BeginEpisode(state);
       state.status = "loaded " + command.scenario.object + " (" + state.category + "), " +
                      std::string(sim::ToString(command.scenario.domain)) + " domain, seed " +
                      std::to_string(command.scenario.seed);
@@ -143,10 +149,76 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
                      std::to_string(state.viewpoints[command.view].group + 1) + ")";
       break;
     }
+    case WorkerCommand::Kind::kStep:
+      ApplyStep(state);
+      break;
+    case WorkerCommand::Kind::kRunEpisode:
+      while (loop_ && !loop_->done()) ApplyStep(state);
+      break;
     case WorkerCommand::Kind::kQuit:
       break;
   }
   if (scenario_) state.drawables = scenario_->Drawables();
+}
+
+void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
+  loop_.reset();
+  state.loop_available = false;
+  if (weights_.empty() || !std::filesystem::exists(weights_)) {
+    state.loop_unavailable_reason =
+        weights_.empty() ? "no GG-CNN weights given (start with --weights FILE)"
+                         : "weights not found: " + weights_.string();
+    return;
+  }
+  if (!detector_) detector_ = std::make_unique<GraspDetector>(GraspDetector::Load(weights_));
+  segmenter_ = std::make_unique<InstanceMaskSegmenter>(static_cast<int32_t>(scenario_->object_id()));
+  LoopSettings settings = loop_settings_;
+  settings.seed = state.scenario.seed;
+  settings.assess.embodied.gripper_max_opening_m = scenario_->robot().max_opening_m();
+  loop_ = std::make_unique<ExplorationLoop>(scenario_->robot(), *detector_, *segmenter_,
+                                            std::make_shared<IkReachability>(scenario_->robot().arm()),
+                                            settings);
+  loop_->BeginObject(scenario_->object().name, scenario_->object().category,
+                     scenario_->ObjectCentre());
+  state.loop_available = true;
+  state.episode_done = false;
+  state.order = loop_->order();
+  state.visited.clear();
+  state.step_log.clear();
+  state.has_decision = false;
+  state.epsilon = settings.assess.quality.epsilon;
+}
+
+void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
+  if (!loop_) {
+    Fail(ErrorKind::kRuntime, "workbench",
+         "the loop is unavailable: " + state.loop_unavailable_reason);
+  }
+  if (loop_->done()) Fail(ErrorKind::kRuntime, "workbench", "episode finished; load the scenario again");
+  const StepRecord step = loop_->Step();
+  state.step_log.push_back("step " + std::to_string(step.index) + ": " + step.message);
+  if (step.kind == StepKind::kView && step.reachable) {
+    state.current_view = step.viewpoint;
+    state.visited.push_back(step.viewpoint);
+    state.rgb = step.frame.rgb;
+    state.depth = step.frame.depth;
+    state.depth_rgb = sim::ColouriseDepth(step.frame.depth);
+    state.mask_rgb = sim::MaskToRgb(step.mask);
+    state.decision = step.decision;
+    state.has_decision = true;
+  }
+  state.summary = loop_->summary();
+  state.episode_done = loop_->done();
+  state.status = step.message;
+  if (state.episode_done) {
+    char text[200];
+    std::snprintf(text, sizeof(text), "episode done: SG = %d, EE = %.3f, grasp %s", state.summary.views_visited,
+                  state.summary.ee(),
+                  state.summary.grasp_attempted ? (state.summary.grasp_success ? "succeeded" : "failed")
+                                                : "not attempted");
+    state.step_log.push_back(text);
+    state.status = text;
+  }
 }
 
 }  // namespace eta::ui

@@ -30,6 +30,7 @@ constexpr ImGuiWindowFlags kFixedWindow =
 // The panels and their layout; one instance per UI context.
 class WorkbenchUi {
  public:
+  explicit WorkbenchUi(bool show_help) : show_help_(show_help) {}
   void Frame(SimWorker& worker, float width, float height) {
     const auto snapshot = worker.Latest();
     const float left = std::clamp(width * 0.22f, 260.0f, 360.0f);
@@ -58,6 +59,20 @@ class WorkbenchUi {
     camera_.Draw(*snapshot, ImGui::GetContentRegionAvail().x);
     ImGui::End();
 
+    // F1 (GLFW key code 290: Dear ImGui 1.86 has no named F keys) toggles the shortcut help.
+    if (ImGui::IsKeyPressed(290)) show_help_ = !show_help_;
+    if (show_help_) {
+      ImGui::SetNextWindowPos(ImVec2(width * 0.5f, height * 0.4f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+      ImGui::Begin("Shortcuts (F1)", &show_help_, ImGuiWindowFlags_AlwaysAutoResize);
+      ImGui::TextUnformatted("Right arrow   step the loop one viewpoint (or execute the grasp)");
+      ImGui::TextUnformatted("Space         run the episode to its end");
+      ImGui::TextUnformatted("F1            this help");
+      ImGui::TextUnformatted("3D view       left drag orbit, right or shift+left drag pan,");
+      ImGui::TextUnformatted("              scroll zoom, double-click focus on the object");
+      ImGui::TextUnformatted("Camera view   hover a candidate for its criteria, terms and S");
+      ImGui::End();
+    }
+
     ImGui::SetNextWindowPos(ImVec2(0, body));
     ImGui::SetNextWindowSize(ImVec2(width, status_height));
     ImGui::Begin("Status", nullptr, kFixedWindow | ImGuiWindowFlags_NoTitleBar);
@@ -70,6 +85,7 @@ class WorkbenchUi {
   ControlPanel control_;
   ScenePanel scene_;
   CameraPanel camera_;
+  bool show_help_ = false;
 };
 
 void SetUpStyle() {
@@ -90,8 +106,8 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
   ImGui_ImplGlfw_InitForOpenGL(window.window(), true);
   ImGui_ImplOpenGL3_Init("#version 330");
   {
-    SimWorker worker(catalogue, options.scenario);
-    WorkbenchUi ui;
+    SimWorker worker(catalogue, options.scenario, options.weights);
+    WorkbenchUi ui(options.show_help);
     while (!window.ShouldClose()) {
       glfwPollEvents();
       ImGui_ImplOpenGL3_NewFrame();
@@ -138,13 +154,16 @@ void RenderWorkbenchScreenshot(const sim::ObjectCatalogue& catalogue,
   ImGui_ImplOpenGL3_Init("#version 330");
   cv::Mat rgb;
   {
-    SimWorker worker(catalogue, options.scenario);
+    SimWorker worker(catalogue, options.scenario, options.weights);
+    for (int i = 0; i < options.screenshot_steps; ++i) {
+      worker.Post(WorkerCommand{WorkerCommand::Kind::kStep, {}, 0});
+    }
     // The start-up commands (load, move to t1) finish before the picture is taken.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (worker.Busy() && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    WorkbenchUi ui;
+    WorkbenchUi ui(options.show_help);
     // A few frames so ImGui settles window sizes; fixed delta time keeps frames identical.
     for (int frame = 0; frame < 3; ++frame) {
       io.DeltaTime = 1.0f / 60.0f;

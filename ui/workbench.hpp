@@ -1,6 +1,7 @@
 #pragma once
 // The workbench GUI: a fixed, resizable layout (Debian's Dear ImGui 1.86 has no docking) of
 // controls on the left, the 3D scene in the middle and the camera views on the right.
+#include <filesystem>
 #include <string>
 
 #include "sim/assets/catalogue.hpp"
@@ -10,6 +11,9 @@ namespace eta::ui {
 
 struct WorkbenchOptions {
   sim::ScenarioSettings scenario;
+  std::string weights;  // GG-CNN weights for the loop (empty: the loop is unavailable)
+  bool show_help = false;
+  int screenshot_steps = 0;  // loop steps to take before a --screenshot
   int width = 1280;
   int height = 720;
 };

@@ -2,6 +2,10 @@
 
 #include <imgui.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "sim/scenario/overview.hpp"
 
 namespace eta::ui {
@@ -62,6 +66,88 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker) {
         worker.Post(WorkerCommand{WorkerCommand::Kind::kMoveToView, {}, v.index});
       }
       if (current_view) ImGui::PopStyleColor();
+    }
+  }
+  ImGui::Separator();
+  ImGui::TextUnformatted("Exploration loop (Algorithm 1)");
+  if (!snapshot.loop_available) {
+    ImGui::TextWrapped("unavailable: %s", snapshot.loop_unavailable_reason.c_str());
+  } else {
+    ImGui::BeginDisabled(snapshot.episode_done);
+    // Right arrow steps, Space runs the episode to its end (help: F1).
+    const bool step_key = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow)) &&
+                          !ImGui::GetIO().WantTextInput;
+    const bool run_key = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space)) &&
+                         !ImGui::GetIO().WantTextInput;
+    if (ImGui::Button("Step (->)", ImVec2(120, 0)) || (step_key && !snapshot.episode_done)) {
+      worker.Post(WorkerCommand{WorkerCommand::Kind::kStep, {}, 0});
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Run episode (Space)", ImVec2(-1, 0)) || (run_key && !snapshot.episode_done)) {
+      worker.Post(WorkerCommand{WorkerCommand::Kind::kRunEpisode, {}, 0});
+    }
+    ImGui::EndDisabled();
+    if (ImGui::Button("Reset object", ImVec2(-1, 0))) {
+      WorkerCommand load;
+      load.kind = WorkerCommand::Kind::kLoadScenario;
+      load.scenario = snapshot.scenario;
+      worker.Post(load);
+    }
+    std::string order;
+    for (size_t i = 0; i < snapshot.order.size(); ++i) {
+      const bool seen = i < snapshot.visited.size();
+      order += (seen ? "[t" : " t") + std::to_string(snapshot.order[i] + 1) + (seen ? "]" : " ");
+    }
+    ImGui::TextWrapped("order: %s", order.c_str());
+    ImGui::Text("epsilon %.2f   steps %d   EE %.3f", snapshot.epsilon, snapshot.summary.views_visited,
+                snapshot.summary.ee());
+    if (snapshot.has_decision) {
+      ImGui::Text("view decision: %s (best S %.3f)", ToString(snapshot.decision.action),
+                  std::isfinite(snapshot.decision.best_score) ? snapshot.decision.best_score : 0.0);
+      if (ImGui::BeginTable("candidates", 4,
+                            ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
+                                ImGuiTableFlags_Sortable,
+                            ImVec2(0, 150))) {
+        ImGui::TableSetupColumn("#");
+        ImGui::TableSetupColumn("S");
+        ImGui::TableSetupColumn("q");
+        ImGui::TableSetupColumn("result");
+        ImGui::TableHeadersRow();
+        std::vector<const CandidateRecord*> rows;
+        for (const auto& c : snapshot.decision.candidates) rows.push_back(&c);
+        if (ImGuiTableSortSpecs* sort = ImGui::TableGetSortSpecs(); sort && sort->SpecsCount > 0) {
+          const int column = sort->Specs[0].ColumnIndex;
+          const bool ascending = sort->Specs[0].SortDirection == ImGuiSortDirection_Ascending;
+          std::stable_sort(rows.begin(), rows.end(), [&](const CandidateRecord* a, const CandidateRecord* b) {
+            const auto key = [&](const CandidateRecord* c) {
+              if (column == 1) return c->score.valid ? c->score.score : -1.0;
+              if (column == 2) return c->grasp.quality;
+              return static_cast<double>(c->index);
+            };
+            return ascending ? key(a) < key(b) : key(a) > key(b);
+          });
+        }
+        for (const CandidateRecord* c : rows) {
+          ImGui::TableNextRow();
+          ImGui::TableNextColumn();
+          ImGui::Text("%d", c->index);
+          ImGui::TableNextColumn();
+          if (c->score.valid) {
+            ImGui::Text("%.2f", c->score.score);
+          } else {
+            ImGui::TextDisabled("-");
+          }
+          ImGui::TableNextColumn();
+          ImGui::Text("%.2f", c->grasp.quality);
+          ImGui::TableNextColumn();
+          ImGui::TextUnformatted(c->kept ? "kept" : c->drop_reason.c_str());
+        }
+        ImGui::EndTable();
+      }
+    }
+    for (size_t i = snapshot.step_log.size() > 6 ? snapshot.step_log.size() - 6 : 0;
+         i < snapshot.step_log.size(); ++i) {
+      ImGui::TextWrapped("%s", snapshot.step_log[i].c_str());
     }
   }
   ImGui::Separator();
