@@ -27,5 +27,9 @@ int RunSessionInfo(Args& args);
 int RunSessionExportCornell(Args& args);
 int RunDatasetGenerate(Args& args);
 int RunExplore(Args& args);
+int RunPredict(Args& args);
+int RunTrain(Args& args);
+int RunEval(Args& args);
+int RunBenchGnet(Args& args);
 
 }  // namespace eta::app

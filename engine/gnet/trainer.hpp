@@ -1,0 +1,68 @@
+#pragma once
+// GNet training steps (SPEC sections 2 and 7): Adam on the Smooth L1 loss summed over the four
+// output maps (the paper's Eq. 1 / Eq. 14), over (input, target maps) samples. Pretraining
+// (engine/gnet/training.hpp) and test-time adaptation both drive this. Torch-free header.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/gnet/network.hpp"
+#include "engine/gnet/targets.hpp"
+
+namespace eta {
+
+struct TrainingSample {
+  std::vector<cv::Mat> input;  // preprocessed planes, as GraspNetwork::Forward takes them
+  TargetMaps targets;          // 300x300 CV_32FC1 each (width normalised by 150)
+};
+
+// Which parameters the optimiser updates; the rest stay frozen.
+enum class TrainableSet {
+  kAll,      // every weight and bias
+  kDecoder,  // GG-CNN: convt1..3 + heads; GG-CNN2: features.15/18 + heads
+  kHeads,    // the four output heads only
+};
+const char* ToString(TrainableSet set);
+TrainableSet ParseTrainableSet(const std::string& name);  // "all" | "decoder" | "heads"
+
+struct TrainerSettings {
+  double learning_rate = 1e-3;  // Adam, PyTorch defaults otherwise (betas 0.9/0.999, eps 1e-8)
+  int batch_size = 8;
+  TrainableSet trainable = TrainableSet::kAll;
+  // When non-empty, overrides `trainable`: parameters whose name starts with any of these.
+  std::vector<std::string> trainable_prefixes = {};
+  uint64_t seed = 0;  // order of the samples Fit() draws
+};
+
+struct LossTerms {
+  double total = 0.0, quality = 0.0, cos2 = 0.0, sin2 = 0.0, width = 0.0;
+};
+
+// Holds the optimiser state for one network; the network must outlive the trainer. Not
+// thread-safe; use from the thread that owns the network.
+class GnetTrainer {
+ public:
+  GnetTrainer(GraspNetwork& network, TrainerSettings settings);
+  ~GnetTrainer();
+  GnetTrainer(const GnetTrainer&) = delete;
+  GnetTrainer& operator=(const GnetTrainer&) = delete;
+
+  // One Adam step on exactly these samples (any count >= 1). Returns the loss before the step.
+  LossTerms Step(const std::vector<const TrainingSample*>& batch);
+  // `steps` steps on mini-batches of settings.batch_size drawn from `samples` (reshuffled, seeded,
+  // each epoch over the samples). Returns the loss of every step.
+  std::vector<double> Fit(const std::vector<TrainingSample>& samples, int steps);
+  // Loss without updating (no gradients).
+  LossTerms Evaluate(const std::vector<const TrainingSample*>& batch) const;
+
+  int64_t TrainableParameterCount() const;
+  std::vector<std::string> TrainableParameterNames() const;
+  const TrainerSettings& settings() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace eta

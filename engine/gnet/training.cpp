@@ -1,0 +1,141 @@
+#include "engine/gnet/training.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+#include <random>
+
+#include "engine/core/error.hpp"
+#include "engine/eval/rectangle_metric.hpp"
+#include "engine/gnet/targets.hpp"
+#include "engine/gnet/trainer.hpp"
+
+namespace eta {
+namespace {
+
+size_t SplitIndex(size_t count, double fraction) {
+  return static_cast<size_t>(std::floor(fraction * static_cast<double>(count)));
+}
+
+TrainingSample LoadTrainingSample(const GraspDataset& dataset, size_t index, int channels,
+                                  const Augmentation& augmentation) {
+  const DatasetSample sample = dataset.Load(index, channels == 4);
+  GnetSample prepared = MakeGnetSample(sample, dataset.layout(), channels, augmentation);
+  return {std::move(prepared.input), std::move(prepared.targets)};
+}
+
+}  // namespace
+
+PretrainResult PretrainGnet(const GraspDataset& dataset, const PretrainSettings& settings,
+                            const std::function<void(const TrainingProgress&)>& on_batch,
+                            const std::function<void(const EpochReport&)>& on_epoch) {
+  if (settings.epochs < 1 || settings.batch_size < 1 || settings.batches_per_epoch < 0) {
+    Fail(ErrorKind::kInvalid, "training", "epochs and batch size must be >= 1");
+  }
+  if (!(settings.train_fraction > 0.0 && settings.train_fraction <= 1.0)) {
+    Fail(ErrorKind::kInvalid, "training", "train fraction must be in (0, 1]");
+  }
+  const size_t split = SplitIndex(dataset.size(), settings.train_fraction);
+  if (split == 0) Fail(ErrorKind::kInvalid, dataset.folder().string(), "no training samples in the split");
+
+  GraspNetwork network = GraspNetwork::Create(settings.architecture, settings.input_channels, settings.seed);
+  network.mutable_info().training_data = dataset.folder().string() + " (" + ToString(dataset.layout()) +
+                                         ", first " + std::to_string(split) + " of " +
+                                         std::to_string(dataset.size()) + " samples)";
+  TrainerSettings trainer_settings;
+  trainer_settings.learning_rate = settings.learning_rate;
+  trainer_settings.batch_size = settings.batch_size;
+  trainer_settings.seed = settings.seed + 1;
+  std::mt19937_64 order_rng(settings.seed + 1);
+  std::mt19937_64 augment_rng(settings.seed + 2);
+  std::uniform_int_distribution<int> turns(0, 3);
+  std::uniform_real_distribution<double> zoom(0.5, 1.0);
+
+  const int batches = settings.batches_per_epoch > 0
+                          ? settings.batches_per_epoch
+                          : static_cast<int>((split + settings.batch_size - 1) / settings.batch_size);
+  PretrainResult result{network.Clone(), 0, {}};
+  double best_accuracy = -1.0;
+  std::vector<size_t> order;
+  size_t next = 0;
+  GnetTrainer trainer(network, trainer_settings);  // one Adam state for the whole run
+  for (int epoch = 1; epoch <= settings.epochs; ++epoch) {
+    const auto start = std::chrono::steady_clock::now();
+    double loss_sum = 0.0;
+    {
+      for (int b = 0; b < batches; ++b) {
+        std::vector<TrainingSample> batch;
+        while (batch.size() < static_cast<size_t>(settings.batch_size) && batch.size() < split) {
+          if (next >= order.size()) {
+            order.resize(split);
+            std::iota(order.begin(), order.end(), size_t{0});
+            std::shuffle(order.begin(), order.end(), order_rng);
+            next = 0;
+          }
+          Augmentation augmentation;
+          if (settings.augment) {
+            augmentation.quarter_turns = turns(augment_rng);
+            augmentation.zoom = zoom(augment_rng);
+          }
+          batch.push_back(LoadTrainingSample(dataset, order[next++], settings.input_channels, augmentation));
+        }
+        std::vector<const TrainingSample*> pointers;
+        for (const auto& s : batch) pointers.push_back(&s);
+        const double loss = trainer.Step(pointers).total;
+        loss_sum += loss;
+        if (on_batch) on_batch({epoch, b + 1, batches, loss});
+      }
+    }
+    EpochReport report;
+    report.epoch = epoch;
+    report.mean_loss = loss_sum / batches;
+    if (split < dataset.size()) {
+      const EvaluationReport validation = EvaluateGnet(network, dataset, split, dataset.size(), 1);
+      report.validation_correct = validation.correct;
+      report.validation_total = validation.total;
+      report.validation_accuracy = validation.accuracy;
+    }
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    network.mutable_info().epochs = epoch;
+    // Keep the best validation epoch (the reference saves on every IoU improvement).
+    if (split == dataset.size() || report.validation_accuracy > best_accuracy) {
+      best_accuracy = report.validation_accuracy;
+      result.network = network.Clone();
+      result.best_epoch = epoch;
+    }
+    result.epochs.push_back(report);
+    if (on_epoch) on_epoch(report);
+  }
+  return result;
+}
+
+EvaluationReport EvaluateGnet(GraspNetwork& network, const GraspDataset& dataset, size_t begin,
+                              size_t end, int top_n, const PeakSettings& peaks,
+                              const std::function<void(size_t, size_t)>& on_sample) {
+  if (begin > end || end > dataset.size()) {
+    Fail(ErrorKind::kInvalid, dataset.folder().string(), "evaluation range out of bounds");
+  }
+  EvaluationReport report;
+  const int channels = network.info().input_channels;
+  for (size_t i = begin; i < end; ++i) {
+    const DatasetSample sample = dataset.Load(i, channels == 4);
+    const GnetSample prepared = MakeGnetSample(sample, dataset.layout(), channels, Augmentation{});
+    const GraspMaps maps = PostProcessMaps(network.Forward(prepared.input));
+    SampleEvaluation evaluation;
+    evaluation.name = sample.name;
+    evaluation.grasps = DetectGrasps(maps, top_n, cv::Point(0, 0), peaks);
+    for (const ImageGrasp& g : evaluation.grasps) {
+      const GraspMatch match = MatchGrasp(g, prepared.rectangles);
+      evaluation.correct = evaluation.correct || match.correct;
+      evaluation.best_iou = std::max(evaluation.best_iou, match.best_iou);
+    }
+    report.correct += evaluation.correct ? 1 : 0;
+    report.total += 1;
+    report.samples.push_back(std::move(evaluation));
+    if (on_sample) on_sample(i - begin + 1, end - begin);
+  }
+  report.accuracy = report.total > 0 ? static_cast<double>(report.correct) / report.total : 0.0;
+  return report;
+}
+
+}  // namespace eta

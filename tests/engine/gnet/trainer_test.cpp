@@ -1,0 +1,94 @@
+#include "engine/gnet/trainer.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/gnet/processing.hpp"
+#include "tests/engine/gnet/test_support.hpp"
+
+namespace eta {
+namespace {
+
+// A depth crop with a box "object" and its grasp's target maps.
+TrainingSample Synthetic(int x, int y, double angle) {
+  cv::Mat depth(300, 300, CV_32FC1, cv::Scalar(0.7));
+  const GraspRectangle grasp = ToRectangle({double(x), double(y), 60, angle, 1, 30});
+  const GraspRectangle body = ToRectangle({double(x), double(y), 40, angle, 1, 80});
+  std::vector<cv::Point> polygon;
+  for (const auto& c : body.corners) polygon.emplace_back(cvRound(c.x()), cvRound(c.y()));
+  cv::fillConvexPoly(depth, polygon, cv::Scalar(0.62));
+  TrainingSample sample;
+  sample.input = {NormaliseDepth(depth)};
+  sample.targets = DrawTargetMaps({grasp}, cv::Size(300, 300));
+  return sample;
+}
+
+std::vector<const TrainingSample*> Pointers(const std::vector<TrainingSample>& samples) {
+  std::vector<const TrainingSample*> out;
+  for (const auto& s : samples) out.push_back(&s);
+  return out;
+}
+
+TEST(Trainer, TinyRunLowersTheLoss) {
+  GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 7);
+  const std::vector<TrainingSample> samples = {Synthetic(150, 150, 0.3), Synthetic(100, 200, -1.0),
+                                               Synthetic(200, 90, 1.2), Synthetic(120, 110, 0.0)};
+  GnetTrainer trainer(network, {.learning_rate = 1e-3, .batch_size = 4, .seed = 3});
+  const double before = trainer.Evaluate(Pointers(samples)).total;
+  const std::vector<double> losses = trainer.Fit(samples, 30);
+  const double after = trainer.Evaluate(Pointers(samples)).total;
+  ASSERT_EQ(losses.size(), 30u);
+  EXPECT_NEAR(losses.front(), before, 1e-5);  // Step reports the loss before its update
+  EXPECT_LT(after, 0.5 * before) << "before " << before << " after " << after;
+  EXPECT_LT(losses.back(), losses.front());
+}
+
+TEST(Trainer, FrozenParametersStayFixed) {
+  GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 7);
+  const StateDict before = network.ExportStateDict();
+  const std::vector<TrainingSample> samples = {Synthetic(150, 150, 0.3)};
+  {
+    GnetTrainer trainer(network, {.trainable = TrainableSet::kHeads});
+    EXPECT_EQ(trainer.TrainableParameterCount(), 4 * (32 * 4 + 1));
+    trainer.Fit(samples, 3);
+  }
+  const StateDict after = network.ExportStateDict();
+  for (size_t i = 0; i < before.tensors.size(); ++i) {
+    const bool head = before.tensors[i].name.find("_output.") != std::string::npos;
+    EXPECT_EQ(before.tensors[i].values == after.tensors[i].values, !head) << before.tensors[i].name;
+  }
+  GnetTrainer decoder(network, {.trainable = TrainableSet::kDecoder});
+  EXPECT_EQ(decoder.TrainableParameterCount(), 584 + 3216 + 41504 + 516);
+  GnetTrainer custom(network, {.trainable_prefixes = {"conv1."}});
+  EXPECT_EQ(custom.TrainableParameterCount(), 2624);
+  test::ExpectError([&] { GnetTrainer(network, {.trainable_prefixes = {"nope."}}); }, ErrorKind::kInvalid,
+                    {"no parameter"});
+}
+
+TEST(Trainer, SameSeedSameWeights) {
+  const std::vector<TrainingSample> samples = {Synthetic(150, 150, 0.3), Synthetic(100, 200, -1.0),
+                                               Synthetic(200, 90, 1.2)};
+  auto run = [&] {
+    GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 5);
+    GnetTrainer trainer(network, {.batch_size = 2, .seed = 9});
+    trainer.Fit(samples, 3);
+    return network.ExportStateDict();
+  };
+  const StateDict a = run(), b = run();
+  for (size_t i = 0; i < a.tensors.size(); ++i) EXPECT_EQ(a.tensors[i].values, b.tensors[i].values);
+}
+
+TEST(Trainer, RejectsMalformedSamples) {
+  GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 1);
+  GnetTrainer trainer(network, {});
+  TrainingSample bad = Synthetic(150, 150, 0.0);
+  bad.input.push_back(bad.input[0]);  // two channels for a depth network
+  test::ExpectError([&] { trainer.Step({&bad}); }, ErrorKind::kInvalid, {"2 planes", "expected 1"});
+  TrainingSample small = Synthetic(150, 150, 0.0);
+  small.targets.width = cv::Mat(10, 10, CV_32FC1, cv::Scalar(0));
+  test::ExpectError([&] { trainer.Step({&small}); }, ErrorKind::kInvalid, {"300x300"});
+  test::ExpectError([&] { trainer.Step({}); }, ErrorKind::kInvalid, {"empty batch"});
+}
+
+}  // namespace
+}  // namespace eta
