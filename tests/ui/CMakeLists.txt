@@ -1,0 +1,1 @@
+eta_test(eta_ui_tests SOURCES workbench_screenshot_test.cpp DEPS eta_ui eta_test_support)
