@@ -449,10 +449,13 @@ void ConfigureTorchRuntime() {
     if (auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) {
       set(1);
     }
-    // Keep freed blocks (up to glibc's 32 MiB limit for the mmap threshold) in the heap: fresh
-    // mmap'ed pages cost a page fault each on every forward pass.
+    // Keep freed memory in the heap instead of handing it back to the kernel: every fresh page
+    // costs a fault (several microseconds in this VM), which made a 24 MB tensor's zero-fill 15x
+    // slower than the fill itself. Blocks below glibc's 32 MiB cap for the mmap threshold come
+    // from the heap, and the heap is only trimmed above 1 GiB of free top memory (a training
+    // step peaks at a few hundred MB; trainer.cpp keeps its tensors below the cap).
     mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
-    mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
   });
 }
 
