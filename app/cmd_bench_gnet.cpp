@@ -22,7 +22,9 @@ double MedianMs(int iterations, int warmup, const std::function<void()>& run) {
   for (int i = 0; i < iterations; ++i) {
     const auto start = std::chrono::steady_clock::now();
     run();
-    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    times.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count());
   }
   std::sort(times.begin(), times.end());
   return times[times.size() / 2];
@@ -50,19 +52,24 @@ int RunBenchGnet(Args& args) {
   const std::optional<std::string> depth_path = args.Value("--depth");
   const bool json = args.Flag("--json");
   args.Finish();
-  if (iterations < 1 || train_iterations < 1) Fail(ErrorKind::kInvalid, "--iterations", "must be >= 1");
+  if (iterations < 1 || train_iterations < 1)
+    Fail(ErrorKind::kInvalid, "--iterations", "must be >= 1");
 
-  GraspDetector detector(weights ? GraspNetwork::Load(*weights) : GraspNetwork::Create(architecture, 1, 0));
+  GraspDetector detector(weights ? GraspNetwork::Load(*weights)
+                                 : GraspNetwork::Create(architecture, 1, 0));
   if (detector.network().info().input_channels != 1) {
     Fail(ErrorKind::kInvalid, "--weights", "the benchmark runs depth-only networks");
   }
   const cv::Mat frame = depth_path ? ReadDepthImage(*depth_path) : SyntheticFrame();
-  const std::vector<cv::Mat> input = PrepareGnetInput(frame, CentredCropOrigin(frame.size()), cv::Mat(), 1);
+  const std::vector<cv::Mat> input =
+      PrepareGnetInput(frame, CentredCropOrigin(frame.size()), cv::Mat(), 1);
 
   GraspNetwork& network = detector.network();
   const double forward_ms = MedianMs(iterations, 3, [&] { network.Forward(input); });
-  const double reference_ms = MedianMs(std::max(3, iterations / 10), 1, [&] { network.ForwardReference(input); });
-  const double predict_ms = MedianMs(iterations, 3, [&] { detector.Predict(frame, std::nullopt, cv::Mat(), 5); });
+  const double reference_ms =
+      MedianMs(std::max(3, iterations / 10), 1, [&] { network.ForwardReference(input); });
+  const double predict_ms =
+      MedianMs(iterations, 3, [&] { detector.Predict(frame, std::nullopt, cv::Mat(), 5); });
 
   // One training step: batch 8, Adam, Smooth L1, on a copy so the benchmarked weights stay put.
   GraspNetwork trained = network.Clone();
@@ -92,7 +99,8 @@ int RunBenchGnet(Args& args) {
   }
   std::printf("%s (%s), medians of %d runs\n", ToString(network.info().architecture),
               weights.value_or("random init").c_str(), iterations);
-  std::printf("  forward 1x1x300x300     %8.2f ms  (stock layers: %.2f ms)\n", forward_ms, reference_ms);
+  std::printf("  forward 1x1x300x300     %8.2f ms  (stock layers: %.2f ms)\n", forward_ms,
+              reference_ms);
   std::printf("  predict (640x480 frame) %8.2f ms\n", predict_ms);
   std::printf("  train step (batch 8)    %8.2f ms\n", train_step_ms);
   return 0;

@@ -25,23 +25,29 @@ int RunEval(Args& args) {
   GraspNetwork network = GraspNetwork::Load(weights);
   const size_t begin = static_cast<size_t>(std::floor(from * dataset.size()));
   const size_t end = static_cast<size_t>(std::floor(to * dataset.size()));
-  const EvaluationReport report = EvaluateGnet(
-      network, dataset, begin, end, top, PeakSettings{}, [&](size_t done, size_t total) {
-        if (!json) std::fprintf(stderr, "\r%zu/%zu", done, total);
-      });
+  const EvaluationReport report = EvaluateGnet(network, dataset, begin, end, top, PeakSettings{},
+                                               [&](size_t done, size_t total) {
+                                                 if (!json)
+                                                   std::fprintf(stderr, "\r%zu/%zu", done, total);
+                                               });
   if (json) {
     nlohmann::json samples = nlohmann::json::array();
     for (const auto& s : report.samples) {
       samples.push_back({{"name", s.name}, {"correct", s.correct}, {"best_iou", s.best_iou}});
     }
-    const nlohmann::json out = {{"dataset", dataset_dir}, {"weights", weights},
-                                {"samples_from", begin}, {"samples_to", end}, {"top", top},
-                                {"correct", report.correct}, {"total", report.total},
-                                {"accuracy", report.accuracy}, {"samples", samples}};
+    const nlohmann::json out = {{"dataset", dataset_dir},
+                                {"weights", weights},
+                                {"samples_from", begin},
+                                {"samples_to", end},
+                                {"top", top},
+                                {"correct", report.correct},
+                                {"total", report.total},
+                                {"accuracy", report.accuracy},
+                                {"samples", samples}};
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
-  std::fprintf(stderr, "\r");
+  std::fprintf(stderr, "\n");
   std::printf("IoU accuracy %.2f%% (%d/%d correct, top-%d grasps, samples %zu..%zu of %s)\n",
               100.0 * report.accuracy, report.correct, report.total, top, begin, end,
               dataset_dir.c_str());

@@ -23,7 +23,8 @@ cv::Point ParseCropOrigin(const std::string& text) {
     }
   } catch (const std::exception&) {
   }
-  Fail(ErrorKind::kInvalid, "--crop-origin", "expected X,Y (integers, column,row), got '" + text + "'");
+  Fail(ErrorKind::kInvalid, "--crop-origin",
+       "expected X,Y (integers, column,row), got '" + text + "'");
 }
 
 }  // namespace
@@ -49,13 +50,18 @@ int RunPredict(Args& args) {
       origin_text ? std::optional<cv::Point>(ParseCropOrigin(*origin_text)) : std::nullopt;
   const auto start = std::chrono::steady_clock::now();
   const Detection detection = detector.Detect(depth, origin, rgb, top);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
   if (json) {
     nlohmann::json grasps = nlohmann::json::array();
     for (const ImageGrasp& g : detection.grasps) {
-      grasps.push_back({{"row", g.y}, {"col", g.x}, {"angle", g.angle}, {"length", g.width},
-                        {"width", g.JawSize()}, {"quality", g.quality}});
+      grasps.push_back({{"row", g.y},
+                        {"col", g.x},
+                        {"angle", g.angle},
+                        {"length", g.width},
+                        {"width", g.JawSize()},
+                        {"quality", g.quality}});
     }
     const nlohmann::json out = {
         {"weights", weights},
@@ -75,9 +81,10 @@ int RunPredict(Args& args) {
   if (detection.grasps.empty()) std::printf("no grasp above the quality threshold\n");
   for (size_t i = 0; i < detection.grasps.size(); ++i) {
     const ImageGrasp& g = detection.grasps[i];
-    std::printf("#%zu  row %4.0f  col %4.0f  angle %+.4f rad  length %6.2f px  width %6.2f px  "
-                "quality %.4f\n",
-                i + 1, g.y, g.x, g.angle, g.width, g.JawSize(), g.quality);
+    std::printf(
+        "#%zu  row %4.0f  col %4.0f  angle %+.4f rad  length %6.2f px  width %6.2f px  "
+        "quality %.4f\n",
+        i + 1, g.y, g.x, g.angle, g.width, g.JawSize(), g.quality);
   }
   return 0;
 }

@@ -39,9 +39,11 @@ int RunTrain(Args& args) {
     std::fflush(stderr);
   };
   auto on_epoch = [&](const EpochReport& r) {
-    std::fprintf(stderr, "\repoch %d/%d: mean loss %.5f, validation IoU accuracy %.2f%% (%d/%d), %.1f s%20s\n",
-                 r.epoch, settings.epochs, r.mean_loss, 100.0 * r.validation_accuracy,
-                 r.validation_correct, r.validation_total, r.seconds, "");
+    std::fprintf(
+        stderr,
+        "\repoch %d/%d: mean loss %.5f, validation IoU accuracy %.2f%% (%d/%d), %.1f s%20s\n",
+        r.epoch, settings.epochs, r.mean_loss, 100.0 * r.validation_accuracy, r.validation_correct,
+        r.validation_total, r.seconds, "");
   };
   PretrainResult result = PretrainGnet(dataset, settings, on_batch, on_epoch);
   result.network.Save(out);
@@ -49,12 +51,15 @@ int RunTrain(Args& args) {
   if (json) {
     nlohmann::json epochs = nlohmann::json::array();
     for (const EpochReport& r : result.epochs) {
-      epochs.push_back({{"epoch", r.epoch}, {"mean_loss", r.mean_loss},
+      epochs.push_back({{"epoch", r.epoch},
+                        {"mean_loss", r.mean_loss},
                         {"validation_accuracy", r.validation_accuracy},
                         {"validation_correct", r.validation_correct},
-                        {"validation_total", r.validation_total}, {"seconds", r.seconds}});
+                        {"validation_total", r.validation_total},
+                        {"seconds", r.seconds}});
     }
-    const nlohmann::json report = {{"out", out}, {"best_epoch", result.best_epoch}, {"epochs", epochs}};
+    const nlohmann::json report = {
+        {"out", out}, {"best_epoch", result.best_epoch}, {"epochs", epochs}};
     std::printf("%s\n", report.dump(2).c_str());
   }
   return 0;

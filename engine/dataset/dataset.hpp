@@ -4,8 +4,8 @@
 //   and pcdNNNNr.png next to it;
 // - Jacquard: <name>_grasps.txt with <name>_perfect_depth.tiff and <name>_RGB.png.
 // Entries are sorted by path (GG-CNN sorts too, and splits train/validation by that order).
-#include <opencv2/core.hpp>
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -25,8 +25,8 @@ struct DatasetEntry {
 
 struct DatasetSample {
   std::string name;
-  cv::Mat depth;  // CV_32FC1 metres, full image
-  cv::Mat rgb;    // CV_8UC3 RGB order, full image; empty unless requested
+  cv::Mat depth;                           // CV_32FC1 metres, full image
+  cv::Mat rgb;                             // CV_8UC3 RGB order, full image; empty unless requested
   std::vector<GraspRectangle> rectangles;  // positive ground truth, full-image pixels
 };
 

@@ -16,9 +16,9 @@ cv::Mat Decode(const std::filesystem::path& path, int flags) {
   if (bytes.empty()) Fail(ErrorKind::kParse, path.string(), "empty file, expected an image");
   cv::Mat image;
   try {
-    image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1,
-                                 const_cast<char*>(bytes.data())),
-                         flags);
+    image = cv::imdecode(
+        cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
+        flags);
   } catch (const cv::Exception& e) {
     Fail(ErrorKind::kParse, path.string(), std::string("cannot decode image: ") + e.what());
   }
@@ -44,9 +44,15 @@ cv::Mat ReadDepthImage(const std::filesystem::path& path) {
   }
   cv::Mat depth;
   switch (image.depth()) {
-    case CV_32F: depth = image; break;
-    case CV_64F: image.convertTo(depth, CV_32F); break;
-    case CV_16U: image.convertTo(depth, CV_32F, 1e-3); break;  // millimetres -> metres
+    case CV_32F:
+      depth = image;
+      break;
+    case CV_64F:
+      image.convertTo(depth, CV_32F);
+      break;
+    case CV_16U:
+      image.convertTo(depth, CV_32F, 1e-3);
+      break;  // millimetres -> metres
     default:
       Fail(ErrorKind::kParse, path.string(),
            "expected float32 (metres) or uint16 (millimetres) depth, got OpenCV depth " +
@@ -63,7 +69,8 @@ void WriteDepthTiff(const std::filesystem::path& path, const cv::Mat& depth) {
   if (!cv::imencode(Extension(path, ".tiff"), depth, bytes)) {
     Fail(ErrorKind::kIo, path.string(), "OpenCV could not encode the depth image");
   }
-  WriteFileAtomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  WriteFileAtomic(path,
+                  std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 cv::Mat ReadRgbImage(const std::filesystem::path& path) {
@@ -76,9 +83,15 @@ cv::Mat ReadRgbImage(const std::filesystem::path& path) {
   }
   cv::Mat rgb;
   switch (eight_bit.channels()) {
-    case 1: cv::cvtColor(eight_bit, rgb, cv::COLOR_GRAY2RGB); break;
-    case 3: cv::cvtColor(eight_bit, rgb, cv::COLOR_BGR2RGB); break;
-    case 4: cv::cvtColor(eight_bit, rgb, cv::COLOR_BGRA2RGB); break;
+    case 1:
+      cv::cvtColor(eight_bit, rgb, cv::COLOR_GRAY2RGB);
+      break;
+    case 3:
+      cv::cvtColor(eight_bit, rgb, cv::COLOR_BGR2RGB);
+      break;
+    case 4:
+      cv::cvtColor(eight_bit, rgb, cv::COLOR_BGRA2RGB);
+      break;
     default:
       Fail(ErrorKind::kParse, path.string(),
            "expected 1, 3 or 4 channels, got " + std::to_string(eight_bit.channels()));
@@ -96,7 +109,8 @@ void WriteRgbImage(const std::filesystem::path& path, const cv::Mat& rgb) {
   if (!cv::imencode(Extension(path, ".png"), bgr, bytes)) {
     Fail(ErrorKind::kIo, path.string(), "OpenCV could not encode the colour image");
   }
-  WriteFileAtomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  WriteFileAtomic(path,
+                  std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace eta

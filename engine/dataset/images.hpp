@@ -1,8 +1,8 @@
 #pragma once
 // Depth and colour image files as grasp datasets store them: float32 TIFF depth in metres
 // (Cornell pcdNNNNd.tiff, Jacquard *_perfect_depth.tiff) and 8-bit colour PNG.
-#include <opencv2/core.hpp>
 #include <filesystem>
+#include <opencv2/core.hpp>
 
 namespace eta {
 

@@ -131,14 +131,16 @@ std::vector<JacquardGrasp> ParseJacquardGrasps(std::string_view text, std::strin
     bool ok = tokens.size() == 5;
     for (size_t k = 0; ok && k < 5; ++k) {
       std::string_view token = tokens[k];
-      while (!token.empty() && (token.front() == ' ' || token.front() == '\t')) token.remove_prefix(1);
-      while (!token.empty() && (token.back() == ' ' || token.back() == '\t')) token.remove_suffix(1);
+      while (!token.empty() && (token.front() == ' ' || token.front() == '\t'))
+        token.remove_prefix(1);
+      while (!token.empty() && (token.back() == ' ' || token.back() == '\t'))
+        token.remove_suffix(1);
       ok = ParseNumber(token, values[k]);
     }
     if (!ok) {
-      Fail(ErrorKind::kParse, At(where, index),
-           "expected \"x;y;theta_deg;opening;jaw_size\", got \"" + std::string(lines[index]) +
-               "\"");
+      Fail(
+          ErrorKind::kParse, At(where, index),
+          "expected \"x;y;theta_deg;opening;jaw_size\", got \"" + std::string(lines[index]) + "\"");
     }
     for (double v : values) {
       if (!std::isfinite(v)) Fail(ErrorKind::kInvalid, At(where, index), "non-finite value");
@@ -167,7 +169,8 @@ std::string FormatJacquardGrasps(const std::vector<JacquardGrasp>& grasps) {
   return text;
 }
 
-void WriteJacquardGrasps(const std::filesystem::path& path, const std::vector<JacquardGrasp>& grasps) {
+void WriteJacquardGrasps(const std::filesystem::path& path,
+                         const std::vector<JacquardGrasp>& grasps) {
   WriteFileAtomic(path, FormatJacquardGrasps(grasps));
 }
 

@@ -35,7 +35,8 @@ struct JacquardGrasp {
 std::vector<JacquardGrasp> ParseJacquardGrasps(std::string_view text, std::string_view where);
 std::vector<JacquardGrasp> ReadJacquardGrasps(const std::filesystem::path& path);
 std::string FormatJacquardGrasps(const std::vector<JacquardGrasp>& grasps);
-void WriteJacquardGrasps(const std::filesystem::path& path, const std::vector<JacquardGrasp>& grasps);
+void WriteJacquardGrasps(const std::filesystem::path& path,
+                         const std::vector<JacquardGrasp>& grasps);
 
 ImageGrasp ToImageGrasp(const JacquardGrasp& grasp);
 JacquardGrasp ToJacquardGrasp(const ImageGrasp& grasp);

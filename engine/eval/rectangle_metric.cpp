@@ -91,8 +91,7 @@ double RectangleIoU(const GraspRectangle& a, const GraspRectangle& b) {
   return std::clamp(intersection / union_area, 0.0, 1.0);
 }
 
-double RasterRectangleIoU(const GraspRectangle& a, const GraspRectangle& b,
-                          int samples_per_pixel) {
+double RasterRectangleIoU(const GraspRectangle& a, const GraspRectangle& b, int samples_per_pixel) {
   if (!Finite(a) || !Finite(b) || samples_per_pixel < 1) return 0.0;
   const Polygon pa = Counterclockwise(Corners(a)), pb = Counterclockwise(Corners(b));
   double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
@@ -144,9 +143,8 @@ GraspMatch MatchGrasp(const ImageGrasp& prediction, const std::vector<GraspRecta
 
 bool AnyGraspCorrect(const std::vector<ImageGrasp>& predictions,
                      const std::vector<GraspRectangle>& truth, const GraspMatchSettings& settings) {
-  return std::any_of(predictions.begin(), predictions.end(), [&](const ImageGrasp& g) {
-    return MatchGrasp(g, truth, settings).correct;
-  });
+  return std::any_of(predictions.begin(), predictions.end(),
+                     [&](const ImageGrasp& g) { return MatchGrasp(g, truth, settings).correct; });
 }
 
 }  // namespace eta

@@ -33,13 +33,13 @@ double RasterRectangleIoU(const GraspRectangle& a, const GraspRectangle& b, int 
 
 struct GraspMatchSettings {
   double max_angle_difference = std::numbers::pi / 6.0;  // strictly below, radians
-  double min_iou = 0.25;                                  // strictly above
+  double min_iou = 0.25;                                 // strictly above
 };
 
 struct GraspMatch {
   bool correct = false;
-  int matched_index = -1;  // best-overlap ground-truth rectangle when correct, else -1
-  double best_iou = 0.0;            // best IoU over rectangles within the angle limit
+  int matched_index = -1;              // best-overlap ground-truth rectangle when correct, else -1
+  double best_iou = 0.0;               // best IoU over rectangles within the angle limit
   double best_angle_difference = 0.0;  // angle difference of that best-IoU rectangle
 };
 

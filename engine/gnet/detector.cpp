@@ -15,13 +15,14 @@ Detection GraspDetector::Detect(const cv::Mat& depth, std::optional<cv::Point> c
                                 const cv::Mat& rgb, int top_n) {
   if (top_n < 1) Fail(ErrorKind::kInvalid, "GraspDetector", "top_n must be >= 1");
   if (depth.empty() || depth.type() != CV_32FC1) {
-    Fail(ErrorKind::kInvalid, "GraspDetector depth", "expected a non-empty CV_32FC1 image (metres)");
+    Fail(ErrorKind::kInvalid, "GraspDetector depth",
+         "expected a non-empty CV_32FC1 image (metres)");
   }
   Detection detection;
   detection.crop_origin = crop_origin.value_or(CentredCropOrigin(depth.size()));
   const int channels = network_.info().input_channels;
-  detection.input = PrepareGnetInput(depth, detection.crop_origin, channels == 4 ? rgb : cv::Mat(),
-                                     channels);
+  detection.input =
+      PrepareGnetInput(depth, detection.crop_origin, channels == 4 ? rgb : cv::Mat(), channels);
   detection.raw = network_.Forward(detection.input);
   detection.maps = PostProcessMaps(detection.raw);
   detection.grasps = DetectGrasps(detection.maps, top_n, detection.crop_origin, peaks_);

@@ -6,8 +6,8 @@
 //
 // Thread-compatible: one instance per thread (Predict reuses internal buffers); instances do not
 // share state, so several threads may each run their own. Cheap to call repeatedly.
-#include <opencv2/core.hpp>
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
 

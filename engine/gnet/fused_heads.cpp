@@ -39,8 +39,8 @@ void BuildRow(const float* y, const SubPixelLayout& l, int64_t t, float* z) {
   }
 }
 
-void HeadsRowScalar(const float* top, const float* bottom, const SubPixelLayout& l,
-                    const float* w, const float* bias, int64_t heads, float* const* out_rows) {
+void HeadsRowScalar(const float* top, const float* bottom, const SubPixelLayout& l, const float* w,
+                    const float* bias, int64_t heads, float* const* out_rows) {
   const int64_t width = l.full_cols - 1;
   for (int64_t h = 0; h < heads; ++h) {
     float* o = out_rows[h];
@@ -59,8 +59,8 @@ void HeadsRowScalar(const float* top, const float* bottom, const SubPixelLayout&
 #if ETA_HAVE_X86
 // Four heads, 16 output columns per step held in 8 registers; weights broadcast from memory.
 __attribute__((target("avx2,fma"))) void HeadsRowAvx2(const float* top, const float* bottom,
-                                                       const SubPixelLayout& l, const float* w,
-                                                       const float* bias, float* const* out_rows) {
+                                                      const SubPixelLayout& l, const float* w,
+                                                      const float* bias, float* const* out_rows) {
   const int64_t width = l.full_cols - 1;
   const int64_t channels = l.channels;
   for (int64_t q0 = 0; q0 < width; q0 += 16) {

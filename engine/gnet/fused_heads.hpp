@@ -10,13 +10,13 @@
 namespace eta::gnet_kernels {
 
 struct SubPixelLayout {
-  int64_t channels = 0;      // C: channels of Z (Y has C * stride^2)
-  int64_t stride = 1;        // s
-  int64_t padding = 0;       // crop offset p: Z row t is shuffled row t + p
-  int64_t sub_rows = 0;      // Y height
-  int64_t sub_cols = 0;      // Y width
-  int64_t full_rows = 0;     // Z height (crop)
-  int64_t full_cols = 0;     // Z width (crop)
+  int64_t channels = 0;   // C: channels of Z (Y has C * stride^2)
+  int64_t stride = 1;     // s
+  int64_t padding = 0;    // crop offset p: Z row t is shuffled row t + p
+  int64_t sub_rows = 0;   // Y height
+  int64_t sub_cols = 0;   // Y width
+  int64_t full_rows = 0;  // Z height (crop)
+  int64_t full_cols = 0;  // Z width (crop)
 };
 
 // y: [C * s * s][sub_rows][sub_cols] (one sample, contiguous); weights: [heads][C][2][2]; bias:

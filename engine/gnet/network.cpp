@@ -2,8 +2,8 @@
 #include <malloc.h>
 
 #include <algorithm>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -112,7 +112,8 @@ class PixelShuffleCropFunction : public torch::autograd::Function<PixelShuffleCr
             const float* in = phases + ((ry * s + rx) * m1 + my) * m2;
             float* o = out + rx - padding;  // o[s * mx] is column s * mx + rx - padding
             if (relu) {
-              for (int64_t mx = columns.begin[rx]; mx < columns.end[rx]; ++mx) o[s * mx] = Relu(in[mx]);
+              for (int64_t mx = columns.begin[rx]; mx < columns.end[rx]; ++mx)
+                o[s * mx] = Relu(in[mx]);
             } else {
               for (int64_t mx = columns.begin[rx]; mx < columns.end[rx]; ++mx) o[s * mx] = in[mx];
             }
@@ -158,13 +159,15 @@ class PixelShuffleCropFunction : public torch::autograd::Function<PixelShuffleCr
                 out[mx] = PassWherePositive(g[s * mx + rx], zr[s * mx + rx]);
               }
             } else {
-              for (int64_t mx = columns.begin[rx]; mx < columns.end[rx]; ++mx) out[mx] = g[s * mx + rx];
+              for (int64_t mx = columns.begin[rx]; mx < columns.end[rx]; ++mx)
+                out[mx] = g[s * mx + rx];
             }
           }
         }
       }
     });
-    return {grad_y, torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor()};
+    return {grad_y,          torch::Tensor(), torch::Tensor(),
+            torch::Tensor(), torch::Tensor(), torch::Tensor()};
   }
 };
 
@@ -172,8 +175,9 @@ class PixelShuffleCropFunction : public torch::autograd::Function<PixelShuffleCr
 
 torch::Tensor PixelShuffleCrop(const torch::Tensor& y, int64_t stride, int64_t padding,
                                int64_t out_h, int64_t out_w, bool relu) {
-  TORCH_CHECK(y.dim() == 4 && y.size(1) % (stride * stride) == 0 && y.scalar_type() == torch::kFloat,
-              "PixelShuffleCrop: expected float [N, C*s*s, H, W]");
+  TORCH_CHECK(
+      y.dim() == 4 && y.size(1) % (stride * stride) == 0 && y.scalar_type() == torch::kFloat,
+      "PixelShuffleCrop: expected float [N, C*s*s, H, W]");
   TORCH_CHECK(y.size(2) * stride >= padding + out_h && y.size(3) * stride >= padding + out_w,
               "PixelShuffleCrop: output window outside the shuffled image");
   return PixelShuffleCropFunction::apply(y, stride, padding, out_h, out_w, relu);
@@ -184,8 +188,9 @@ torch::Tensor ShuffleReluHeads(const torch::Tensor& y_in, int64_t stride, int64_
                                const torch::Tensor& heads_bias) {
   const torch::Tensor y = y_in.contiguous();
   const torch::Tensor w = heads_weight.contiguous(), b = heads_bias.contiguous();
-  TORCH_CHECK(w.dim() == 4 && w.size(2) == 2 && w.size(3) == 2 && w.size(1) * stride * stride == y.size(1),
-              "ShuffleReluHeads: heads must be 2x2 over the shuffled channels");
+  TORCH_CHECK(
+      w.dim() == 4 && w.size(2) == 2 && w.size(3) == 2 && w.size(1) * stride * stride == y.size(1),
+      "ShuffleReluHeads: heads must be 2x2 over the shuffled channels");
   gnet_kernels::SubPixelLayout layout;
   layout.channels = w.size(1);
   layout.stride = stride;
@@ -208,8 +213,8 @@ torch::Tensor ShuffleReluHeads(const torch::Tensor& y_in, int64_t stride, int64_
 }
 
 torch::Tensor TransposedConvAsSubPixel(const torch::Tensor& x, const torch::Tensor& weight,
-                                       const torch::Tensor& bias, int64_t stride,
-                                       int64_t padding, int64_t output_padding, bool relu) {
+                                       const torch::Tensor& bias, int64_t stride, int64_t padding,
+                                       int64_t output_padding, bool relu) {
   const int64_t k = weight.size(2);
   const int64_t taps = (k + stride - 1) / stride;
   const int64_t out_h = (x.size(2) - 1) * stride - 2 * padding + k + output_padding;
@@ -221,15 +226,20 @@ torch::Tensor TransposedConvAsSubPixel(const torch::Tensor& x, const torch::Tens
 }
 
 Ggcnn::Ggcnn(int input_channels) {
-  conv1 = register_module("conv1", torch::nn::Conv2d(Conv2dOptions(input_channels, 32, 9).stride(3).padding(3)));
-  conv2 = register_module("conv2", torch::nn::Conv2d(Conv2dOptions(32, 16, 5).stride(2).padding(2)));
+  conv1 = register_module(
+      "conv1", torch::nn::Conv2d(Conv2dOptions(input_channels, 32, 9).stride(3).padding(3)));
+  conv2 =
+      register_module("conv2", torch::nn::Conv2d(Conv2dOptions(32, 16, 5).stride(2).padding(2)));
   conv3 = register_module("conv3", torch::nn::Conv2d(Conv2dOptions(16, 8, 3).stride(2).padding(1)));
-  convt1 = register_module("convt1", torch::nn::ConvTranspose2d(
-                                         ConvTranspose2dOptions(8, 8, 3).stride(2).padding(1).output_padding(1)));
-  convt2 = register_module("convt2", torch::nn::ConvTranspose2d(
-                                         ConvTranspose2dOptions(8, 16, 5).stride(2).padding(2).output_padding(1)));
-  convt3 = register_module("convt3", torch::nn::ConvTranspose2d(
-                                         ConvTranspose2dOptions(16, 32, 9).stride(3).padding(3).output_padding(1)));
+  convt1 = register_module(
+      "convt1", torch::nn::ConvTranspose2d(
+                    ConvTranspose2dOptions(8, 8, 3).stride(2).padding(1).output_padding(1)));
+  convt2 = register_module(
+      "convt2", torch::nn::ConvTranspose2d(
+                    ConvTranspose2dOptions(8, 16, 5).stride(2).padding(2).output_padding(1)));
+  convt3 = register_module(
+      "convt3", torch::nn::ConvTranspose2d(
+                    ConvTranspose2dOptions(16, 32, 9).stride(3).padding(3).output_padding(1)));
   pos_output = register_module("pos_output", torch::nn::Conv2d(Conv2dOptions(32, 1, 2)));
   cos_output = register_module("cos_output", torch::nn::Conv2d(Conv2dOptions(32, 1, 2)));
   sin_output = register_module("sin_output", torch::nn::Conv2d(Conv2dOptions(32, 1, 2)));
@@ -247,8 +257,8 @@ torch::Tensor Ggcnn::Forward(const torch::Tensor& input) {
     // Inference: convt3's sub-pixel convolution, then shuffle + ReLU + heads in one pass.
     const torch::Tensor y = torch::conv2d(x, SubPixelKernel(convt3->weight, 3),
                                           convt3->bias.repeat_interleave(9), 1, 2);
-    return ShuffleReluHeads(y, 3, 3, (x.size(2) - 1) * 3 - 6 + 9 + 1, (x.size(3) - 1) * 3 - 6 + 9 + 1,
-                            HeadsWeight(heads), HeadsBias(heads));
+    return ShuffleReluHeads(y, 3, 3, (x.size(2) - 1) * 3 - 6 + 9 + 1,
+                            (x.size(3) - 1) * 3 - 6 + 9 + 1, HeadsWeight(heads), HeadsBias(heads));
   }
   x = TransposedConvAsSubPixel(x, convt3->weight, convt3->bias, 3, 3, 1, /*relu=*/true);
   // The four 2x2 heads as one 4-channel convolution (same arithmetic per output channel).
@@ -268,8 +278,8 @@ torch::Tensor Ggcnn::ForwardReference(const torch::Tensor& input) {
 }
 
 std::vector<torch::Tensor> Ggcnn::XavierInitialised() {
-  return {conv1->weight,      conv2->weight,      conv3->weight,      convt1->weight,
-          convt2->weight,     convt3->weight,     pos_output->weight, cos_output->weight,
+  return {conv1->weight,      conv2->weight,       conv3->weight,      convt1->weight,
+          convt2->weight,     convt3->weight,      pos_output->weight, cos_output->weight,
           sin_output->weight, width_output->weight};
 }
 
@@ -284,26 +294,26 @@ Ggcnn2::Ggcnn2(int input_channels) {
                                    .align_corners(true));
   };
   torch::nn::Sequential seq;
-  seq->push_back(conv(input_channels, 16, 11, 5));  // 0
-  seq->push_back(torch::nn::ReLU());                 // 1
-  seq->push_back(conv(16, 16, 5, 2));                // 2
-  seq->push_back(torch::nn::ReLU());                 // 3
+  seq->push_back(conv(input_channels, 16, 11, 5));                                 // 0
+  seq->push_back(torch::nn::ReLU());                                               // 1
+  seq->push_back(conv(16, 16, 5, 2));                                              // 2
+  seq->push_back(torch::nn::ReLU());                                               // 3
   seq->push_back(torch::nn::MaxPool2d(torch::nn::MaxPool2dOptions(2).stride(2)));  // 4
-  seq->push_back(conv(16, 16, 5, 2));                // 5
-  seq->push_back(torch::nn::ReLU());                 // 6
-  seq->push_back(conv(16, 16, 5, 2));                // 7
-  seq->push_back(torch::nn::ReLU());                 // 8
+  seq->push_back(conv(16, 16, 5, 2));                                              // 5
+  seq->push_back(torch::nn::ReLU());                                               // 6
+  seq->push_back(conv(16, 16, 5, 2));                                              // 7
+  seq->push_back(torch::nn::ReLU());                                               // 8
   seq->push_back(torch::nn::MaxPool2d(torch::nn::MaxPool2dOptions(2).stride(2)));  // 9
-  seq->push_back(conv(16, 32, 5, 4, 2));             // 10: dilated
-  seq->push_back(torch::nn::ReLU());                 // 11
-  seq->push_back(conv(32, 32, 5, 8, 4));             // 12: dilated
-  seq->push_back(torch::nn::ReLU());                 // 13
-  seq->push_back(up());                              // 14
-  seq->push_back(conv(32, 16, 3, 1));                // 15
-  seq->push_back(torch::nn::ReLU());                 // 16
-  seq->push_back(up());                              // 17
-  seq->push_back(conv(16, 16, 3, 1));                // 18
-  seq->push_back(torch::nn::ReLU());                 // 19
+  seq->push_back(conv(16, 32, 5, 4, 2));                                           // 10: dilated
+  seq->push_back(torch::nn::ReLU());                                               // 11
+  seq->push_back(conv(32, 32, 5, 8, 4));                                           // 12: dilated
+  seq->push_back(torch::nn::ReLU());                                               // 13
+  seq->push_back(up());                                                            // 14
+  seq->push_back(conv(32, 16, 3, 1));                                              // 15
+  seq->push_back(torch::nn::ReLU());                                               // 16
+  seq->push_back(up());                                                            // 17
+  seq->push_back(conv(16, 16, 3, 1));                                              // 18
+  seq->push_back(torch::nn::ReLU());                                               // 19
   features = register_module("features", seq);
   pos_output = register_module("pos_output", torch::nn::Conv2d(Conv2dOptions(16, 1, 1)));
   cos_output = register_module("cos_output", torch::nn::Conv2d(Conv2dOptions(16, 1, 1)));
@@ -336,8 +346,8 @@ std::vector<torch::Tensor> Ggcnn2::XavierInitialised() {
 
 std::shared_ptr<GnetModule> MakeModule(GnetArchitecture architecture, int input_channels) {
   if (input_channels != 1 && input_channels != 4) {
-    Fail(ErrorKind::kInvalid, "GNet", "input channels must be 1 (depth) or 4 (RGB-D), got " +
-                                          std::to_string(input_channels));
+    Fail(ErrorKind::kInvalid, "GNet",
+         "input channels must be 1 (depth) or 4 (RGB-D), got " + std::to_string(input_channels));
   }
   if (architecture == GnetArchitecture::kGgcnn) return std::make_shared<Ggcnn>(input_channels);
   return std::make_shared<Ggcnn2>(input_channels);
@@ -407,15 +417,18 @@ GnetArchitecture InferArchitecture(const StateDict& state, std::string_view sour
   if (state.Find("conv1.weight") && state.Find("convt3.weight")) return GnetArchitecture::kGgcnn;
   if (state.Find("features.0.weight")) return GnetArchitecture::kGgcnn2;
   std::string names;
-  for (size_t i = 0; i < state.tensors.size() && i < 6; ++i) names += (i ? ", " : "") + state.tensors[i].name;
+  for (size_t i = 0; i < state.tensors.size() && i < 6; ++i)
+    names += (i ? ", " : "") + state.tensors[i].name;
   Fail(ErrorKind::kInvalid, source,
        "not a GG-CNN / GG-CNN2 state dict (no conv1.weight+convt3.weight or features.0.weight; "
-       "found " + (names.empty() ? std::string("no tensors") : names) + ")");
+       "found " +
+           (names.empty() ? std::string("no tensors") : names) + ")");
 }
 
 int InferInputChannels(const StateDict& state, GnetArchitecture architecture,
                        std::string_view source) {
-  const char* first = architecture == GnetArchitecture::kGgcnn ? "conv1.weight" : "features.0.weight";
+  const char* first =
+      architecture == GnetArchitecture::kGgcnn ? "conv1.weight" : "features.0.weight";
   const NamedTensor* t = state.Find(first);
   if (t == nullptr || t->shape.size() != 4) {
     Fail(ErrorKind::kInvalid, std::string(source) + ": " + first, "missing or not a 4-d tensor");
@@ -432,7 +445,8 @@ const char* ToString(GnetArchitecture architecture) {
 GnetArchitecture ParseGnetArchitecture(std::string_view name) {
   if (name == "ggcnn") return GnetArchitecture::kGgcnn;
   if (name == "ggcnn2") return GnetArchitecture::kGgcnn2;
-  Fail(ErrorKind::kInvalid, "architecture", "expected ggcnn or ggcnn2, got '" + std::string(name) + "'");
+  Fail(ErrorKind::kInvalid, "architecture",
+       "expected ggcnn or ggcnn2, got '" + std::string(name) + "'");
 }
 
 void ConfigureTorchRuntime() {
@@ -441,7 +455,8 @@ void ConfigureTorchRuntime() {
     // Two intra-op threads (this machine's cores); ETA_TORCH_THREADS overrides, e.g. 1 when other
     // work keeps both cores busy (OpenMP's spinning barriers degrade badly when oversubscribed).
     int threads = 2;
-    if (const char* env = std::getenv("ETA_TORCH_THREADS")) threads = std::clamp(std::atoi(env), 1, 64);
+    if (const char* env = std::getenv("ETA_TORCH_THREADS"))
+      threads = std::clamp(std::atoi(env), 1, 64);
     torch::set_num_threads(threads);
     // libtorch here calls BLAS through OpenBLAS (pthread build). Its own worker threads compete
     // with OpenMP's for the same two cores and make some ops 10-30x slower; keep it serial.
@@ -491,7 +506,8 @@ GraspNetwork GraspNetwork::Load(const std::filesystem::path& path) {
       }
       if (j.at("version").get<int>() > 1) {
         Fail(ErrorKind::kUnsupported, source + ": " + kMetadataRecord,
-             "checkpoint version " + std::to_string(j.at("version").get<int>()) + " is newer than this build");
+             "checkpoint version " + std::to_string(j.at("version").get<int>()) +
+                 " is newer than this build");
       }
       info.architecture = ParseGnetArchitecture(j.at("architecture").get<std::string>());
       info.input_channels = j.at("input_channels").get<int>();
@@ -598,7 +614,8 @@ void GraspNetwork::ImportStateDict(const StateDict& state, std::string_view sour
            "shape " + t->ShapeString() + ", expected " + wanted.ShapeString());
     }
     for (float v : t->values) {
-      if (!std::isfinite(v)) Fail(ErrorKind::kInvalid, where + ": '" + p.key() + "'", "holds NaN/inf");
+      if (!std::isfinite(v))
+        Fail(ErrorKind::kInvalid, where + ": '" + p.key() + "'", "holds NaN/inf");
     }
     p.value().copy_(torch::from_blob(const_cast<float*>(t->values.data()), t->shape));
   }

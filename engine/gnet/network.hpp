@@ -8,10 +8,10 @@
 //
 // One instance per thread: Forward reuses internal buffers. Instances are independent (Clone()
 // copies the weights).
-#include <opencv2/core.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <string_view>
 #include <vector>

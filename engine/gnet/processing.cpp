@@ -96,7 +96,8 @@ std::vector<cv::Mat> NormaliseRgb(const cv::Mat& rgb) {
 std::vector<cv::Mat> PrepareGnetInput(const cv::Mat& depth, cv::Point crop_origin,
                                       const cv::Mat& rgb, int channels) {
   if (channels != 1 && channels != 4) {
-    Fail(ErrorKind::kInvalid, "GNet input", "channels must be 1 or 4, got " + std::to_string(channels));
+    Fail(ErrorKind::kInvalid, "GNet input",
+         "channels must be 1 or 4, got " + std::to_string(channels));
   }
   if (depth.empty() || depth.type() != CV_32FC1) {
     Fail(ErrorKind::kInvalid, "depth", "expected a non-empty CV_32FC1 image (metres)");
@@ -105,7 +106,8 @@ std::vector<cv::Mat> PrepareGnetInput(const cv::Mat& depth, cv::Point crop_origi
   const cv::Rect window(crop_origin.x, crop_origin.y, kGnetCropSize, kGnetCropSize);
   std::vector<cv::Mat> planes = {NormaliseDepth(InpaintDepth(depth(window)))};
   if (channels == 4) {
-    if (rgb.empty()) Fail(ErrorKind::kInvalid, "rgb", "this network takes RGB-D input: an RGB image is required");
+    if (rgb.empty())
+      Fail(ErrorKind::kInvalid, "rgb", "this network takes RGB-D input: an RGB image is required");
     if (rgb.size() != depth.size()) {
       Fail(ErrorKind::kInvalid, "rgb", "colour and depth image sizes differ");
     }
@@ -161,11 +163,13 @@ std::vector<cv::Point> PeakLocalMax(const cv::Mat& image, const PeakSettings& se
   if (image.empty() || image.type() != CV_32FC1) {
     Fail(ErrorKind::kInvalid, "peak_local_max", "expected a non-empty CV_32FC1 image");
   }
-  if (settings.min_distance < 1) Fail(ErrorKind::kInvalid, "peak_local_max", "min_distance must be >= 1");
+  if (settings.min_distance < 1)
+    Fail(ErrorKind::kInvalid, "peak_local_max", "min_distance must be >= 1");
   if (num_peaks <= 0) return {};
   const int d = settings.min_distance;
   cv::Mat local_max;
-  cv::dilate(image, local_max, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * d + 1, 2 * d + 1)),
+  cv::dilate(image, local_max,
+             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * d + 1, 2 * d + 1)),
              cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
   struct Candidate {
     float value;

@@ -59,8 +59,8 @@ struct GraspMaps {
 GraspMaps PostProcessMaps(const GnetRawMaps& raw);
 
 struct PeakSettings {
-  int min_distance = 20;        // peak_local_max min_distance (also the excluded border)
-  double threshold_abs = 0.2;   // strictly above
+  int min_distance = 20;       // peak_local_max min_distance (also the excluded border)
+  double threshold_abs = 0.2;  // strictly above
 };
 
 // skimage.feature.peak_local_max(image, min_distance, threshold_abs, num_peaks), scikit-image

@@ -20,14 +20,25 @@ struct Value;
 using ValuePtr = std::shared_ptr<Value>;
 
 struct Value {
-  enum class Kind { kNone, kBool, kInt, kFloat, kString, kTuple, kList, kDict, kGlobal, kStorage,
-                    kTensor };
+  enum class Kind {
+    kNone,
+    kBool,
+    kInt,
+    kFloat,
+    kString,
+    kTuple,
+    kList,
+    kDict,
+    kGlobal,
+    kStorage,
+    kTensor
+  };
   Kind kind = Kind::kNone;
   bool boolean = false;
   int64_t integer = 0;
   double real = 0.0;
-  std::string text;                 // string; "module.name" for a global; storage type
-  std::vector<ValuePtr> items;      // tuple / list
+  std::string text;             // string; "module.name" for a global; storage type
+  std::vector<ValuePtr> items;  // tuple / list
   std::vector<std::pair<ValuePtr, ValuePtr>> entries;  // dict (OrderedDict keeps order too)
   bool ordered_dict = false;
   // storage
@@ -47,24 +58,35 @@ ValuePtr Make(Value::Kind kind) {
 
 const char* KindName(Value::Kind kind) {
   switch (kind) {
-    case Value::Kind::kNone: return "None";
-    case Value::Kind::kBool: return "bool";
-    case Value::Kind::kInt: return "int";
-    case Value::Kind::kFloat: return "float";
-    case Value::Kind::kString: return "str";
-    case Value::Kind::kTuple: return "tuple";
-    case Value::Kind::kList: return "list";
-    case Value::Kind::kDict: return "dict";
-    case Value::Kind::kGlobal: return "global";
-    case Value::Kind::kStorage: return "storage";
-    case Value::Kind::kTensor: return "tensor";
+    case Value::Kind::kNone:
+      return "None";
+    case Value::Kind::kBool:
+      return "bool";
+    case Value::Kind::kInt:
+      return "int";
+    case Value::Kind::kFloat:
+      return "float";
+    case Value::Kind::kString:
+      return "str";
+    case Value::Kind::kTuple:
+      return "tuple";
+    case Value::Kind::kList:
+      return "list";
+    case Value::Kind::kDict:
+      return "dict";
+    case Value::Kind::kGlobal:
+      return "global";
+    case Value::Kind::kStorage:
+      return "storage";
+    case Value::Kind::kTensor:
+      return "tensor";
   }
   return "?";
 }
 
 const std::set<std::string>& StorageTypes() {
   static const std::set<std::string> types = {
-      "torch.FloatStorage", "torch.DoubleStorage", "torch.HalfStorage", "torch.BFloat16Storage",
+      "torch.FloatStorage", "torch.DoubleStorage", "torch.HalfStorage",  "torch.BFloat16Storage",
       "torch.LongStorage",  "torch.IntStorage",    "torch.ShortStorage", "torch.CharStorage",
       "torch.ByteStorage",  "torch.BoolStorage"};
   return types;
@@ -72,7 +94,8 @@ const std::set<std::string>& StorageTypes() {
 
 class PickleReader {
  public:
-  PickleReader(std::string_view bytes, std::string where) : bytes_(bytes), where_(std::move(where)) {}
+  PickleReader(std::string_view bytes, std::string where)
+      : bytes_(bytes), where_(std::move(where)) {}
 
   ValuePtr Run() {
     while (true) {
@@ -81,11 +104,14 @@ class PickleReader {
       switch (op) {
         case 0x80: {  // PROTO
           const uint8_t version = Byte();
-          if (version > 5) FailAt(at, ErrorKind::kUnsupported, "pickle protocol " + std::to_string(version));
+          if (version > 5)
+            FailAt(at, ErrorKind::kUnsupported, "pickle protocol " + std::to_string(version));
           break;
         }
-        case 0x95: Take(8); break;  // FRAME (protocol 4): a length hint only
-        case 'c': {                 // GLOBAL "module\nname\n"
+        case 0x95:
+          Take(8);
+          break;     // FRAME (protocol 4): a length hint only
+        case 'c': {  // GLOBAL "module\nname\n"
           const std::string module = Line();
           const std::string name = Line();
           Push(Global(at, module + "." + name));
@@ -99,25 +125,36 @@ class PickleReader {
           Push(Global(at, module->text + "." + name->text));
           break;
         }
-        case '(': marks_.push_back(stack_.size()); break;
-        case ')': Push(Make(Value::Kind::kTuple)); break;
+        case '(':
+          marks_.push_back(stack_.size());
+          break;
+        case ')':
+          Push(Make(Value::Kind::kTuple));
+          break;
         case 't': {
           auto tuple = Make(Value::Kind::kTuple);
           tuple->items = PopToMark(at);
           Push(tuple);
           break;
         }
-        case 0x85: case 0x86: case 0x87: {  // TUPLE1..3
+        case 0x85:
+        case 0x86:
+        case 0x87: {  // TUPLE1..3
           const size_t n = op - 0x84;
-          if (stack_.size() < n + (marks_.empty() ? 0 : marks_.back())) FailAt(at, ErrorKind::kParse, "stack underflow in TUPLE" + std::to_string(n));
+          if (stack_.size() < n + (marks_.empty() ? 0 : marks_.back()))
+            FailAt(at, ErrorKind::kParse, "stack underflow in TUPLE" + std::to_string(n));
           auto tuple = Make(Value::Kind::kTuple);
           tuple->items.assign(stack_.end() - static_cast<long>(n), stack_.end());
           stack_.resize(stack_.size() - n);
           Push(tuple);
           break;
         }
-        case '}': Push(Make(Value::Kind::kDict)); break;
-        case ']': Push(Make(Value::Kind::kList)); break;
+        case '}':
+          Push(Make(Value::Kind::kDict));
+          break;
+        case ']':
+          Push(Make(Value::Kind::kList));
+          break;
         case 'a': {
           const ValuePtr item = Pop();
           Expect(Top(at), Value::Kind::kList, at, "APPEND target");
@@ -137,7 +174,8 @@ class PickleReader {
         }
         case 'u': {
           auto items = PopToMark(at);
-          if (items.size() % 2 != 0) FailAt(at, ErrorKind::kParse, "SETITEMS with an odd number of items");
+          if (items.size() % 2 != 0)
+            FailAt(at, ErrorKind::kParse, "SETITEMS with an odd number of items");
           const ValuePtr dict = Top(at);
           for (size_t i = 0; i < items.size(); i += 2) SetItem(at, dict, items[i], items[i + 1]);
           break;
@@ -163,14 +201,30 @@ class PickleReader {
           Push(Reduce(at, callable, args));
           break;
         }
-        case 'Q': Push(PersistentLoad(at, Pop())); break;
-        case 'q': Memo(Byte(), at); break;
-        case 'r': Memo(U32(), at); break;
-        case 0x94: Memo(memo_.size(), at); break;  // MEMOIZE
-        case 'h': Push(Recall(Byte(), at)); break;
-        case 'j': Push(Recall(U32(), at)); break;
-        case 'J': Push(Int(static_cast<int32_t>(U32()))); break;
-        case 'K': Push(Int(Byte())); break;
+        case 'Q':
+          Push(PersistentLoad(at, Pop()));
+          break;
+        case 'q':
+          Memo(Byte(), at);
+          break;
+        case 'r':
+          Memo(U32(), at);
+          break;
+        case 0x94:
+          Memo(memo_.size(), at);
+          break;  // MEMOIZE
+        case 'h':
+          Push(Recall(Byte(), at));
+          break;
+        case 'j':
+          Push(Recall(U32(), at));
+          break;
+        case 'J':
+          Push(Int(static_cast<int32_t>(U32())));
+          break;
+        case 'K':
+          Push(Int(Byte()));
+          break;
         case 'M': {
           const uint32_t lo = Byte(), hi = Byte();
           Push(Int(static_cast<int64_t>(lo | (hi << 8))));
@@ -181,8 +235,10 @@ class PickleReader {
           if (n > 8) FailAt(at, ErrorKind::kUnsupported, "integer wider than 64 bits");
           const std::string_view raw = Take(n);
           uint64_t value = 0;
-          for (size_t i = 0; i < n; ++i) value |= static_cast<uint64_t>(static_cast<uint8_t>(raw[i])) << (8 * i);
-          if (n > 0 && n < 8 && (static_cast<uint8_t>(raw[n - 1]) & 0x80)) value |= ~uint64_t{0} << (8 * n);
+          for (size_t i = 0; i < n; ++i)
+            value |= static_cast<uint64_t>(static_cast<uint8_t>(raw[i])) << (8 * i);
+          if (n > 0 && n < 8 && (static_cast<uint8_t>(raw[n - 1]) & 0x80))
+            value |= ~uint64_t{0} << (8 * n);
           Push(Int(static_cast<int64_t>(value)));
           break;
         }
@@ -195,15 +251,22 @@ class PickleReader {
           Push(v);
           break;
         }
-        case 'X': Push(String(Take(U32()))); break;
-        case 0x8c: Push(String(Take(Byte()))); break;
+        case 'X':
+          Push(String(Take(U32())));
+          break;
+        case 0x8c:
+          Push(String(Take(Byte())));
+          break;
         case 0x8d: {
           const uint64_t lo = U32(), hi = U32();
           Push(String(Take(lo | (hi << 32))));
           break;
         }
-        case 'N': Push(Make(Value::Kind::kNone)); break;
-        case 0x88: case 0x89: {
+        case 'N':
+          Push(Make(Value::Kind::kNone));
+          break;
+        case 0x88:
+        case 0x89: {
           auto v = Make(Value::Kind::kBool);
           v->boolean = op == 0x88;
           Push(v);
@@ -211,7 +274,8 @@ class PickleReader {
         }
         case '.': {
           if (stack_.size() != 1 || !marks_.empty()) {
-            FailAt(at, ErrorKind::kParse, "STOP with " + std::to_string(stack_.size()) + " values on the stack");
+            FailAt(at, ErrorKind::kParse,
+                   "STOP with " + std::to_string(stack_.size()) + " values on the stack");
           }
           return stack_.back();
         }
@@ -295,7 +359,8 @@ class PickleReader {
   }
   void Expect(const ValuePtr& v, Value::Kind kind, size_t at, const std::string& what) const {
     if (v->kind != kind) {
-      FailAt(at, ErrorKind::kParse, what + " is a " + KindName(v->kind) + ", expected " + KindName(kind));
+      FailAt(at, ErrorKind::kParse,
+             what + " is a " + KindName(v->kind) + ", expected " + KindName(kind));
     }
   }
 
@@ -336,7 +401,8 @@ class PickleReader {
     }
     Expect(args, Value::Kind::kTuple, at, "REDUCE arguments");
     if (callable->text == "collections.OrderedDict") {
-      if (!args->items.empty()) FailAt(at, ErrorKind::kUnsupported, "OrderedDict built with arguments");
+      if (!args->items.empty())
+        FailAt(at, ErrorKind::kUnsupported, "OrderedDict built with arguments");
       auto dict = Make(Value::Kind::kDict);
       dict->ordered_dict = true;
       return dict;
@@ -377,7 +443,8 @@ class PickleReader {
     if (pid->kind != Value::Kind::kTuple || p.size() != 5 || p[0]->kind != Value::Kind::kString ||
         p[0]->text != "storage" || p[1]->kind != Value::Kind::kGlobal ||
         StorageTypes().count(p[1]->text) == 0 || p[2]->kind != Value::Kind::kString ||
-        p[3]->kind != Value::Kind::kString || p[4]->kind != Value::Kind::kInt || p[4]->integer < 0) {
+        p[3]->kind != Value::Kind::kString || p[4]->kind != Value::Kind::kInt ||
+        p[4]->integer < 0) {
       FailAt(at, ErrorKind::kParse,
              "persistent id is not ('storage', storage_type, key, location, numel)");
     }
@@ -413,7 +480,8 @@ class PickleWriter {
     out_ += s;
   }
   void Int(int64_t v) {
-    if (v < INT32_MIN || v > INT32_MAX) Fail(ErrorKind::kResource, "state dict", "integer too large");
+    if (v < INT32_MIN || v > INT32_MAX)
+      Fail(ErrorKind::kResource, "state dict", "integer too large");
     Op('J');
     U32(static_cast<uint32_t>(static_cast<int32_t>(v)));
   }
@@ -483,7 +551,8 @@ StateDict ParseStateDictPickle(std::string_view pickle,
     const std::string entry = source + ": entry '" + name + "'";
     if (!names.insert(name).second) Fail(ErrorKind::kInvalid, entry, "duplicate key");
     if (value->kind != Value::Kind::kTensor) {
-      Fail(ErrorKind::kInvalid, entry, std::string("is a ") + KindName(value->kind) + ", expected a tensor");
+      Fail(ErrorKind::kInvalid, entry,
+           std::string("is a ") + KindName(value->kind) + ", expected a tensor");
     }
     const Value& storage = *value->storage;
     if (storage.text != "torch.FloatStorage") {
@@ -505,7 +574,8 @@ StateDict ParseStateDictPickle(std::string_view pickle,
     tensor.shape = value->sizes;
     int64_t numel = 1, last = value->offset;
     for (size_t d = 0; d < value->sizes.size(); ++d) {
-      if (value->sizes[d] < 0 || value->strides[d] < 0) Fail(ErrorKind::kInvalid, entry, "negative size or stride");
+      if (value->sizes[d] < 0 || value->strides[d] < 0)
+        Fail(ErrorKind::kInvalid, entry, "negative size or stride");
       numel *= value->sizes[d];
       if (value->sizes[d] > 0) last += (value->sizes[d] - 1) * value->strides[d];
     }
@@ -545,7 +615,8 @@ std::string SerializeStateDictPickle(const StateDict& state) {
            "holds " + std::to_string(t.values.size()) + " values for shape " + t.ShapeString());
     }
     std::vector<int64_t> strides(t.shape.size(), 1);
-    for (size_t d = t.shape.size(); d-- > 1;) strides[d - 1] = strides[d] * std::max<int64_t>(t.shape[d], 1);
+    for (size_t d = t.shape.size(); d-- > 1;)
+      strides[d - 1] = strides[d] * std::max<int64_t>(t.shape[d], 1);
     w.Unicode(t.name);
     w.Global("torch._utils", "_rebuild_tensor_v2");
     w.Op('(');
@@ -588,7 +659,8 @@ StateDictArchive ReadStateDictArchive(const std::filesystem::path& path) {
     std::istringstream stream(bytes);
     caffe2::serialize::PyTorchStreamReader reader(&stream);
     auto record = [&](const std::string& name) -> std::string {
-      if (!reader.hasRecord(name)) Fail(ErrorKind::kParse, where, "archive has no record '" + name + "'");
+      if (!reader.hasRecord(name))
+        Fail(ErrorKind::kParse, where, "archive has no record '" + name + "'");
       auto [data, size] = reader.getRecord(name);
       return std::string(static_cast<const char*>(data.get()), size);
     };
@@ -598,14 +670,15 @@ StateDictArchive ReadStateDictArchive(const std::filesystem::path& path) {
     const std::string pickle = record("data.pkl");
     archive.state = ParseStateDictPickle(pickle, record, where);
     for (const std::string& name : reader.getAllRecords()) {
-      if (name == "data.pkl" || name == "version" || name == "byteorder" || name.rfind("data/", 0) == 0 ||
-          name.rfind(".data/", 0) == 0) {
+      if (name == "data.pkl" || name == "version" || name == "byteorder" ||
+          name.rfind("data/", 0) == 0 || name.rfind(".data/", 0) == 0) {
         continue;
       }
       archive.extra_records[name] = record(name);
     }
   } catch (const c10::Error& e) {
-    Fail(ErrorKind::kParse, where, "corrupt or truncated archive: " + FirstLine(e.what_without_backtrace()));
+    Fail(ErrorKind::kParse, where,
+         "corrupt or truncated archive: " + FirstLine(e.what_without_backtrace()));
   }
   return archive;
 }
@@ -632,7 +705,8 @@ void WriteStateDictArchive(const std::filesystem::path& path, const StateDict& s
     }
     writer.writeEndOfFile();
   } catch (const c10::Error& e) {
-    Fail(ErrorKind::kIo, path.string(), "cannot build archive: " + FirstLine(e.what_without_backtrace()));
+    Fail(ErrorKind::kIo, path.string(),
+         "cannot build archive: " + FirstLine(e.what_without_backtrace()));
   }
   WriteFileAtomic(path, bytes);
 }

@@ -182,7 +182,8 @@ GnetSample MakeGnetSample(const DatasetSample& sample, DatasetLayout layout, int
 
   // Rectangles: into window pixels, then through the same steps as the pixels.
   std::vector<GraspRectangle> rectangles;
-  for (const auto& r : sample.rectangles) rectangles.push_back(MapAxes(r, 1, -window.x, 1, -window.y));
+  for (const auto& r : sample.rectangles)
+    rectangles.push_back(MapAxes(r, 1, -window.x, 1, -window.y));
 
   // Depth: crop -> inpaint -> rotate -> normalise -> zoom -> resize (GG-CNN's order).
   cv::Mat depth = Rotate(InpaintDepth(sample.depth(window)), augmentation.quarter_turns);

@@ -63,8 +63,8 @@ torch::Tensor SubPixelKernel(const torch::Tensor& weight, int64_t stride);
 // conv_transpose2d(x, weight, bias, stride, padding, output_padding) [then ReLU] computed as
 // crop(pixel_shuffle(conv2d(x, SubPixelKernel(weight), bias repeated, padding T-1))).
 torch::Tensor TransposedConvAsSubPixel(const torch::Tensor& x, const torch::Tensor& weight,
-                                       const torch::Tensor& bias, int64_t stride,
-                                       int64_t padding, int64_t output_padding, bool relu = false);
+                                       const torch::Tensor& bias, int64_t stride, int64_t padding,
+                                       int64_t output_padding, bool relu = false);
 // [relu](pixel_shuffle(y, stride)[:, :, padding : padding + out_h, padding : padding + out_w]) in
 // one pass (and one pass back): an autograd op of our own, since torch's pixel_shuffle backward
 // is very slow. ReLU's gradient passes where the output is > 0, as torch's does.

@@ -17,15 +17,17 @@ constexpr int64_t kMicroBatch = 2;
 
 std::vector<std::string> PrefixesFor(TrainableSet set, GnetArchitecture architecture) {
   switch (set) {
-    case TrainableSet::kAll: return {""};
-    case TrainableSet::kHeads: return {"pos_output.", "cos_output.", "sin_output.", "width_output."};
+    case TrainableSet::kAll:
+      return {""};
+    case TrainableSet::kHeads:
+      return {"pos_output.", "cos_output.", "sin_output.", "width_output."};
     case TrainableSet::kDecoder:
       if (architecture == GnetArchitecture::kGgcnn) {
-        return {"convt1.", "convt2.", "convt3.", "pos_output.", "cos_output.", "sin_output.",
-                "width_output."};
+        return {"convt1.",     "convt2.",     "convt3.",      "pos_output.",
+                "cos_output.", "sin_output.", "width_output."};
       }
-      return {"features.15.", "features.18.", "pos_output.", "cos_output.", "sin_output.",
-              "width_output."};
+      return {"features.15.", "features.18.", "pos_output.",
+              "cos_output.",  "sin_output.",  "width_output."};
   }
   return {""};
 }
@@ -57,14 +59,16 @@ torch::Tensor Stack(const std::vector<const TrainingSample*>& batch, size_t begi
         Fail(ErrorKind::kInvalid, "training sample " + std::to_string(i), "holds NaN/inf");
       }
       float* dst = data + (((i - begin) * planes + c) * kSize) * kSize;
-      for (int r = 0; r < kSize; ++r) std::memcpy(dst + r * kSize, m.ptr<float>(r), kSize * sizeof(float));
+      for (int r = 0; r < kSize; ++r)
+        std::memcpy(dst + r * kSize, m.ptr<float>(r), kSize * sizeof(float));
     }
   }
   return out;
 }
 
 // Smooth L1 per map (mean over pixels and samples), as the paper's Eq. 1.
-std::array<torch::Tensor, 4> MapLosses(const torch::Tensor& prediction, const torch::Tensor& target) {
+std::array<torch::Tensor, 4> MapLosses(const torch::Tensor& prediction,
+                                       const torch::Tensor& target) {
   std::array<torch::Tensor, 4> losses;
   for (int64_t k = 0; k < 4; ++k) {
     losses[k] = torch::smooth_l1_loss(prediction.select(1, k), target.select(1, k));
@@ -76,9 +80,12 @@ std::array<torch::Tensor, 4> MapLosses(const torch::Tensor& prediction, const to
 
 const char* ToString(TrainableSet set) {
   switch (set) {
-    case TrainableSet::kAll: return "all";
-    case TrainableSet::kDecoder: return "decoder";
-    case TrainableSet::kHeads: return "heads";
+    case TrainableSet::kAll:
+      return "all";
+    case TrainableSet::kDecoder:
+      return "decoder";
+    case TrainableSet::kHeads:
+      return "heads";
   }
   return "all";
 }
@@ -87,7 +94,8 @@ TrainableSet ParseTrainableSet(const std::string& name) {
   if (name == "all") return TrainableSet::kAll;
   if (name == "decoder") return TrainableSet::kDecoder;
   if (name == "heads") return TrainableSet::kHeads;
-  Fail(ErrorKind::kInvalid, "trainable parameters", "expected all, decoder or heads, got '" + name + "'");
+  Fail(ErrorKind::kInvalid, "trainable parameters",
+       "expected all, decoder or heads, got '" + name + "'");
 }
 
 struct GnetTrainer::Impl {
@@ -99,7 +107,8 @@ struct GnetTrainer::Impl {
   std::unique_ptr<torch::optim::Adam> optimiser;
   std::mt19937_64 rng;
 
-  Impl(GraspNetwork& net, TrainerSettings s) : network(net), settings(std::move(s)), rng(settings.seed) {}
+  Impl(GraspNetwork& net, TrainerSettings s)
+      : network(net), settings(std::move(s)), rng(settings.seed) {}
 
   torchnet::GnetModule& module() { return *network.impl().module; }
   int channels() const { return network.info().input_channels; }
@@ -137,9 +146,9 @@ GnetTrainer::GnetTrainer(GraspNetwork& network, TrainerSettings settings)
       s.trainable_prefixes.empty() ? PrefixesFor(s.trainable, network.info().architecture)
                                    : s.trainable_prefixes;
   for (auto& p : impl_->module().named_parameters()) {
-    const bool train = std::any_of(prefixes.begin(), prefixes.end(), [&](const std::string& prefix) {
-      return p.key().rfind(prefix, 0) == 0;
-    });
+    const bool train =
+        std::any_of(prefixes.begin(), prefixes.end(),
+                    [&](const std::string& prefix) { return p.key().rfind(prefix, 0) == 0; });
     p.value().set_requires_grad(train);
     if (train) {
       impl_->names.push_back(p.key());
@@ -181,7 +190,8 @@ std::vector<double> GnetTrainer::Fit(const std::vector<TrainingSample>& samples,
   std::vector<double> losses;
   std::vector<size_t> order;
   size_t next = 0;
-  const size_t batch_size = std::min(samples.size(), static_cast<size_t>(impl_->settings.batch_size));
+  const size_t batch_size =
+      std::min(samples.size(), static_cast<size_t>(impl_->settings.batch_size));
   for (int step = 0; step < steps; ++step) {
     std::vector<const TrainingSample*> batch;
     while (batch.size() < batch_size) {

@@ -36,12 +36,14 @@ PretrainResult PretrainGnet(const GraspDataset& dataset, const PretrainSettings&
     Fail(ErrorKind::kInvalid, "training", "train fraction must be in (0, 1]");
   }
   const size_t split = SplitIndex(dataset.size(), settings.train_fraction);
-  if (split == 0) Fail(ErrorKind::kInvalid, dataset.folder().string(), "no training samples in the split");
+  if (split == 0)
+    Fail(ErrorKind::kInvalid, dataset.folder().string(), "no training samples in the split");
 
-  GraspNetwork network = GraspNetwork::Create(settings.architecture, settings.input_channels, settings.seed);
-  network.mutable_info().training_data = dataset.folder().string() + " (" + ToString(dataset.layout()) +
-                                         ", first " + std::to_string(split) + " of " +
-                                         std::to_string(dataset.size()) + " samples)";
+  GraspNetwork network =
+      GraspNetwork::Create(settings.architecture, settings.input_channels, settings.seed);
+  network.mutable_info().training_data =
+      dataset.folder().string() + " (" + ToString(dataset.layout()) + ", first " +
+      std::to_string(split) + " of " + std::to_string(dataset.size()) + " samples)";
   TrainerSettings trainer_settings;
   trainer_settings.learning_rate = settings.learning_rate;
   trainer_settings.batch_size = settings.batch_size;
@@ -51,9 +53,10 @@ PretrainResult PretrainGnet(const GraspDataset& dataset, const PretrainSettings&
   std::uniform_int_distribution<int> turns(0, 3);
   std::uniform_real_distribution<double> zoom(0.5, 1.0);
 
-  const int batches = settings.batches_per_epoch > 0
-                          ? settings.batches_per_epoch
-                          : static_cast<int>((split + settings.batch_size - 1) / settings.batch_size);
+  const int batches =
+      settings.batches_per_epoch > 0
+          ? settings.batches_per_epoch
+          : static_cast<int>((split + settings.batch_size - 1) / settings.batch_size);
   PretrainResult result{network.Clone(), 0, {}};
   double best_accuracy = -1.0;
   std::vector<size_t> order;
@@ -77,7 +80,8 @@ PretrainResult PretrainGnet(const GraspDataset& dataset, const PretrainSettings&
             augmentation.quarter_turns = turns(augment_rng);
             augmentation.zoom = zoom(augment_rng);
           }
-          batch.push_back(LoadTrainingSample(dataset, order[next++], settings.input_channels, augmentation));
+          batch.push_back(
+              LoadTrainingSample(dataset, order[next++], settings.input_channels, augmentation));
         }
         std::vector<const TrainingSample*> pointers;
         for (const auto& s : batch) pointers.push_back(&s);
@@ -95,10 +99,12 @@ PretrainResult PretrainGnet(const GraspDataset& dataset, const PretrainSettings&
       report.validation_total = validation.total;
       report.validation_accuracy = validation.accuracy;
     }
-    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     network.mutable_info().epochs = epoch;
-    // Keep the best validation epoch (the reference saves on every IoU improvement).
-    if (split == dataset.size() || report.validation_accuracy > best_accuracy) {
+    // Keep the best validation epoch (the reference saves on every IoU improvement; on a tie the
+    // later, longer-trained epoch wins).
+    if (split == dataset.size() || report.validation_accuracy >= best_accuracy) {
       best_accuracy = report.validation_accuracy;
       result.network = network.Clone();
       result.best_epoch = epoch;

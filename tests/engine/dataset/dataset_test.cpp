@@ -1,8 +1,8 @@
 #include "engine/dataset/dataset.hpp"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 #include <unistd.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -45,7 +45,8 @@ void ExpectError(F&& f, ErrorKind kind, std::initializer_list<std::string> parts
     FAIL() << "expected an eta::Error";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), kind) << e.what();
-    for (const auto& part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    for (const auto& part : parts)
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
   }
 }
 
@@ -100,7 +101,8 @@ TEST(Cornell, WriteReadRoundTripIsExact) {
 }
 
 TEST(Jacquard, ParsesAndConvertsAngleLikeGgcnn) {
-  const auto grasps = ParseJacquardGrasps("553.0;418.0;30.0;41.0;20.0\n10;20;-90;5;2\n", "a_grasps.txt");
+  const auto grasps =
+      ParseJacquardGrasps("553.0;418.0;30.0;41.0;20.0\n10;20;-90;5;2\n", "a_grasps.txt");
   ASSERT_EQ(grasps.size(), 2u);
   EXPECT_DOUBLE_EQ(grasps[0].x, 553);
   EXPECT_DOUBLE_EQ(grasps[0].jaw, 20);
@@ -116,8 +118,8 @@ TEST(Jacquard, ParsesAndConvertsAngleLikeGgcnn) {
 }
 
 TEST(Jacquard, MalformedLineNamesFileAndLine) {
-  ExpectError([] { ParseJacquardGrasps("1;2;3;4;5\n1;2;3;4\n", "b_grasps.txt"); }, ErrorKind::kParse,
-              {"b_grasps.txt:2"});
+  ExpectError([] { ParseJacquardGrasps("1;2;3;4;5\n1;2;3;4\n", "b_grasps.txt"); },
+              ErrorKind::kParse, {"b_grasps.txt:2"});
   ExpectError([] { ParseJacquardGrasps("1;2;x;4;5\n", "c_grasps.txt"); }, ErrorKind::kParse,
               {"c_grasps.txt:1"});
   ExpectError([] { ParseJacquardGrasps("1;2;3;-4;5\n", "d_grasps.txt"); }, ErrorKind::kInvalid,
@@ -154,13 +156,16 @@ TEST(Images, DepthTiffRoundTripAndErrors) {
   WriteFileAtomic(truncated, bytes.substr(0, bytes.size() / 3));
   ExpectError([&] { ReadDepthImage(truncated); }, ErrorKind::kParse, {"truncated.tiff"});
   WriteFileAtomic(dir.path() / "garbage.tiff", "not an image at all");
-  ExpectError([&] { ReadDepthImage(dir.path() / "garbage.tiff"); }, ErrorKind::kParse, {"garbage.tiff"});
-  ExpectError([&] { ReadDepthImage(dir.path() / "none.tiff"); }, ErrorKind::kNotFound, {"none.tiff"});
+  ExpectError([&] { ReadDepthImage(dir.path() / "garbage.tiff"); }, ErrorKind::kParse,
+              {"garbage.tiff"});
+  ExpectError([&] { ReadDepthImage(dir.path() / "none.tiff"); }, ErrorKind::kNotFound,
+              {"none.tiff"});
 
   // A colour image is not depth: wrong channel count.
   cv::Mat colour(10, 10, CV_8UC3, cv::Scalar(1, 2, 3));
   WriteRgbImage(dir.path() / "colour.png", colour);
-  ExpectError([&] { ReadDepthImage(dir.path() / "colour.png"); }, ErrorKind::kParse, {"colour.png", "channel"});
+  ExpectError([&] { ReadDepthImage(dir.path() / "colour.png"); }, ErrorKind::kParse,
+              {"colour.png", "channel"});
 
   // 16-bit PNG depth is millimetres.
   cv::Mat millimetres(5, 5, CV_16UC1, cv::Scalar(1234));
@@ -175,7 +180,8 @@ TEST(Images, RgbIsReadInRgbOrder) {
   const cv::Mat back = ReadRgbImage(dir.path() / "x.png");
   EXPECT_EQ(back.at<cv::Vec3b>(1, 1), cv::Vec3b(200, 100, 50));
   // On disk (OpenCV BGR) the first channel is blue.
-  EXPECT_EQ(cv::imread((dir.path() / "x.png").string()).at<cv::Vec3b>(1, 1), cv::Vec3b(50, 100, 200));
+  EXPECT_EQ(cv::imread((dir.path() / "x.png").string()).at<cv::Vec3b>(1, 1),
+            cv::Vec3b(50, 100, 200));
 }
 
 TEST(Dataset, OpensCornellLayoutSorted) {
@@ -184,8 +190,10 @@ TEST(Dataset, OpensCornellLayoutSorted) {
     const fs::path folder = dir.path() / "01";
     fs::create_directories(folder);
     WriteText(folder / (std::string("pcd") + id + "cpos.txt"), "10 10\n20 10\n20 15\n10 15\n");
-    WriteDepthTiff(folder / (std::string("pcd") + id + "d.tiff"), cv::Mat(8, 8, CV_32FC1, cv::Scalar(0.5)));
-    WriteRgbImage(folder / (std::string("pcd") + id + "r.png"), cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)));
+    WriteDepthTiff(folder / (std::string("pcd") + id + "d.tiff"),
+                   cv::Mat(8, 8, CV_32FC1, cv::Scalar(0.5)));
+    WriteRgbImage(folder / (std::string("pcd") + id + "r.png"),
+                  cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)));
   }
   const GraspDataset dataset = GraspDataset::Open(dir.path());
   EXPECT_EQ(dataset.layout(), DatasetLayout::kCornell);

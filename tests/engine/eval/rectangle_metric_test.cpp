@@ -53,8 +53,10 @@ TEST(RectangleIoU, AgreesWithRasterisationOnRandomCases) {
       length(20, 120), jaw(10, 60);
   int overlapping = 0;
   for (int i = 0; i < 60; ++i) {
-    const GraspRectangle a = ToRectangle({centre(rng), centre(rng), length(rng), angle(rng), 1, jaw(rng)});
-    const GraspRectangle b = ToRectangle({centre(rng), centre(rng), length(rng), angle(rng), 1, jaw(rng)});
+    const GraspRectangle a =
+        ToRectangle({centre(rng), centre(rng), length(rng), angle(rng), 1, jaw(rng)});
+    const GraspRectangle b =
+        ToRectangle({centre(rng), centre(rng), length(rng), angle(rng), 1, jaw(rng)});
     const double exact = RectangleIoU(a, b);
     const double raster = RasterRectangleIoU(a, b, 4);
     EXPECT_NEAR(exact, raster, 0.01) << "case " << i;

@@ -45,9 +45,17 @@ struct ReferenceGgcnn : torch::nn::Module {
       : conv1(register_module("conv1", Conv2d(Conv2dOptions(1, 32, 9).stride(3).padding(3)))),
         conv2(register_module("conv2", Conv2d(Conv2dOptions(32, 16, 5).stride(2).padding(2)))),
         conv3(register_module("conv3", Conv2d(Conv2dOptions(16, 8, 3).stride(2).padding(1)))),
-        convt1(register_module("convt1", ConvTranspose2d(ConvTranspose2dOptions(8, 8, 3).stride(2).padding(1).output_padding(1)))),
-        convt2(register_module("convt2", ConvTranspose2d(ConvTranspose2dOptions(8, 16, 5).stride(2).padding(2).output_padding(1)))),
-        convt3(register_module("convt3", ConvTranspose2d(ConvTranspose2dOptions(16, 32, 9).stride(3).padding(3).output_padding(1)))),
+        convt1(register_module(
+            "convt1", ConvTranspose2d(
+                          ConvTranspose2dOptions(8, 8, 3).stride(2).padding(1).output_padding(1)))),
+        convt2(register_module(
+            "convt2",
+            ConvTranspose2d(
+                ConvTranspose2dOptions(8, 16, 5).stride(2).padding(2).output_padding(1)))),
+        convt3(register_module(
+            "convt3",
+            ConvTranspose2d(
+                ConvTranspose2dOptions(16, 32, 9).stride(3).padding(3).output_padding(1)))),
         pos_output(register_module("pos_output", Conv2d(Conv2dOptions(32, 1, 2)))),
         cos_output(register_module("cos_output", Conv2d(Conv2dOptions(32, 1, 2)))),
         sin_output(register_module("sin_output", Conv2d(Conv2dOptions(32, 1, 2)))),
@@ -94,14 +102,16 @@ Image Gaussian(const Image& in, double sigma) {
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
       double acc = 0;
-      for (int k = -radius; k <= radius; ++k) acc += w[k + radius] * in[std::clamp(r + k, 0, rows - 1)][c];
+      for (int k = -radius; k <= radius; ++k)
+        acc += w[k + radius] * in[std::clamp(r + k, 0, rows - 1)][c];
       a[r][c] = acc;
     }
   }
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
       double acc = 0;
-      for (int k = -radius; k <= radius; ++k) acc += w[k + radius] * a[r][std::clamp(c + k, 0, cols - 1)];
+      for (int k = -radius; k <= radius; ++k)
+        acc += w[k + radius] * a[r][std::clamp(c + k, 0, cols - 1)];
       b[r][c] = acc;
     }
   }
@@ -126,11 +136,13 @@ std::vector<Peak> PeakLocalMaxBruteForce(const Image& q, int n) {
       if (q[r][c] == window_max && q[r][c] > 0.2) candidates.push_back({r, c, q[r][c]});
     }
   }
-  std::stable_sort(candidates.begin(), candidates.end(), [](const Peak& a, const Peak& b) { return a.value > b.value; });
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Peak& a, const Peak& b) { return a.value > b.value; });
   std::vector<Peak> peaks;
   for (const Peak& p : candidates) {
     bool spaced = true;
-    for (const Peak& k : peaks) spaced = spaced && std::max(std::abs(k.row - p.row), std::abs(k.col - p.col)) >= d;
+    for (const Peak& k : peaks)
+      spaced = spaced && std::max(std::abs(k.row - p.row), std::abs(k.col - p.col)) >= d;
     if (spaced && static_cast<int>(peaks.size()) < n) peaks.push_back(p);
   }
   return peaks;
@@ -199,7 +211,8 @@ std::vector<ReferenceGrasp> ReferencePipeline(const std::filesystem::path& weigh
   const Image width = Gaussian(FromTensor(out[3] * 150.0), 1.0);
   std::vector<ReferenceGrasp> grasps;
   for (const Peak& p : PeakLocalMaxBruteForce(q, n)) {
-    grasps.push_back({p.row + top, p.col + left, angle[p.row][p.col], width[p.row][p.col], q[p.row][p.col]});
+    grasps.push_back(
+        {p.row + top, p.col + left, angle[p.row][p.col], width[p.row][p.col], q[p.row][p.col]});
   }
   return grasps;
 }
@@ -212,9 +225,11 @@ TEST(CornellReference, PredictMatchesTheReferencePipeline) {
   constexpr int kTop = 5;
   for (const char* image : {"pcd0100", "pcd0101"}) {
     const auto depth_path = cornell / (std::string(image) + "d.tiff");
-    const std::vector<ReferenceGrasp> expected = ReferencePipeline(*weights, depth_path, 170, 90, kTop);
+    const std::vector<ReferenceGrasp> expected =
+        ReferencePipeline(*weights, depth_path, 170, 90, kTop);
     const cv::Mat depth = ReadDepthImage(depth_path);
-    const std::vector<ImageGrasp> actual = detector.Predict(depth, cv::Point(170, 90), cv::Mat(), kTop);
+    const std::vector<ImageGrasp> actual =
+        detector.Predict(depth, cv::Point(170, 90), cv::Mat(), kTop);
     ASSERT_FALSE(expected.empty()) << image;
     ASSERT_EQ(actual.size(), expected.size()) << image;
     cv::Mat table;
@@ -224,9 +239,11 @@ TEST(CornellReference, PredictMatchesTheReferencePipeline) {
     for (size_t i = 0; i < expected.size(); ++i) {
       const ReferenceGrasp& e = expected[i];
       const ImageGrasp& a = actual[i];
-      std::printf("%s #%zu: row %d col %d angle %.4f length %.3f quality %.4f | fast: row %.0f col %.0f "
-                  "angle %.4f length %.3f quality %.4f\n",
-                  image, i, e.row, e.col, e.angle, e.length, e.quality, a.y, a.x, a.angle, a.width, a.quality);
+      std::printf(
+          "%s #%zu: row %d col %d angle %.4f length %.3f quality %.4f | fast: row %.0f col %.0f "
+          "angle %.4f length %.3f quality %.4f\n",
+          image, i, e.row, e.col, e.angle, e.length, e.quality, a.y, a.x, a.angle, a.width,
+          a.quality);
       EXPECT_LE(std::abs(a.y - e.row), 1.0) << image << " #" << i;
       EXPECT_LE(std::abs(a.x - e.col), 1.0) << image << " #" << i;
       EXPECT_LE(GraspAngleDistance(a.angle, e.angle), 0.01) << image << " #" << i;
@@ -237,7 +254,8 @@ TEST(CornellReference, PredictMatchesTheReferencePipeline) {
       EXPECT_GT(a.quality, 0.2);
       EXPECT_LT(a.quality, 1.0);
       if (i == 0) {
-        EXPECT_LT(depth.at<float>(static_cast<int>(a.y), static_cast<int>(a.x)), median - 0.005f) << image;
+        EXPECT_LT(depth.at<float>(static_cast<int>(a.y), static_cast<int>(a.x)), median - 0.005f)
+            << image;
       }
     }
   }

@@ -12,7 +12,8 @@ using test::ExpectError;
 
 TEST(Network, ParameterCounts) {
   EXPECT_EQ(GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 0).ParameterCount(), 62420);
-  EXPECT_EQ(GraspNetwork::Create(GnetArchitecture::kGgcnn, 4, 0).ParameterCount(), 62420 + 3 * 32 * 81);
+  EXPECT_EQ(GraspNetwork::Create(GnetArchitecture::kGgcnn, 4, 0).ParameterCount(),
+            62420 + 3 * 32 * 81);
   // GG-CNN2: 16*121+16 + 3*(16*16*25+16) + (16*32*25+32) + (32*32*25+32) + (32*16*9+16)
   //          + (16*16*9+16) + 4*(16+1).
   EXPECT_EQ(GraspNetwork::Create(GnetArchitecture::kGgcnn2, 1, 0).ParameterCount(), 66676);
@@ -20,15 +21,16 @@ TEST(Network, ParameterCounts) {
 
 TEST(Network, ReferenceParameterNames) {
   std::vector<std::string> names;
-  for (const auto& t : GraspNetwork::Create(GnetArchitecture::kGgcnn2, 1, 0).ExportStateDict().tensors) {
+  for (const auto& t :
+       GraspNetwork::Create(GnetArchitecture::kGgcnn2, 1, 0).ExportStateDict().tensors) {
     names.push_back(t.name);
   }
   const std::vector<std::string> expected = {
-      "features.0.weight",  "features.0.bias",  "features.2.weight",  "features.2.bias",
-      "features.5.weight",  "features.5.bias",  "features.7.weight",  "features.7.bias",
-      "features.10.weight", "features.10.bias", "features.12.weight", "features.12.bias",
-      "features.15.weight", "features.15.bias", "features.18.weight", "features.18.bias",
-      "pos_output.weight",  "pos_output.bias",  "cos_output.weight",  "cos_output.bias",
+      "features.0.weight",  "features.0.bias",  "features.2.weight",   "features.2.bias",
+      "features.5.weight",  "features.5.bias",  "features.7.weight",   "features.7.bias",
+      "features.10.weight", "features.10.bias", "features.12.weight",  "features.12.bias",
+      "features.15.weight", "features.15.bias", "features.18.weight",  "features.18.bias",
+      "pos_output.weight",  "pos_output.bias",  "cos_output.weight",   "cos_output.bias",
       "sin_output.weight",  "sin_output.bias",  "width_output.weight", "width_output.bias"};
   EXPECT_EQ(names, expected);
 }
@@ -39,16 +41,17 @@ TEST(SubPixel, EqualsStockTransposedConvolution) {
     int64_t in, out, k, s, p, op, size;
   };
   // The three GG-CNN decoder layers, plus odd shapes.
-  for (const Case c : {Case{8, 8, 3, 2, 1, 1, 25}, Case{8, 16, 5, 2, 2, 1, 50},
-                       Case{16, 32, 9, 3, 3, 1, 100}, Case{3, 5, 4, 2, 1, 0, 7},
-                       Case{2, 3, 7, 3, 0, 2, 9}}) {
+  for (const Case c :
+       {Case{8, 8, 3, 2, 1, 1, 25}, Case{8, 16, 5, 2, 2, 1, 50}, Case{16, 32, 9, 3, 3, 1, 100},
+        Case{3, 5, 4, 2, 1, 0, 7}, Case{2, 3, 7, 3, 0, 2, 9}}) {
     for (bool relu : {false, true}) {
       const torch::Tensor x = torch::randn({2, c.in, c.size, c.size}, torch::requires_grad());
       const torch::Tensor w = torch::randn({c.in, c.out, c.k, c.k}, torch::requires_grad());
       const torch::Tensor b = torch::randn({c.out}, torch::requires_grad());
       torch::Tensor expected = torch::conv_transpose2d(x, w, b, c.s, c.p, c.op);
       if (relu) expected = torch::relu(expected);
-      const torch::Tensor actual = torchnet::TransposedConvAsSubPixel(x, w, b, c.s, c.p, c.op, relu);
+      const torch::Tensor actual =
+          torchnet::TransposedConvAsSubPixel(x, w, b, c.s, c.p, c.op, relu);
       ASSERT_EQ(actual.sizes(), expected.sizes());
       const double scale = expected.abs().max().item<double>();
       EXPECT_LT((actual - expected).abs().max().item<double>(), 1e-6 * scale) << c.k << "/" << c.s;
@@ -57,7 +60,8 @@ TEST(SubPixel, EqualsStockTransposedConvolution) {
       const auto ge = torch::autograd::grad({(expected * g).sum()}, {x, w, b});
       const auto ga = torch::autograd::grad({(actual * g).sum()}, {x, w, b});
       for (size_t i = 0; i < 3; ++i) {
-        EXPECT_LT((ge[i] - ga[i]).abs().max().item<double>(), 1e-5 * ge[i].abs().max().item<double>())
+        EXPECT_LT((ge[i] - ga[i]).abs().max().item<double>(),
+                  1e-5 * ge[i].abs().max().item<double>())
             << c.k << "/" << c.s << " relu " << relu << " grad " << i;
       }
     }
@@ -70,10 +74,13 @@ TEST(SubPixel, FusedInferenceHeadsEqualShuffleThenConvolution) {
   const torch::Tensor y = torch::randn({2, 32 * 9, 102, 102});
   for (int64_t heads : {4, 3}) {  // 4: the AVX2 kernel (when available); 3: the portable one
     const torch::Tensor w = torch::randn({heads, 32, 2, 2}), b = torch::randn({heads});
-    const torch::Tensor expected = torch::conv2d(torchnet::PixelShuffleCrop(y, 3, 3, 301, 301, true), w, b);
+    const torch::Tensor expected =
+        torch::conv2d(torchnet::PixelShuffleCrop(y, 3, 3, 301, 301, true), w, b);
     const torch::Tensor actual = torchnet::ShuffleReluHeads(y, 3, 3, 301, 301, w, b);
     ASSERT_EQ(actual.sizes(), expected.sizes());
-    EXPECT_LT((actual - expected).abs().max().item<double>(), 1e-5 * expected.abs().max().item<double>()) << heads;
+    EXPECT_LT((actual - expected).abs().max().item<double>(),
+              1e-5 * expected.abs().max().item<double>())
+        << heads;
   }
 }
 
@@ -182,12 +189,15 @@ TEST(Network, SeededCreationAndIndependentClones) {
 
 TEST(Network, RejectsMalformedInput) {
   GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 0);
-  ExpectError([&] { network.Forward(RandomInput(4, 1)); }, ErrorKind::kInvalid, {"1 input channel", "got 4"});
-  ExpectError([&] { network.Forward({cv::Mat(200, 300, CV_32FC1, cv::Scalar(0))}); }, ErrorKind::kInvalid, {"300x300"});
+  ExpectError([&] { network.Forward(RandomInput(4, 1)); }, ErrorKind::kInvalid,
+              {"1 input channel", "got 4"});
+  ExpectError([&] { network.Forward({cv::Mat(200, 300, CV_32FC1, cv::Scalar(0))}); },
+              ErrorKind::kInvalid, {"300x300"});
   cv::Mat nan(300, 300, CV_32FC1, cv::Scalar(0));
   nan.at<float>(3, 3) = std::nanf("");
   ExpectError([&] { network.Forward({nan}); }, ErrorKind::kInvalid, {"NaN"});
-  ExpectError([] { GraspNetwork::Create(GnetArchitecture::kGgcnn, 3, 0); }, ErrorKind::kInvalid, {"input channels"});
+  ExpectError([] { GraspNetwork::Create(GnetArchitecture::kGgcnn, 3, 0); }, ErrorKind::kInvalid,
+              {"input channels"});
   ExpectError([] { ParseGnetArchitecture("resnet"); }, ErrorKind::kInvalid, {"resnet"});
 }
 

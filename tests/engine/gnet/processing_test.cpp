@@ -20,7 +20,8 @@ cv::Mat NaiveGaussian(const cv::Mat& image, double sigma) {
   const int radius = static_cast<int>(4.0 * sigma + 0.5);
   std::vector<double> w(2 * radius + 1);
   double sum = 0;
-  for (int i = -radius; i <= radius; ++i) sum += w[i + radius] = std::exp(-0.5 * i * i / (sigma * sigma));
+  for (int i = -radius; i <= radius; ++i)
+    sum += w[i + radius] = std::exp(-0.5 * i * i / (sigma * sigma));
   for (double& v : w) v /= sum;
   cv::Mat in;
   image.convertTo(in, CV_64F);
@@ -28,14 +29,16 @@ cv::Mat NaiveGaussian(const cv::Mat& image, double sigma) {
   for (int r = 0; r < in.rows; ++r) {
     for (int c = 0; c < in.cols; ++c) {
       double acc = 0;
-      for (int k = -radius; k <= radius; ++k) acc += w[k + radius] * in.at<double>(std::clamp(r + k, 0, in.rows - 1), c);
+      for (int k = -radius; k <= radius; ++k)
+        acc += w[k + radius] * in.at<double>(std::clamp(r + k, 0, in.rows - 1), c);
       pass1.at<double>(r, c) = acc;
     }
   }
   for (int r = 0; r < in.rows; ++r) {
     for (int c = 0; c < in.cols; ++c) {
       double acc = 0;
-      for (int k = -radius; k <= radius; ++k) acc += w[k + radius] * pass1.at<double>(r, std::clamp(c + k, 0, in.cols - 1));
+      for (int k = -radius; k <= radius; ++k)
+        acc += w[k + radius] * pass1.at<double>(r, std::clamp(c + k, 0, in.cols - 1));
       pass2.at<double>(r, c) = acc;
     }
   }
@@ -70,7 +73,8 @@ cv::Mat Bumps(const std::vector<std::tuple<int, int, float>>& bumps) {
     for (int r = 0; r < 300; ++r) {
       for (int c = 0; c < 300; ++c) {
         const double d2 = (r - y) * (r - y) + (c - x) * (c - x);
-        image.at<float>(r, c) = std::max(image.at<float>(r, c), static_cast<float>(height * std::exp(-d2 / 50.0)));
+        image.at<float>(r, c) =
+            std::max(image.at<float>(r, c), static_cast<float>(height * std::exp(-d2 / 50.0)));
       }
     }
   }
@@ -78,10 +82,12 @@ cv::Mat Bumps(const std::vector<std::tuple<int, int, float>>& bumps) {
 }
 
 TEST(PeakLocalMax, OrdersByValueAndAppliesThresholdBorderAndDistance) {
-  const cv::Mat image = Bumps({{100, 100, 0.5f}, {200, 150, 0.9f}, {60, 250, 0.7f},
-                               {10, 150, 0.95f},     // within 20 px of the border: excluded
-                               {150, 40, 0.15f},     // below the threshold
-                               {212, 150, 0.6f}});   // 12 px from a higher peak: not a local max
+  const cv::Mat image = Bumps({{100, 100, 0.5f},
+                               {200, 150, 0.9f},
+                               {60, 250, 0.7f},
+                               {10, 150, 0.95f},    // within 20 px of the border: excluded
+                               {150, 40, 0.15f},    // below the threshold
+                               {212, 150, 0.6f}});  // 12 px from a higher peak: not a local max
   const auto peaks = PeakLocalMax(image, PeakSettings{}, 10);
   ASSERT_EQ(peaks.size(), 3u);
   EXPECT_EQ(peaks[0], cv::Point(200, 150));
@@ -142,7 +148,8 @@ TEST(Inpaint, FillsZeroNanAndInfHolesSmoothly) {
   const cv::Mat out = InpaintDepth(holed);
   EXPECT_TRUE(cv::checkRange(out));
   EXPECT_LT(cv::norm(out, depth, cv::NORM_INF), 0.005);
-  ExpectError([] { InpaintDepth(cv::Mat::zeros(10, 10, CV_32FC1)); }, ErrorKind::kInvalid, {"no valid depth"});
+  ExpectError([] { InpaintDepth(cv::Mat::zeros(10, 10, CV_32FC1)); }, ErrorKind::kInvalid,
+              {"no valid depth"});
 }
 
 TEST(Inpaint, KeepsTheReferenceQuirkInTheFirstRowAndColumn) {
@@ -190,13 +197,30 @@ TEST(PrepareInput, CropsAtTheOriginAndValidates) {
   ASSERT_EQ(planes[0].size(), cv::Size(300, 300));
   // Mean-subtracted crop: the difference of two pixels is preserved.
   EXPECT_NEAR(planes[0].at<float>(10, 0) - planes[0].at<float>(0, 0), 0.01f, 1e-5);
-  ExpectError([&] { PrepareGnetInput(depth, {341, 90}, cv::Mat(), 1); }, ErrorKind::kInvalid, {"does not fit"});
-  ExpectError([&] { PrepareGnetInput(depth, {-1, 0}, cv::Mat(), 1); }, ErrorKind::kInvalid, {"does not fit"});
+  ExpectError(
+      [&] {
+        PrepareGnetInput(depth, {341, 90}, cv::Mat(), 1);
+      },
+      ErrorKind::kInvalid, {"does not fit"});
+  ExpectError(
+      [&] {
+        PrepareGnetInput(depth, {-1, 0}, cv::Mat(), 1);
+      },
+      ErrorKind::kInvalid, {"does not fit"});
   ExpectError([&] { PrepareGnetInput(depth, {0, 0}, cv::Mat(), 4); }, ErrorKind::kInvalid, {"RGB"});
-  ExpectError([&] { PrepareGnetInput(depth, {0, 0}, cv::Mat(10, 10, CV_8UC3), 4); }, ErrorKind::kInvalid, {"sizes differ"});
+  ExpectError(
+      [&] {
+        PrepareGnetInput(depth, {0, 0}, cv::Mat(10, 10, CV_8UC3), 4);
+      },
+      ErrorKind::kInvalid, {"sizes differ"});
   cv::Mat wrong_type(480, 640, CV_64FC1, cv::Scalar(1));
-  ExpectError([&] { PrepareGnetInput(wrong_type, {0, 0}, cv::Mat(), 1); }, ErrorKind::kInvalid, {"CV_32FC1"});
-  const auto rgbd = PrepareGnetInput(depth, {0, 0}, cv::Mat(480, 640, CV_8UC3, cv::Scalar(1, 2, 3)), 4);
+  ExpectError(
+      [&] {
+        PrepareGnetInput(wrong_type, {0, 0}, cv::Mat(), 1);
+      },
+      ErrorKind::kInvalid, {"CV_32FC1"});
+  const auto rgbd =
+      PrepareGnetInput(depth, {0, 0}, cv::Mat(480, 640, CV_8UC3, cv::Scalar(1, 2, 3)), 4);
   EXPECT_EQ(rgbd.size(), 4u);
 }
 

@@ -16,15 +16,15 @@ using test::ExpectError;
 
 const std::vector<std::pair<std::string, std::vector<int64_t>>>& GgcnnShapes() {
   static const std::vector<std::pair<std::string, std::vector<int64_t>>> shapes = {
-      {"conv1.weight", {32, 1, 9, 9}},    {"conv1.bias", {32}},
-      {"conv2.weight", {16, 32, 5, 5}},   {"conv2.bias", {16}},
-      {"conv3.weight", {8, 16, 3, 3}},    {"conv3.bias", {8}},
-      {"convt1.weight", {8, 8, 3, 3}},    {"convt1.bias", {8}},
-      {"convt2.weight", {8, 16, 5, 5}},   {"convt2.bias", {16}},
-      {"convt3.weight", {16, 32, 9, 9}},  {"convt3.bias", {32}},
-      {"pos_output.weight", {1, 32, 2, 2}}, {"pos_output.bias", {1}},
-      {"cos_output.weight", {1, 32, 2, 2}}, {"cos_output.bias", {1}},
-      {"sin_output.weight", {1, 32, 2, 2}}, {"sin_output.bias", {1}},
+      {"conv1.weight", {32, 1, 9, 9}},        {"conv1.bias", {32}},
+      {"conv2.weight", {16, 32, 5, 5}},       {"conv2.bias", {16}},
+      {"conv3.weight", {8, 16, 3, 3}},        {"conv3.bias", {8}},
+      {"convt1.weight", {8, 8, 3, 3}},        {"convt1.bias", {8}},
+      {"convt2.weight", {8, 16, 5, 5}},       {"convt2.bias", {16}},
+      {"convt3.weight", {16, 32, 9, 9}},      {"convt3.bias", {32}},
+      {"pos_output.weight", {1, 32, 2, 2}},   {"pos_output.bias", {1}},
+      {"cos_output.weight", {1, 32, 2, 2}},   {"cos_output.bias", {1}},
+      {"sin_output.weight", {1, 32, 2, 2}},   {"sin_output.bias", {1}},
       {"width_output.weight", {1, 32, 2, 2}}, {"width_output.bias", {1}}};
   return shapes;
 }
@@ -41,7 +41,8 @@ std::map<std::string, std::string> RawRecords(const std::filesystem::path& path)
 }
 
 // Writes records with PyTorchStreamWriter (archive folder "archive", as torch.save on a buffer).
-void WriteRawArchive(const std::filesystem::path& path, const std::map<std::string, std::string>& records) {
+void WriteRawArchive(const std::filesystem::path& path,
+                     const std::map<std::string, std::string>& records) {
   std::string bytes;
   {
     caffe2::serialize::PyTorchStreamWriter writer([&](const void* data, size_t size) {
@@ -117,8 +118,10 @@ TEST(StateDict, StridedViewsAreGathered) {
   // Strides (3, 1) -> (1, 2), sizes (2, 3) -> (3, 2): the transpose of a 2x3 storage.
   pickle = Replace(pickle, std::string("(J\x02\0\0\0J\x03\0\0\0t(J\x03\0\0\0J\x01\0\0\0t", 24),
                    std::string("(J\x03\0\0\0J\x02\0\0\0t(J\x01\0\0\0J\x03\0\0\0t", 24));
-  const std::string storage(reinterpret_cast<const char*>(std::vector<float>{0, 1, 2, 3, 4, 5}.data()), 24);
-  const StateDict state = ParseStateDictPickle(pickle, [&](const std::string&) { return storage; }, "test");
+  const std::string storage(
+      reinterpret_cast<const char*>(std::vector<float>{0, 1, 2, 3, 4, 5}.data()), 24);
+  const StateDict state = ParseStateDictPickle(
+      pickle, [&](const std::string&) { return storage; }, "test");
   ASSERT_EQ(state.tensors.size(), 1u);
   EXPECT_EQ(state.tensors[0].shape, (std::vector<int64_t>{3, 2}));
   EXPECT_EQ(state.tensors[0].values, (std::vector<float>{0, 3, 1, 4, 2, 5}));
@@ -158,13 +161,15 @@ TEST_F(CorruptArchive, TruncatedFileIsAParseError) {
   ExpectError([&] { ReadStateDictArchive(path); }, ErrorKind::kParse, {"not a zip"});
   WriteFileAtomic(path, std::string("\x80\x02}q\x00.", 6));
   ExpectError([&] { ReadStateDictArchive(path); }, ErrorKind::kUnsupported, {"legacy"});
-  ExpectError([&] { ReadStateDictArchive(dir_.path() / "missing.pt"); }, ErrorKind::kNotFound, {"missing.pt"});
+  ExpectError([&] { ReadStateDictArchive(dir_.path() / "missing.pt"); }, ErrorKind::kNotFound,
+              {"missing.pt"});
 }
 
 TEST_F(CorruptArchive, TruncatedPickleAndStorage) {
   auto records = records_;
   records["data.pkl"] = records_["data.pkl"].substr(0, 900);
-  ExpectError([&] { ReadStateDictArchive(Write(records)); }, ErrorKind::kParse, {"truncated pickle"});
+  ExpectError([&] { ReadStateDictArchive(Write(records)); }, ErrorKind::kParse,
+              {"truncated pickle"});
   records = records_;
   records["data/0"] = records_["data/0"].substr(0, 1000);
   ExpectError([&] { ReadStateDictArchive(Write(records)); }, ErrorKind::kParse,
@@ -176,16 +181,20 @@ TEST_F(CorruptArchive, TruncatedPickleAndStorage) {
 
 TEST_F(CorruptArchive, UnexpectedPickleContentIsRefused) {
   auto records = records_;
-  records["data.pkl"] = Replace(records_["data.pkl"], "collections\nOrderedDict\n", "posix\nsystem\n");
-  ExpectError([&] { ReadStateDictArchive(Write(records)); }, ErrorKind::kUnsupported, {"posix.system"});
-  records["data.pkl"] = Replace(records_["data.pkl"], "torch\nFloatStorage\n", "torch\nDoubleStorage\n");
+  records["data.pkl"] =
+      Replace(records_["data.pkl"], "collections\nOrderedDict\n", "posix\nsystem\n");
+  ExpectError([&] { ReadStateDictArchive(Write(records)); }, ErrorKind::kUnsupported,
+              {"posix.system"});
+  records["data.pkl"] =
+      Replace(records_["data.pkl"], "torch\nFloatStorage\n", "torch\nDoubleStorage\n");
   ExpectError([&] { ReadStateDictArchive(Write(records)); }, ErrorKind::kUnsupported,
               {"'conv1.weight'", "DoubleStorage"});
   // An opcode torch.save never writes (here: a protocol-0 INT line) is refused, not guessed.
   std::string pickle = records_["data.pkl"];
   pickle.insert(2, "I1\n0");
   records["data.pkl"] = pickle;
-  ExpectError([&] { ReadStateDictArchive(Write(records)); }, ErrorKind::kUnsupported, {"opcode 0x49"});
+  ExpectError([&] { ReadStateDictArchive(Write(records)); }, ErrorKind::kUnsupported,
+              {"opcode 0x49"});
 }
 
 TEST_F(CorruptArchive, WrongNamesAndShapesAreNamed) {
@@ -200,10 +209,12 @@ TEST_F(CorruptArchive, WrongNamesAndShapesAreNamed) {
   ExpectError([&] { load_edited(renamed); }, ErrorKind::kInvalid, {"'conv1.bais'", "unexpected"});
   StateDict reshaped = state;
   reshaped.tensors[2].shape = {16, 32, 25};  // conv2.weight, same element count
-  ExpectError([&] { load_edited(reshaped); }, ErrorKind::kInvalid, {"'conv2.weight'", "[16, 32, 25]", "[16, 32, 5, 5]"});
+  ExpectError([&] { load_edited(reshaped); }, ErrorKind::kInvalid,
+              {"'conv2.weight'", "[16, 32, 25]", "[16, 32, 5, 5]"});
   StateDict missing = state;
   missing.tensors.pop_back();
-  ExpectError([&] { load_edited(missing); }, ErrorKind::kInvalid, {"'width_output.bias'", "missing"});
+  ExpectError([&] { load_edited(missing); }, ErrorKind::kInvalid,
+              {"'width_output.bias'", "missing"});
   StateDict wrong_channels = state;
   wrong_channels.tensors[0].shape = {32, 2, 9, 9};  // 2 input channels: not depth, not RGB-D
   wrong_channels.tensors[0].values.resize(32 * 2 * 81);

@@ -25,7 +25,8 @@ TEST(PolygonPixels, PixelCentreCrossingRuleLikeSkimage) {
   EXPECT_TRUE(Contains(pixels, {2, 1}));
   EXPECT_FALSE(Contains(pixels, {3, 1}));
   EXPECT_FALSE(Contains(pixels, {0, 2}));
-  const auto inner = PolygonPixels({{0.5, 0.5}, {2.5, 0.5}, {2.5, 2.5}, {0.5, 2.5}}, cv::Size(10, 10));
+  const auto inner =
+      PolygonPixels({{0.5, 0.5}, {2.5, 0.5}, {2.5, 2.5}, {0.5, 2.5}}, cv::Size(10, 10));
   EXPECT_EQ(inner.size(), 4u);
   // Clipped to the image.
   const auto clipped = PolygonPixels({{-5, -5}, {4.5, -5}, {4.5, 1.5}, {-5, 1.5}}, cv::Size(3, 3));
@@ -60,7 +61,8 @@ TEST(Targets, DrawsQualityAngleWidthOverTheCompactPolygon) {
   const double area = cv::sum(maps.quality)[0];
   EXPECT_NEAR(area, 30.0 * 30.0, 60.0);
   // Width clipped at 150 px.
-  const TargetMaps wide = DrawTargetMaps({ToRectangle({150, 150, 240, 0, 1, 30})}, cv::Size(300, 300));
+  const TargetMaps wide =
+      DrawTargetMaps({ToRectangle({150, 150, 240, 0, 1, 30})}, cv::Size(300, 300));
   EXPECT_EQ(wide.width.at<float>(150, 150), 1.0f);
 }
 
@@ -92,10 +94,13 @@ TEST(Samples, AugmentationKeepsLabelsOnTheObject) {
       EXPECT_LT(s.input[0].at<float>(pixel), -0.01f) << turns << " " << zoom;
       EXPECT_EQ(s.targets.quality.at<float>(pixel), 1.0f);
       // Length scales with the zoom, angle turns with the image (counter-clockwise).
-      EXPECT_NEAR(s.rectangles[0].length(), 50.0 / (1.0 - 2.0 * static_cast<int>(300 * (1 - zoom)) / 2 / 300.0), 0.5);
-      EXPECT_NEAR(GraspAngleDistance(s.rectangles[0].angle(), 0.5 + turns * std::numbers::pi / 2), 0.0, 1e-6);
+      EXPECT_NEAR(s.rectangles[0].length(),
+                  50.0 / (1.0 - 2.0 * static_cast<int>(300 * (1 - zoom)) / 2 / 300.0), 0.5);
+      EXPECT_NEAR(GraspAngleDistance(s.rectangles[0].angle(), 0.5 + turns * std::numbers::pi / 2),
+                  0.0, 1e-6);
       // The object's long axis (across the grasp) matches the drawn rectangle's jaw direction.
-      const Eigen::Vector2d across = (s.rectangles[0].corners[2] - s.rectangles[0].corners[1]).normalized();
+      const Eigen::Vector2d across =
+          (s.rectangles[0].corners[2] - s.rectangles[0].corners[1]).normalized();
       const Eigen::Vector2d probe = c + across * 20.0 * (1.0 / zoom) * 0.5;
       EXPECT_LT(s.input[0].at<float>(cvRound(probe.y()), cvRound(probe.x())), -0.01f);
     }
@@ -103,9 +108,12 @@ TEST(Samples, AugmentationKeepsLabelsOnTheObject) {
 }
 
 TEST(Samples, CornellWindowIsCentredAndClamped) {
-  EXPECT_EQ(SampleWindow(SyntheticCornell({300, 200}, 0), DatasetLayout::kCornell), cv::Rect(150, 50, 300, 300));
-  EXPECT_EQ(SampleWindow(SyntheticCornell({620, 20}, 0), DatasetLayout::kCornell), cv::Rect(340, 0, 300, 300));
-  const GnetSample s = MakeGnetSample(SyntheticCornell({620, 100}, 0.0), DatasetLayout::kCornell, 4, {});
+  EXPECT_EQ(SampleWindow(SyntheticCornell({300, 200}, 0), DatasetLayout::kCornell),
+            cv::Rect(150, 50, 300, 300));
+  EXPECT_EQ(SampleWindow(SyntheticCornell({620, 20}, 0), DatasetLayout::kCornell),
+            cv::Rect(340, 0, 300, 300));
+  const GnetSample s =
+      MakeGnetSample(SyntheticCornell({620, 100}, 0.0), DatasetLayout::kCornell, 4, {});
   EXPECT_EQ(s.input.size(), 4u);
   EXPECT_NEAR(s.rectangles[0].centre().x(), 280.0, 1e-9);
 }
@@ -119,8 +127,13 @@ TEST(Samples, JacquardImageIsResizedWhole) {
   EXPECT_NEAR(s.rectangles[0].length(), 102.4 * scale, 1e-9);
   EXPECT_NEAR(s.rectangles[0].centre().x(), (512 + 0.5) * scale - 0.5, 1e-9);
   EXPECT_NEAR(s.rectangles[0].centre().y(), (256 + 0.5) * scale - 0.5, 1e-9);
-  test::ExpectError([&] { MakeGnetSample(sample, DatasetLayout::kJacquard, 4, {}); }, ErrorKind::kInvalid, {"RGB"});
-  test::ExpectError([&] { MakeGnetSample(sample, DatasetLayout::kJacquard, 1, {4, 1.0}); }, ErrorKind::kInvalid, {"quarter"});
+  test::ExpectError([&] { MakeGnetSample(sample, DatasetLayout::kJacquard, 4, {}); },
+                    ErrorKind::kInvalid, {"RGB"});
+  test::ExpectError(
+      [&] {
+        MakeGnetSample(sample, DatasetLayout::kJacquard, 1, {4, 1.0});
+      },
+      ErrorKind::kInvalid, {"quarter"});
 }
 
 }  // namespace

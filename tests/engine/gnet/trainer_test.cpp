@@ -61,8 +61,8 @@ TEST(Trainer, FrozenParametersStayFixed) {
   EXPECT_EQ(decoder.TrainableParameterCount(), 584 + 3216 + 41504 + 516);
   GnetTrainer custom(network, {.trainable_prefixes = {"conv1."}});
   EXPECT_EQ(custom.TrainableParameterCount(), 2624);
-  test::ExpectError([&] { GnetTrainer(network, {.trainable_prefixes = {"nope."}}); }, ErrorKind::kInvalid,
-                    {"no parameter"});
+  test::ExpectError([&] { GnetTrainer(network, {.trainable_prefixes = {"nope."}}); },
+                    ErrorKind::kInvalid, {"no parameter"});
 }
 
 TEST(Trainer, SameSeedSameWeights) {

@@ -50,7 +50,8 @@ TEST(Training, RunsSeededEpochsWithValidation) {
   EXPECT_NE(a.network.info().training_data.find("cornell"), std::string::npos);
   const PretrainResult b = PretrainGnet(dataset, settings);
   const StateDict wa = a.network.ExportStateDict(), wb = b.network.ExportStateDict();
-  for (size_t i = 0; i < wa.tensors.size(); ++i) EXPECT_EQ(wa.tensors[i].values, wb.tensors[i].values);
+  for (size_t i = 0; i < wa.tensors.size(); ++i)
+    EXPECT_EQ(wa.tensors[i].values, wb.tensors[i].values);
 
   GraspNetwork network = a.network.Clone();
   const EvaluationReport report = EvaluateGnet(network, dataset, 0, dataset.size(), 3);
@@ -58,7 +59,8 @@ TEST(Training, RunsSeededEpochsWithValidation) {
   EXPECT_EQ(report.samples.size(), 5u);
   EXPECT_GE(report.accuracy, 0.0);
   EXPECT_LE(report.accuracy, 1.0);
-  test::ExpectError([&] { EvaluateGnet(network, dataset, 3, 9); }, ErrorKind::kInvalid, {"out of bounds"});
+  test::ExpectError([&] { EvaluateGnet(network, dataset, 3, 9); }, ErrorKind::kInvalid,
+                    {"out of bounds"});
 }
 
 }  // namespace
