@@ -28,6 +28,9 @@ const std::vector<Command>& AllCommands() {
        "--object NAME [--strategy SE|RV|RO|SO|knowledge] [--epsilon 4] [--seed S] [--weights W] "
        "[--session DIR] [--json]",
        "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
+      {"bench explore", "[--episodes N] [--object NAME] [--weights W] [--json]",
+       "median exploration-step latency by stage (render, detect, segment, hull + score)",
+       RunBenchExplore},
       {"dataset generate", "--out DIR [--domain source|target] [--count N] [--seed S] [--objects a,b]",
        "render a Cornell-layout dataset with physics-checked antipodal ground truth",
        RunDatasetGenerate},

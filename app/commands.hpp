@@ -27,6 +27,7 @@ int RunSessionInfo(Args& args);
 int RunSessionExportCornell(Args& args);
 int RunDatasetGenerate(Args& args);
 int RunExplore(Args& args);
+int RunBenchExplore(Args& args);
 int RunPredict(Args& args);
 int RunTrain(Args& args);
 int RunEval(Args& args);

@@ -112,6 +112,29 @@ TEST(ExplorationLoop, SameSeedSameEpisode) {
   EXPECT_EQ(run(), run());
 }
 
+TEST(ExplorationLoop, OneFullEpisodePerStrategy) {
+  Rig rig("comb");
+  for (const StartStrategy strategy :
+       {StartStrategy::kSequential, StartStrategy::kRandomViewpoint, StartStrategy::kRandomObservation,
+        StartStrategy::kSequentialObservation, StartStrategy::kKnowledge}) {
+    LoopSettings settings;
+    settings.strategy = strategy;
+    settings.seed = 11;
+    settings.execute_grasp = false;
+    settings.assess.quality.epsilon = 1e9;
+    ExplorationLoop loop = rig.MakeLoop(settings);
+    loop.BeginObject("comb", "handle", rig.scenario->ObjectCentre(), /*knowledge_group=*/2);
+    std::vector<int> visited;
+    while (!loop.done()) visited.push_back(loop.Step().viewpoint);
+    EXPECT_EQ(visited, VisitOrder(strategy, 4, 3, 11 * 1000003ull, strategy == StartStrategy::kKnowledge ? 2 : 0))
+        << ToString(strategy);
+    if (strategy == StartStrategy::kKnowledge) {
+      EXPECT_EQ(visited.front(), 6);  // o3's first view
+    }
+    EXPECT_EQ(loop.summary().views_visited, 12) << ToString(strategy);
+  }
+}
+
 TEST(ExplorationLoop, StepWithoutObjectIsAnError) {
   Rig rig("comb");
   ExplorationLoop loop = rig.MakeLoop(LoopSettings{});
