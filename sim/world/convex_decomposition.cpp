@@ -9,17 +9,6 @@
 
 namespace eta::sim {
 
-double MeshVolume(const TriangleMesh& mesh) {
-  double six_volume = 0.0;
-  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-    const Eigen::Vector3d a = mesh.positions[mesh.indices[t]].cast<double>();
-    const Eigen::Vector3d b = mesh.positions[mesh.indices[t + 1]].cast<double>();
-    const Eigen::Vector3d c = mesh.positions[mesh.indices[t + 2]].cast<double>();
-    six_volume += a.dot(b.cross(c));
-  }
-  return six_volume / 6.0;
-}
-
 double ConvexHullVolume(const std::vector<Eigen::Vector3f>& points) {
   if (points.size() < 4) return 0.0;
   btConvexHullComputer hull;
@@ -133,7 +122,7 @@ std::vector<ConvexPiece> VoxelBoxes(const TriangleMesh& part, const Decompositio
 
 std::vector<ConvexPiece> DecomposePart(const TriangleMesh& part, const DecompositionSettings& s) {
   part.Validate("collision part");
-  const double volume = MeshVolume(part);
+  const double volume = SignedVolume(part);
   const double hull_volume = ConvexHullVolume(part.positions);
   if (!(volume > 0.0) || hull_volume <= volume * (1.0 + s.convex_volume_tolerance)) {
     // Convex (or not a closed outward shell, where voxels would be meaningless): its hull.

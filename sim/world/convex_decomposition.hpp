@@ -20,8 +20,7 @@ struct DecompositionSettings {
   double min_voxel_m = 0.0015;
 };
 
-// Volume enclosed by a closed, outward-wound mesh (divergence theorem); negative if inward-wound.
-double MeshVolume(const TriangleMesh& mesh);
+// (The volume of a closed mesh is sim/assets/mesh.hpp's SignedVolume.)
 double ConvexHullVolume(const std::vector<Eigen::Vector3f>& points);
 
 // Pieces in the mesh frame for one closed part.

@@ -18,7 +18,7 @@ bool InsideSomePiece(const std::vector<ConvexPiece>& pieces, const Eigen::Vector
 
 TEST(ConvexDecomposition, ConvexPartStaysOneHull) {
   const TriangleMesh box = MakeBox(Eigen::Vector3f(0.02f, 0.03f, 0.04f));
-  EXPECT_NEAR(MeshVolume(box), 0.04 * 0.06 * 0.08, 1e-9);
+  EXPECT_NEAR(SignedVolume(box), 0.04 * 0.06 * 0.08, 1e-9);
   EXPECT_NEAR(ConvexHullVolume(box.positions), 0.04 * 0.06 * 0.08, 1e-9);
   EXPECT_EQ(DecomposePart(box).size(), 1u);
 }
