@@ -121,16 +121,15 @@ int RunExplore(Args& args) {
         rect_correct = MatchGrasp(step.decision.best_candidate()->grasp, rectangles).correct;
       }
       if (!json) {
-        std::printf("%4d %5s %4s %5zu %6d %6.2f %8.1f  %-8s %s\n", step.index,
-                    ("t" + std::to_string(step.viewpoint + 1)).c_str(),
-                    ("o" + std::to_string(step.group + 1)).c_str(), step.decision.candidates.size(),
+        std::printf("%4d    t%-2d  o%-2d %5zu %6d %6.2f %8.1f  %-8s %s\n", step.index,
+                    step.viewpoint + 1, step.group + 1, step.decision.candidates.size(),
                     kept, std::isfinite(step.decision.best_score) ? step.decision.best_score : 0.0,
                     step.timings.perception_ms(), ToString(step.decision.action),
                     why.empty() ? "" : ("dropped: " + why).c_str());
       }
     } else if (!json) {
-      std::printf("%4d %5s %4s  %s\n", step.index, ("t" + std::to_string(step.viewpoint + 1)).c_str(),
-                  ("o" + std::to_string(step.group + 1)).c_str(), step.message.c_str());
+      std::printf("%4d    t%-2d  o%-2d %s\n", step.index, step.viewpoint + 1, step.group + 1,
+                  step.message.c_str());
     }
   }
   const EpisodeSummary& summary = loop.summary();

@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <vector>
 
@@ -61,8 +62,9 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker) {
       const bool reachable = v.index < static_cast<int>(snapshot.reachable.size()) &&
                              snapshot.reachable[v.index];
       if (current_view) ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.9f, 0.9f, 0.9f, 0.5f));
-      const std::string label = "t" + std::to_string(v.index + 1) + (reachable ? "" : " (x)");
-      if (ImGui::Button(label.c_str(), ImVec2(58, 0)) && reachable) {
+      char label[32];
+      std::snprintf(label, sizeof(label), "t%d%s", v.index + 1, reachable ? "" : " (x)");
+      if (ImGui::Button(label, ImVec2(58, 0)) && reachable) {
         worker.Post(WorkerCommand{WorkerCommand::Kind::kMoveToView, {}, v.index});
       }
       if (current_view) ImGui::PopStyleColor();
