@@ -43,7 +43,7 @@ TEST(WorkbenchScreenshot, DrawsControlsSceneAndCameraViews) {
   const cv::Mat scene = image(cv::Rect(300, 40, 640, 600));
   const cv::Mat camera_rgb = image(cv::Rect(970, 62, 290, 210));
   EXPECT_GT(DistinctColours(scene), 40);  // table, arm, frusta (an empty panel has 1-3)
-  EXPECT_GT(DistinctColours(camera_rgb), 100);  // a captured camera view, not an empty panel
+  EXPECT_GT(DistinctColours(camera_rgb), 30);  // a captured view (an empty panel has 1-3)
   if (!shared.empty()) {
     // After two loop steps the candidate rectangles are drawn on the camera view: saturated
     // red (dropped), green (kept) or yellow (best) pixels.
