@@ -50,8 +50,11 @@ int RunBenchGnet(Args& args) {
   const GnetArchitecture architecture = ParseGnetArchitecture(args.ValueOr("--arch", "ggcnn"));
   const std::optional<std::string> weights = args.Value("--weights");
   const std::optional<std::string> depth_path = args.Value("--depth");
+  const int threads = args.Int("--threads", 0);
   const bool json = args.Flag("--json");
   args.Finish();
+  ConfigureTorchRuntime();
+  if (threads > 0) SetTorchThreads(threads);
   if (iterations < 1 || train_iterations < 1)
     Fail(ErrorKind::kInvalid, "--iterations", "must be >= 1");
 
@@ -88,6 +91,7 @@ int RunBenchGnet(Args& args) {
         {"architecture", ToString(network.info().architecture)},
         {"weights", weights.value_or("random init")},
         {"iterations", iterations},
+        {"threads", TorchThreads()},
         {"forward_ms", forward_ms},
         {"forward_reference_ms", reference_ms},
         {"predict_ms", predict_ms},
@@ -97,8 +101,8 @@ int RunBenchGnet(Args& args) {
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
-  std::printf("%s (%s), medians of %d runs\n", ToString(network.info().architecture),
-              weights.value_or("random init").c_str(), iterations);
+  std::printf("%s (%s), %d thread(s), medians of %d runs\n", ToString(network.info().architecture),
+              weights.value_or("random init").c_str(), TorchThreads(), iterations);
   std::printf("  forward 1x1x300x300     %8.2f ms  (stock layers: %.2f ms)\n", forward_ms,
               reference_ms);
   std::printf("  predict (640x480 frame) %8.2f ms\n", predict_ms);

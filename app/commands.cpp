@@ -43,7 +43,8 @@ const std::vector<Command>& AllCommands() {
        RunTrain},
       {"eval", "--dataset DIR --weights W [--from 0] [--to 1] [--top N] [--json]",
        "IoU accuracy of GNet weights on a Cornell- or Jacquard-layout folder", RunEval},
-      {"bench gnet", "[--iterations N] [--arch ggcnn|ggcnn2] [--weights W] [--depth D.tiff] [--json]",
+      {"bench gnet",
+       "[--iterations N] [--threads N] [--arch ggcnn|ggcnn2] [--weights W] [--depth D.tiff] [--json]",
        "medians of the GNet forward pass, the whole predict call and one batch-8 training step",
        RunBenchGnet},
   };

@@ -8,7 +8,13 @@ GraspDetector::GraspDetector(GraspNetwork network, PeakSettings peaks)
     : network_(std::move(network)), peaks_(peaks) {}
 
 GraspDetector GraspDetector::Load(const std::filesystem::path& weights, PeakSettings peaks) {
-  return GraspDetector(GraspNetwork::Load(weights), peaks);
+  GraspDetector detector(GraspNetwork::Load(weights), peaks);
+  // One throw-away pass: the first forward pays for oneDNN's kernel selection and for the heap
+  // growing to its working size (~0.1-0.3 s); afterwards every Predict runs at its steady cost.
+  const int channels = detector.network_.info().input_channels;
+  detector.network_.Forward(std::vector<cv::Mat>(
+      channels, cv::Mat::zeros(kGnetCropSize, kGnetCropSize, CV_32FC1)));
+  return detector;
 }
 
 Detection GraspDetector::Detect(const cv::Mat& depth, std::optional<cv::Point> crop_origin,

@@ -28,7 +28,7 @@ struct Detection {
 class GraspDetector {
  public:
   explicit GraspDetector(GraspNetwork network, PeakSettings peaks = {});
-  // Loads a project checkpoint or a reference PyTorch state dict.
+  // Loads a project checkpoint or a reference PyTorch state dict and runs one warm-up pass.
   static GraspDetector Load(const std::filesystem::path& weights, PeakSettings peaks = {});
 
   // `depth`: CV_32FC1 metres, a full frame (>= 300x300) or a 300x300 crop; NaN/0 = no reading.
@@ -39,6 +39,9 @@ class GraspDetector {
   std::vector<ImageGrasp> Predict(const cv::Mat& depth,
                                   std::optional<cv::Point> crop_origin = std::nullopt,
                                   const cv::Mat& rgb = cv::Mat(), int top_n = 1);
+
+  // An independent detector with a copy of the weights (for another thread).
+  GraspDetector Clone() const { return GraspDetector(network_.Clone(), peaks_); }
 
   GraspNetwork& network() { return network_; }
   const GraspNetwork& network() const { return network_; }

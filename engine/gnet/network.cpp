@@ -474,6 +474,17 @@ void ConfigureTorchRuntime() {
   });
 }
 
+void SetTorchThreads(int threads) {
+  ConfigureTorchRuntime();
+  if (threads < 1) Fail(ErrorKind::kInvalid, "torch threads", "must be >= 1");
+  torch::set_num_threads(threads);
+}
+
+int TorchThreads() {
+  ConfigureTorchRuntime();
+  return torch::get_num_threads();
+}
+
 GraspNetwork::GraspNetwork(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 GraspNetwork::GraspNetwork(GraspNetwork&&) noexcept = default;
 GraspNetwork& GraspNetwork::operator=(GraspNetwork&&) noexcept = default;

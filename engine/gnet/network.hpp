@@ -88,4 +88,10 @@ class GraspNetwork {
 // told to keep freed memory instead of returning large blocks to the kernel (fresh pages are slow).
 void ConfigureTorchRuntime();
 
+// Intra-op threads for GNet from now on (after ConfigureTorchRuntime's default of 2, or
+// ETA_TORCH_THREADS). Measured here: when other processes or threads keep the two cores busy,
+// OpenMP's spinning barriers make 2 threads 3-20x slower than 1; choose 1 for a busy machine.
+void SetTorchThreads(int threads);
+int TorchThreads();
+
 }  // namespace eta

@@ -17,6 +17,13 @@ struct TrainingSample {
   TargetMaps targets;          // 300x300 CV_32FC1 each (width normalised by 150)
 };
 
+// A sample from one observation, e.g. for test-time adaptation with pseudo-labels: the detector's
+// input for the 300x300 window at `crop_origin` (as GraspDetector::Detect prepares it) and target
+// maps drawn from `labels` (full-image pixels; jaw <= 0 means width / 2). `rgb` is needed when
+// `channels` is 4.
+TrainingSample MakeTrainingSample(const cv::Mat& depth, cv::Point crop_origin, const cv::Mat& rgb,
+                                  int channels, const std::vector<ImageGrasp>& labels);
+
 // Which parameters the optimiser updates; the rest stay frozen.
 enum class TrainableSet {
   kAll,      // every weight and bias

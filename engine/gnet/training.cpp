@@ -26,6 +26,20 @@ TrainingSample LoadTrainingSample(const GraspDataset& dataset, size_t index, int
 
 }  // namespace
 
+TrainingSample MakeTrainingSample(const cv::Mat& depth, cv::Point crop_origin, const cv::Mat& rgb,
+                                  int channels, const std::vector<ImageGrasp>& labels) {
+  TrainingSample sample;
+  sample.input = PrepareGnetInput(depth, crop_origin, rgb, channels);
+  std::vector<GraspRectangle> rectangles;
+  for (ImageGrasp g : labels) {
+    g.x -= crop_origin.x;
+    g.y -= crop_origin.y;
+    rectangles.push_back(ToRectangle(g));
+  }
+  sample.targets = DrawTargetMaps(rectangles, cv::Size(kGnetCropSize, kGnetCropSize));
+  return sample;
+}
+
 PretrainResult PretrainGnet(const GraspDataset& dataset, const PretrainSettings& settings,
                             const std::function<void(const TrainingProgress&)>& on_batch,
                             const std::function<void(const EpochReport&)>& on_epoch) {

@@ -78,6 +78,32 @@ TEST(Trainer, SameSeedSameWeights) {
   for (size_t i = 0; i < a.tensors.size(); ++i) EXPECT_EQ(a.tensors[i].values, b.tensors[i].values);
 }
 
+TEST(Trainer, AdaptationSampleFromAFrameAndPseudoLabels) {
+  cv::Mat frame(480, 640, CV_32FC1, cv::Scalar(0.75));
+  const ImageGrasp label{320, 250, 60, 0.4, 1.0, 0};
+  const GraspRectangle body = ToRectangle({320, 250, 40, 0.4, 1, 90});
+  std::vector<cv::Point> polygon;
+  for (const auto& c : body.corners) polygon.emplace_back(cvRound(c.x()), cvRound(c.y()));
+  cv::fillConvexPoly(frame, polygon, cv::Scalar(0.69));
+  frame.at<float>(200, 300) = 0.0f;  // a hole: inpainted like at inference
+  const cv::Point origin(170, 90);
+  const TrainingSample sample = MakeTrainingSample(frame, origin, cv::Mat(), 1, {label});
+  ASSERT_EQ(sample.input.size(), 1u);
+  const cv::Point in_crop(320 - 170, 250 - 90);
+  EXPECT_EQ(sample.targets.quality.at<float>(in_crop), 1.0f);
+  EXPECT_NEAR(sample.targets.width.at<float>(in_crop), 60.0 / 150.0, 1e-6);
+  EXPECT_NEAR(sample.targets.cos2.at<float>(in_crop), std::cos(0.8), 1e-6);
+
+  // A few Adam steps on the pseudo-label raise the predicted quality there.
+  GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 2);
+  const float before = network.Forward(sample.input).quality.at<float>(in_crop);
+  GnetTrainer trainer(network, {.learning_rate = 1e-3, .batch_size = 1});
+  const std::vector<double> losses = trainer.Fit({sample}, 25);
+  const float after = network.Forward(sample.input).quality.at<float>(in_crop);
+  EXPECT_GT(after, before + 0.05f) << before << " -> " << after;
+  EXPECT_LT(losses.back(), 0.5 * losses.front());
+}
+
 TEST(Trainer, RejectsMalformedSamples) {
   GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 1);
   GnetTrainer trainer(network, {});
