@@ -34,7 +34,7 @@ std::string ObjectLabel(const json& object, size_t index) {
       if (it != object.end() && it->is_string()) return it->get<std::string>();
     }
   }
-  return "#" + std::to_string(index);
+  return std::string("#").append(std::to_string(index));
 }
 
 json Summarise(const SessionReader& session, int min_votes, bool verify) {
