@@ -12,8 +12,8 @@ GraspDetector GraspDetector::Load(const std::filesystem::path& weights, PeakSett
   // One throw-away pass: the first forward pays for oneDNN's kernel selection and for the heap
   // growing to its working size (~0.1-0.3 s); afterwards every Predict runs at its steady cost.
   const int channels = detector.network_.info().input_channels;
-  detector.network_.Forward(std::vector<cv::Mat>(
-      channels, cv::Mat::zeros(kGnetCropSize, kGnetCropSize, CV_32FC1)));
+  detector.network_.Forward(
+      std::vector<cv::Mat>(channels, cv::Mat::zeros(kGnetCropSize, kGnetCropSize, CV_32FC1)));
   return detector;
 }
 
