@@ -51,7 +51,6 @@ target_link_libraries(eta_bullet INTERFACE ${BULLET_LIBRARIES})
 
 # Source directory root is the include root: #include "engine/geometry/camera.hpp".
 set(ETA_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
-add_compile_definitions(ETA_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # eta_library(NAME SOURCES ... DEPS ...): a static project library rooted at the source tree.
 function(eta_library name)

@@ -10,6 +10,7 @@
 #include "app/scene_options.hpp"
 #include "engine/assess/reachability.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/paths.hpp"
 #include "engine/eval/rectangle_metric.hpp"
 #include "engine/gnet/detector.hpp"
 #include "engine/loop/exploration_loop.hpp"
@@ -22,7 +23,7 @@ namespace eta::app {
 namespace {
 
 std::filesystem::path DefaultWeights() {
-  return std::filesystem::path(ETA_SOURCE_DIR) / "assets" / "models" / "ggcnn_source.pt";
+  return DefaultModelPath("ggcnn_source.pt");
 }
 
 }  // namespace

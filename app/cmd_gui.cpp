@@ -6,6 +6,7 @@
 #include "app/commands.hpp"
 #include "app/scene_options.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/paths.hpp"
 #include "sim/gl/context.hpp"
 #include "ui/workbench.hpp"
 
@@ -14,8 +15,8 @@ namespace eta::app {
 int RunGui(Args& args) {
   const auto screenshot = args.Value("--screenshot");
   const std::string size = args.ValueOr("--size", "1280x720");
-  const std::string weights = args.ValueOr("--weights", (std::filesystem::path(ETA_SOURCE_DIR) / "assets" /
-                                                        "models" / "ggcnn_source.pt").string());
+  const std::string weights =
+      args.ValueOr("--weights", DefaultModelPath("ggcnn_source.pt").string());
   const int steps = args.Int("--steps", 0);
   const bool help = args.Flag("--help-overlay");
   const auto catalogue = LoadCatalogue(args);
@@ -26,9 +27,10 @@ int RunGui(Args& args) {
   options.screenshot_steps = steps;
   options.show_help = help;
   if (std::sscanf(size.c_str(), "%dx%d", &options.width, &options.height) != 2 ||
-      options.width < 640 || options.height < 480 || options.width > 7680 || options.height > 4320) {
-    Fail(ErrorKind::kInvalid, "--size", "expected WIDTHxHEIGHT between 640x480 and 7680x4320, got '" +
-                                            size + "'");
+      options.width < 640 || options.height < 480 || options.width > 7680 ||
+      options.height > 4320) {
+    Fail(ErrorKind::kInvalid, "--size",
+         "expected WIDTHxHEIGHT between 640x480 and 7680x4320, got '" + size + "'");
   }
   if (screenshot) {
     ui::RenderWorkbenchScreenshot(catalogue, options, *screenshot);

@@ -8,10 +8,8 @@
 
 #include "engine/core/error.hpp"
 #include "engine/core/files.hpp"
+#include "engine/core/paths.hpp"
 
-#ifndef ETA_SOURCE_DIR
-#error "ETA_SOURCE_DIR must be defined by the build (top-level CMakeLists.txt)"
-#endif
 
 namespace eta::sim {
 namespace fs = std::filesystem;
@@ -443,7 +441,7 @@ std::vector<std::string> ObjectCatalogue::Names() const {
   return names;
 }
 
-fs::path DefaultObjectsDir() { return fs::path(ETA_SOURCE_DIR) / "assets" / "objects"; }
+fs::path DefaultObjectsDir() { return AssetsDir() / "objects"; }
 fs::path DefaultCataloguePath() { return DefaultObjectsDir() / "catalogue.json"; }
 
 }  // namespace eta::sim

@@ -1,1 +1,1 @@
-eta_library(eta_test_support SOURCES golden.cpp DEPS eta_opencv)
+eta_library(eta_test_support SOURCES golden.cpp DEPS eta_core eta_opencv)

@@ -5,6 +5,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/core/paths.hpp"
+
 namespace eta::testing {
 namespace fs = std::filesystem;
 
@@ -74,7 +76,7 @@ GoldenResult CompareWithGolden(const cv::Mat& rgb, const std::string& golden_pat
 
 std::string SharedDir() {
   const char* env = std::getenv("ETA_SHARED_DIR");
-  const fs::path dir = env ? fs::path(env) : fs::path(ETA_SOURCE_DIR) / ".." / "shared";
+  const fs::path dir = env ? fs::path(env) : eta::SourceDir() / ".." / "shared";
   std::error_code ec;
   return fs::is_directory(dir / "reference", ec) ? fs::canonical(dir).string() : std::string();
 }
