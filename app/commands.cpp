@@ -47,6 +47,15 @@ const std::vector<Command>& AllCommands() {
        "[--iterations N] [--threads N] [--arch ggcnn|ggcnn2] [--weights W] [--depth D.tiff] [--json]",
        "medians of the GNet forward pass, the whole predict call and one batch-8 training step",
        RunBenchGnet},
+      {"bench table",
+       "--out DIR [--setting cross-domain|same-domain|both] [--objects 27] [--seed S|0-9] "
+       "[--methods baseline,finetune-gt,...] [--shard I/N] [--weights W] "
+       "[--same-domain-weights W] [--json]",
+       "the paper's main tables in simulation: accuracy, delta over the baseline, grasp success",
+       RunBenchTable},
+      {"bench merge", "DIR [--json]",
+       "combine the unit results of a sharded benchmark into its tables, CSV and plots",
+       RunBenchMerge},
   };
   return commands;
 }

@@ -32,5 +32,7 @@ int RunPredict(Args& args);
 int RunTrain(Args& args);
 int RunEval(Args& args);
 int RunBenchGnet(Args& args);
+int RunBenchTable(Args& args);
+int RunBenchMerge(Args& args);
 
 }  // namespace eta::app

@@ -33,8 +33,10 @@ LoopSettings LoopSettingsFromJson(const nlohmann::json& j) {
   try {
     if (j.contains("viewpoints")) s.viewpoints = ViewpointSettingsFromJson(j.at("viewpoints"));
     if (j.contains("assess")) s.assess = AssessSettingsFromJson(j.at("assess"));
-    if (j.contains("strategy")) s.strategy = ParseStartStrategy(j.at("strategy").get<std::string>());
-    if (j.contains("candidates_per_view")) s.candidates_per_view = j.at("candidates_per_view").get<int>();
+    if (j.contains("strategy"))
+      s.strategy = ParseStartStrategy(j.at("strategy").get<std::string>());
+    if (j.contains("candidates_per_view"))
+      s.candidates_per_view = j.at("candidates_per_view").get<int>();
     if (j.contains("execute_grasp")) s.execute_grasp = j.at("execute_grasp").get<bool>();
     if (j.contains("seed")) s.seed = j.at("seed").get<uint64_t>();
   } catch (const nlohmann::json::exception& e) {
@@ -150,14 +152,9 @@ StepRecord ExplorationLoop::Step() {
   return record;
 }
 
-WorldGrasp ExplorationLoop::ToWorld(const CandidateRecord& candidate, const CameraPose& camera) const {
-  WorldGrasp grasp;
-  const Eigen::Matrix3d r = camera.camera_to_world.linear();
-  grasp.centre = camera.camera_to_world * candidate.camera_grasp->centre;
-  grasp.approach = (r * candidate.camera_grasp->approach).normalized();
-  grasp.closing_axis = (r * candidate.camera_grasp->closing_axis).normalized();
-  grasp.opening_m = candidate.camera_grasp->metric_width;
-  return grasp;
+WorldGrasp ExplorationLoop::ToWorld(const CandidateRecord& candidate,
+                                    const CameraPose& camera) const {
+  return CameraGraspInWorld(*candidate.camera_grasp, camera);
 }
 
 StepRecord ExplorationLoop::ViewStep() {
@@ -181,8 +178,8 @@ StepRecord ExplorationLoop::ViewStep() {
     record.frame = robot_.camera().Capture();
     auto t2 = Clock::now();
     record.timings.capture_ms = Ms(t1, t2);
-    const std::vector<ImageGrasp> candidates =
-        detector_.Predict(record.frame.depth, std::nullopt, record.frame.rgb, settings_.candidates_per_view);
+    const std::vector<ImageGrasp> candidates = detector_.Predict(
+        record.frame.depth, std::nullopt, record.frame.rgb, settings_.candidates_per_view);
     auto t3 = Clock::now();
     record.timings.detect_ms = Ms(t2, t3);
     record.mask = segmenter_.Segment(record.frame);
@@ -200,7 +197,8 @@ StepRecord ExplorationLoop::ViewStep() {
     }
     char text[160];
     std::snprintf(text, sizeof(text), "t%d (o%d): %zu candidates, %s", record.viewpoint + 1,
-                  view.group + 1, record.decision.candidates.size(), record.decision.reason.c_str());
+                  view.group + 1, record.decision.candidates.size(),
+                  record.decision.reason.c_str());
     record.message = text;
     if (record.decision.action == ViewAction::kGrasp) {
       const CandidateRecord& best = *record.decision.best_candidate();
@@ -238,7 +236,8 @@ StepRecord ExplorationLoop::GraspStep() {
   record.timings.execute_ms = Ms(t0, Clock::now());
   record.grasp = grasp;
   record.outcome = outcome;
-  record.message = std::string("grasp ") + (outcome.success ? "succeeded: " : "failed: ") + outcome.message;
+  record.message =
+      std::string("grasp ") + (outcome.success ? "succeeded: " : "failed: ") + outcome.message;
   summary_.grasp_attempted = outcome.attempted;
   summary_.grasp_success = outcome.success;
   summary_.outcome_message = outcome.message;

@@ -1,2 +1,2 @@
 eta_add_components(core geometry grasp dataset gnet eval perception assess kinematics explore
-                   knowledge adapt session loop)
+                   knowledge adapt session loop experiment)

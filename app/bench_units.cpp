@@ -1,0 +1,211 @@
+#include "app/bench_units.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "engine/core/error.hpp"
+#include "engine/core/files.hpp"
+#include "engine/experiment/bar_chart.hpp"
+
+namespace eta::app {
+namespace fs = std::filesystem;
+
+std::vector<uint64_t> ParseSeeds(const std::string& text, const std::string& flag) {
+  std::vector<uint64_t> seeds;
+  size_t start = 0;
+  try {
+    while (start <= text.size()) {
+      const size_t comma = text.find(',', start);
+      const std::string part =
+          text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      const size_t dash = part.find('-');
+      if (dash == std::string::npos) {
+        seeds.push_back(std::stoull(part));
+      } else {
+        const uint64_t first = std::stoull(part.substr(0, dash));
+        const uint64_t last = std::stoull(part.substr(dash + 1));
+        if (last < first || last - first > 10000) throw std::invalid_argument("range");
+        for (uint64_t s = first; s <= last; ++s) seeds.push_back(s);
+      }
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  } catch (const std::exception&) {
+    Fail(ErrorKind::kInvalid, flag, "expected seeds like 0, 0-9 or 0,3,5; got '" + text + "'");
+  }
+  if (seeds.empty()) Fail(ErrorKind::kInvalid, flag, "no seeds given");
+  return seeds;
+}
+
+Shard ParseShard(const std::string& text) {
+  Shard shard;
+  const size_t slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    shard.index = std::stoi(text.substr(0, slash));
+    shard.count = std::stoi(text.substr(slash + 1));
+  } catch (const std::exception&) {
+    Fail(ErrorKind::kInvalid, "--shard", "expected I/N (e.g. 0/4); got '" + text + "'");
+  }
+  if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count) {
+    Fail(ErrorKind::kInvalid, "--shard", "need 0 <= I < N; got '" + text + "'");
+  }
+  return shard;
+}
+
+std::vector<UnitResult> RunUnits(const std::vector<BenchUnit>& units, const Shard& shard,
+                                 const fs::path& out, const UnitRunner& run) {
+  std::set<std::string> ids;
+  for (const auto& unit : units) {
+    if (!ids.insert(unit.id()).second) {
+      Fail(ErrorKind::kInvalid, unit.id(), "the same unit is listed twice");
+    }
+  }
+  std::vector<UnitResult> results;
+  int owned = 0;
+  for (size_t i = 0; i < units.size(); ++i) owned += shard.Owns(i) ? 1 : 0;
+  int number = 0;
+  for (size_t i = 0; i < units.size(); ++i) {
+    if (!shard.Owns(i)) continue;
+    ++number;
+    if (auto done = ReadUnitResult(out, units[i])) {
+      std::fprintf(stderr, "unit %d/%d %s: finished earlier, skipped\n", number, owned,
+                   units[i].id().c_str());
+      results.push_back(*done);
+      continue;
+    }
+    UnitResult result = run(units[i], number, owned);
+    result.unit = units[i];
+    WriteUnitResult(out, result);
+    results.push_back(std::move(result));
+  }
+  return results;
+}
+
+namespace {
+
+std::string Label(const SummaryRow& row) { return row.value.empty() ? row.method : row.value; }
+
+void PlotMainTable(const std::vector<SummaryRow>& rows, const fs::path& out) {
+  BarChart chart;
+  chart.title = "Rectangle-metric accuracy by method and setting";
+  chart.y_label = "accuracy";
+  std::vector<std::string> methods;
+  for (const auto& r : rows) {
+    if (r.kind != "table") continue;
+    if (std::find(chart.groups.begin(), chart.groups.end(), r.setting) == chart.groups.end()) {
+      chart.groups.push_back(r.setting);
+    }
+    if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) {
+      methods.push_back(r.method);
+    }
+  }
+  if (chart.groups.empty()) return;
+  for (const auto& m : methods) {
+    chart.series.push_back(m);
+    chart.values.emplace_back(chart.groups.size(), NAN);
+    chart.errors.emplace_back(chart.groups.size(), 0.0);
+  }
+  for (const auto& r : rows) {
+    if (r.kind != "table") continue;
+    const size_t s = std::find(methods.begin(), methods.end(), r.method) - methods.begin();
+    const size_t g =
+        std::find(chart.groups.begin(), chart.groups.end(), r.setting) - chart.groups.begin();
+    chart.values[s][g] = r.accuracy_mean;
+    chart.errors[s][g] = r.accuracy_std;
+  }
+  WriteBarChart(chart, out / "methods.png");
+}
+
+void PlotAblation(const std::vector<SummaryRow>& rows, const std::string& kind,
+                  const std::string& title, bool ee, const fs::path& png) {
+  BarChart chart;
+  chart.title = title;
+  chart.y_label = ee ? "execution efficiency (1/SG)" : "accuracy";
+  std::vector<std::string> settings;
+  for (const auto& r : rows) {
+    if (r.kind != kind) continue;
+    if (std::find(chart.groups.begin(), chart.groups.end(), Label(r)) == chart.groups.end()) {
+      chart.groups.push_back(Label(r));
+    }
+    if (std::find(settings.begin(), settings.end(), r.setting) == settings.end()) {
+      settings.push_back(r.setting);
+    }
+  }
+  if (chart.groups.empty()) return;
+  chart.percent = !ee;
+  for (const auto& s : settings) {
+    chart.series.push_back(s);
+    chart.values.emplace_back(chart.groups.size(), NAN);
+    chart.errors.emplace_back(chart.groups.size(), 0.0);
+  }
+  for (const auto& r : rows) {
+    if (r.kind != kind) continue;
+    const size_t s = std::find(settings.begin(), settings.end(), r.setting) - settings.begin();
+    const size_t g =
+        std::find(chart.groups.begin(), chart.groups.end(), Label(r)) - chart.groups.begin();
+    chart.values[s][g] = ee ? r.ee_mean : r.accuracy_mean;
+    chart.errors[s][g] = ee ? r.ee_std : r.accuracy_std;
+  }
+  WriteBarChart(chart, png);
+}
+
+void PlotRevisit(const std::vector<SummaryRow>& rows, const fs::path& png) {
+  BarChart chart;
+  chart.title = "First vs second time the same object is seen";
+  chart.y_label = "accuracy";
+  chart.series = {"first visit", "second visit"};
+  chart.values.resize(2);
+  for (const auto& r : rows) {
+    if (r.kind != "revisit") continue;
+    chart.groups.push_back(r.setting + " " + r.method);
+    chart.values[0].push_back(r.first_visit_accuracy);
+    chart.values[1].push_back(r.second_visit_accuracy);
+  }
+  if (chart.groups.empty()) return;
+  WriteBarChart(chart, png);
+}
+
+}  // namespace
+
+std::string WriteOutputs(const std::vector<UnitResult>& results, const fs::path& out) {
+  const auto rows = Summarise(results);
+  const std::string md = MarkdownTables(rows);
+  WriteFileAtomic(out / "units.csv", UnitsCsv(results));
+  WriteFileAtomic(out / "objects.csv", ObjectsCsv(results));
+  WriteFileAtomic(out / "summary.csv", SummaryCsv(rows));
+  WriteFileAtomic(out / "tables.md", md);
+  nlohmann::json json = nlohmann::json::array();
+  for (const auto& r : results) json.push_back(ToJson(r));
+  WriteFileAtomic(out / "results.json", json.dump(1) + "\n");
+  PlotMainTable(rows, out);
+  PlotAblation(rows, "strategies", "Accuracy per start strategy", false,
+               out / "strategies_accuracy.png");
+  PlotAblation(rows, "strategies", "Execution efficiency per start strategy", true,
+               out / "strategies_ee.png");
+  PlotAblation(rows, "epsilon", "Accuracy per threshold epsilon", false, out / "epsilon.png");
+  PlotRevisit(rows, out / "revisit.png");
+  return md;
+}
+
+std::string JsonSummaryLine(const std::vector<UnitResult>& results) {
+  nlohmann::json json = nlohmann::json::object();
+  for (const auto& r : Summarise(results)) {
+    const std::string key = r.kind == "table" ? r.setting : r.kind + ":" + r.setting;
+    json[key][Label(r)] = {{"accuracy", std::round(r.accuracy_mean * 1e4) / 1e4},
+                           {"success", std::round(r.success_mean * 1e4) / 1e4},
+                           {"ee", std::round(r.ee_mean * 1e4) / 1e4},
+                           {"seeds", r.seeds}};
+    if (r.kind == "revisit") {
+      json[key][Label(r)]["first_visit"] = r.first_visit_accuracy;
+      json[key][Label(r)]["second_visit"] = r.second_visit_accuracy;
+    }
+  }
+  return json.dump();
+}
+
+}  // namespace eta::app

@@ -1,0 +1,44 @@
+#pragma once
+// What `eta bench table`, `eta bench ablation` and `eta bench merge` share: the list of units a
+// run consists of, sharding, running the units that are not finished yet, and writing the tables,
+// CSV, JSON and plots from the unit files alone (so a sharded run merges byte-identically).
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "app/args.hpp"
+#include "engine/experiment/experiment.hpp"
+
+namespace eta::app {
+
+// "0", "0-9" or "0,3,5" -> seeds. Throws Error(kInvalid) naming the flag.
+std::vector<uint64_t> ParseSeeds(const std::string& text, const std::string& flag);
+
+// "I/N" with 0 <= I < N. Throws Error(kInvalid).
+struct Shard {
+  int index = 0;
+  int count = 1;
+  bool Owns(size_t unit_index) const {
+    return static_cast<int>(unit_index % static_cast<size_t>(count)) == index;
+  }
+};
+Shard ParseShard(const std::string& text);
+
+// Runs every unit this shard owns whose result file is missing (finished units are skipped, so an
+// interrupted run resumes), then — unless sharded — writes the outputs. Returns the results of all
+// units (read back from DIR) when not sharded, else only those run or found for this shard.
+using UnitRunner = std::function<UnitResult(const BenchUnit& unit, int unit_number, int units)>;
+std::vector<UnitResult> RunUnits(const std::vector<BenchUnit>& units, const Shard& shard,
+                                 const std::filesystem::path& out, const UnitRunner& run);
+
+// units.csv, objects.csv, summary.csv, tables.md, results.json and the PNG plots into `out`.
+// Returns the markdown tables.
+std::string WriteOutputs(const std::vector<UnitResult>& results, const std::filesystem::path& out);
+
+// The one-line JSON summary `--json` ends with: {"<setting>": {"<method or value>": {accuracy,
+// success, ee}}} per kind.
+std::string JsonSummaryLine(const std::vector<UnitResult>& results);
+
+}  // namespace eta::app

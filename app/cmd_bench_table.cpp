@@ -1,0 +1,175 @@
+// eta bench table / eta bench ablation / eta bench merge: the paper's experiments (SPEC section
+// 8) as independent units whose results are files; tables, CSV, JSON and plots come from the
+// files alone, so a sharded run (--shard I/N) merges into the same bytes as a local run.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "app/bench_methods.hpp"
+#include "app/bench_units.hpp"
+#include "app/commands.hpp"
+#include "app/progress.hpp"
+#include "app/scene_options.hpp"
+#include "engine/core/error.hpp"
+#include "engine/core/paths.hpp"
+#include "sim/gl/context.hpp"
+
+namespace eta::app {
+namespace {
+namespace fs = std::filesystem;
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> items;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    if (!item.empty()) items.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return items;
+}
+
+std::vector<std::string> ParseSettings(const std::string& text) {
+  if (text == "both") return {"cross-domain", "same-domain"};
+  auto settings = SplitList(text);
+  for (const auto& s : settings) {
+    if (s != "cross-domain" && s != "same-domain") {
+      Fail(ErrorKind::kInvalid, "--setting",
+           "expected cross-domain, same-domain or both; got '" + s + "'");
+    }
+  }
+  if (settings.empty()) Fail(ErrorKind::kInvalid, "--setting", "no setting given");
+  return settings;
+}
+
+const std::vector<std::string>& KnownMethods() {
+  static const std::vector<std::string> methods = {"baseline", "finetune-gt"};
+  return methods;
+}
+
+struct RunOptions {
+  BenchEnvironment env;
+  Shard shard;
+  bool json = false;
+};
+
+// Reads the flags every bench subcommand shares.
+RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
+                          sim::MeshLibrary& meshes) {
+  RunOptions options;
+  options.env.catalogue = &catalogue;
+  options.env.meshes = &meshes;
+  const auto out = args.Value("--out");
+  if (!out) Fail(ErrorKind::kInvalid, "--out", "the output folder is required (--out DIR)");
+  options.env.out = *out;
+  options.env.source_weights =
+      args.ValueOr("--weights", DefaultModelPath("ggcnn_source.pt").string());
+  options.env.same_domain_weights =
+      args.ValueOr("--same-domain-weights", DefaultModelPath("ggcnn_target_env.pt").string());
+  options.env.finetune_steps = args.Int("--finetune-steps", options.env.finetune_steps);
+  options.env.finetune_views_per_object =
+      args.Int("--finetune-views", options.env.finetune_views_per_object);
+  options.env.progress = !args.Flag("--no-progress");
+  if (const auto shard = args.Value("--shard")) options.shard = ParseShard(*shard);
+  options.json = args.Flag("--json");
+  return options;
+}
+
+UnitResult RunUnit(const BenchEnvironment& env, const BenchUnit& unit, int number, int total) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto objects = TargetSequence(*env.catalogue, unit.objects);
+  GraspDetector pretrained = GraspDetector::Load(PretrainedWeights(env, unit.setting));
+  std::fprintf(stderr, "unit %d/%d %s\n", number, total, unit.id().c_str());
+  UnitResult result;
+  result.unit = unit;
+  if (unit.method == "baseline" || unit.method == "finetune-gt") {
+    GraspDetector detector = unit.method == "baseline"
+                                 ? std::move(pretrained)
+                                 : FinetuneOnGroundTruth(env, unit, pretrained);
+    ProgressBar bar("  " + unit.method, static_cast<int>(objects.size()), env.progress);
+    for (size_t i = 0; i < objects.size(); ++i) {
+      result.objects.push_back(
+          FirstViewOutcome(env, objects[i], ObjectScenarioSeed(unit.seed, i, 1), detector));
+      bar.Update(static_cast<int>(i + 1), objects[i]);
+    }
+  } else {
+    Fail(ErrorKind::kInvalid, unit.method, "unknown method");
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+int Finish(const std::vector<UnitResult>& results, const RunOptions& options) {
+  if (options.shard.count > 1) {
+    std::printf("shard %d/%d: %zu unit(s) in %s/units; combine with `eta bench merge %s`\n",
+                options.shard.index, options.shard.count, results.size(),
+                options.env.out.string().c_str(), options.env.out.string().c_str());
+    return 0;
+  }
+  const std::string md = WriteOutputs(results, options.env.out);
+  std::printf("%s", md.c_str());
+  std::printf("wrote %s/{units.csv,objects.csv,summary.csv,tables.md,results.json,*.png}\n",
+              options.env.out.string().c_str());
+  if (options.json) std::printf("%s\n", JsonSummaryLine(results).c_str());
+  return 0;
+}
+
+}  // namespace
+
+int RunBenchTable(Args& args) {
+  const auto catalogue = LoadCatalogue(args);
+  sim::MeshLibrary meshes;
+  RunOptions options = ReadRunOptions(args, catalogue, meshes);
+  const auto settings = ParseSettings(args.ValueOr("--setting", "cross-domain"));
+  const int objects = args.Int("--objects", 27);
+  const auto seeds = ParseSeeds(args.ValueOr("--seed", "0"), "--seed");
+  auto methods = SplitList(args.ValueOr("--methods", ""));
+  if (methods.empty()) methods = KnownMethods();
+  args.Finish();
+  for (const auto& m : methods) {
+    if (std::find(KnownMethods().begin(), KnownMethods().end(), m) == KnownMethods().end()) {
+      Fail(ErrorKind::kInvalid, "--methods", "unknown method '" + m + "'");
+    }
+  }
+  std::vector<BenchUnit> units;
+  for (const auto& setting : settings) {
+    for (const uint64_t seed : seeds) {
+      for (const auto& method : methods) {
+        BenchUnit unit;
+        unit.kind = "table";
+        unit.setting = setting;
+        unit.method = method;
+        unit.seed = seed;
+        unit.objects = objects;
+        units.push_back(unit);
+      }
+    }
+  }
+  auto context = sim::CreateHeadlessContext();
+  auto results = RunUnits(units, options.shard, options.env.out,
+                          [&](const BenchUnit& unit, int number, int total) {
+                            return RunUnit(options.env, unit, number, total);
+                          });
+  return Finish(results, options);
+}
+
+int RunBenchMerge(Args& args) {
+  const bool json = args.Flag("--json");
+  const auto positionals = args.Positionals();
+  args.Finish();
+  if (positionals.size() != 1) {
+    Fail(ErrorKind::kInvalid, "bench merge", "expected one folder: eta bench merge DIR");
+  }
+  const fs::path dir = positionals.front();
+  const auto results = ReadAllUnitResults(dir);
+  RunOptions options;
+  options.env.out = dir;
+  options.json = json;
+  std::fprintf(stderr, "merging %zu unit result(s) from %s/units\n", results.size(), dir.c_str());
+  return Finish(results, options);
+}
+
+}  // namespace eta::app

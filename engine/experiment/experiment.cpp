@@ -1,0 +1,450 @@
+#include "engine/experiment/experiment.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <system_error>
+
+#include "engine/core/error.hpp"
+#include "engine/core/files.hpp"
+
+namespace eta {
+namespace fs = std::filesystem;
+namespace {
+
+// Fixed formatting so that the same results always give the same bytes.
+std::string Fixed(double value, int decimals = 4) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, std::isfinite(value) ? value : 0.0);
+  return buffer;
+}
+
+std::string Percent(double fraction) { return Fixed(100.0 * fraction, 2) + " %"; }
+
+template <typename T>
+T Field(const nlohmann::json& json, const char* key, const std::string& context) {
+  if (!json.is_object() || !json.contains(key)) {
+    Fail(ErrorKind::kParse, context, std::string("missing field '") + key + "'");
+  }
+  try {
+    return json.at(key).get<T>();
+  } catch (const nlohmann::json::exception& e) {
+    Fail(ErrorKind::kParse, context,
+         std::string("field '") + key + "' has the wrong type: " + e.what());
+  }
+}
+
+template <typename T>
+T FieldOr(const nlohmann::json& json, const char* key, T fallback, const std::string& context) {
+  return json.contains(key) ? Field<T>(json, key, context) : fallback;
+}
+
+double Mean(const std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  return sum / static_cast<double>(values.size());
+}
+
+constexpr int kResultFormatVersion = 1;
+
+}  // namespace
+
+std::string BenchUnit::id() const {
+  std::string id = kind + "_" + setting + "_" + method;
+  if (!value.empty()) id += "_" + value;
+  id += "_s" + std::to_string(seed);
+  for (char& c : id) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '-';
+  }
+  return id;
+}
+
+nlohmann::json ToJson(const BenchUnit& unit) {
+  return {{"kind", unit.kind},   {"setting", unit.setting}, {"method", unit.method},
+          {"value", unit.value}, {"seed", unit.seed},       {"objects", unit.objects}};
+}
+
+BenchUnit BenchUnitFromJson(const nlohmann::json& json, const std::string& context) {
+  BenchUnit unit;
+  unit.kind = Field<std::string>(json, "kind", context);
+  unit.setting = Field<std::string>(json, "setting", context);
+  unit.method = Field<std::string>(json, "method", context);
+  unit.value = FieldOr<std::string>(json, "value", "", context);
+  unit.seed = Field<uint64_t>(json, "seed", context);
+  unit.objects = Field<int>(json, "objects", context);
+  return unit;
+}
+
+nlohmann::json ToJson(const ObjectOutcome& o) {
+  return {{"object", o.object},
+          {"category", o.category},
+          {"visit", o.visit},
+          {"rect_correct", o.rect_correct},
+          {"success", o.success},
+          {"decided", o.decided},
+          {"steps", o.steps},
+          {"ee", o.ee},
+          {"retrieval", o.retrieval},
+          {"similarity", o.similarity},
+          {"predicted_group", o.predicted_group},
+          {"adapt_loss_before", o.adapt_loss_before},
+          {"adapt_loss_after", o.adapt_loss_after},
+          {"adapt_rolled_back", o.adapt_rolled_back}};
+}
+
+ObjectOutcome ObjectOutcomeFromJson(const nlohmann::json& json, const std::string& context) {
+  ObjectOutcome o;
+  o.object = Field<std::string>(json, "object", context);
+  o.category = FieldOr<std::string>(json, "category", "", context);
+  o.visit = FieldOr<int>(json, "visit", 1, context);
+  o.rect_correct = Field<bool>(json, "rect_correct", context);
+  o.success = Field<bool>(json, "success", context);
+  o.decided = FieldOr<bool>(json, "decided", false, context);
+  o.steps = FieldOr<int>(json, "steps", 0, context);
+  o.ee = FieldOr<double>(json, "ee", 0.0, context);
+  o.retrieval = FieldOr<std::string>(json, "retrieval", "", context);
+  o.similarity = FieldOr<double>(json, "similarity", 0.0, context);
+  o.predicted_group = FieldOr<int>(json, "predicted_group", -1, context);
+  o.adapt_loss_before = FieldOr<double>(json, "adapt_loss_before", 0.0, context);
+  o.adapt_loss_after = FieldOr<double>(json, "adapt_loss_after", 0.0, context);
+  o.adapt_rolled_back = FieldOr<bool>(json, "adapt_rolled_back", false, context);
+  return o;
+}
+
+double UnitResult::accuracy() const {
+  if (objects.empty()) return 0.0;
+  int correct = 0;
+  for (const auto& o : objects) correct += o.rect_correct ? 1 : 0;
+  return static_cast<double>(correct) / static_cast<double>(objects.size());
+}
+
+double UnitResult::success() const {
+  if (objects.empty()) return 0.0;
+  int lifted = 0;
+  for (const auto& o : objects) lifted += o.success ? 1 : 0;
+  return static_cast<double>(lifted) / static_cast<double>(objects.size());
+}
+
+double UnitResult::mean_ee() const {
+  std::vector<double> ee;
+  for (const auto& o : objects) ee.push_back(o.ee);
+  return Mean(ee);
+}
+
+double UnitResult::accuracy_at_visit(int visit) const {
+  int seen = 0, correct = 0;
+  for (const auto& o : objects) {
+    if (o.visit != visit) continue;
+    ++seen;
+    correct += o.rect_correct ? 1 : 0;
+  }
+  return seen == 0 ? 0.0 : static_cast<double>(correct) / seen;
+}
+
+nlohmann::json ToJson(const UnitResult& result) {
+  nlohmann::json objects = nlohmann::json::array();
+  for (const auto& o : result.objects) objects.push_back(ToJson(o));
+  return {{"format", "eta-bench-unit"},
+          {"version", kResultFormatVersion},
+          {"unit", ToJson(result.unit)},
+          {"objects", objects},
+          {"seconds", result.seconds}};
+}
+
+UnitResult UnitResultFromJson(const nlohmann::json& json, const std::string& context) {
+  if (FieldOr<std::string>(json, "format", "", context) != "eta-bench-unit") {
+    Fail(ErrorKind::kParse, context, "not a benchmark unit result (format != eta-bench-unit)");
+  }
+  const int version = Field<int>(json, "version", context);
+  if (version > kResultFormatVersion) {
+    Fail(ErrorKind::kUnsupported, context,
+         "unit result format version " + std::to_string(version) + " is newer than this build (" +
+             std::to_string(kResultFormatVersion) + ")");
+  }
+  UnitResult result;
+  result.unit = BenchUnitFromJson(Field<nlohmann::json>(json, "unit", context), context + ": unit");
+  const auto objects = Field<nlohmann::json>(json, "objects", context);
+  if (!objects.is_array()) Fail(ErrorKind::kParse, context, "'objects' must be an array");
+  for (size_t i = 0; i < objects.size(); ++i) {
+    result.objects.push_back(
+        ObjectOutcomeFromJson(objects[i], context + ": objects[" + std::to_string(i) + "]"));
+  }
+  result.seconds = FieldOr<double>(json, "seconds", 0.0, context);
+  return result;
+}
+
+fs::path UnitResultPath(const fs::path& dir, const BenchUnit& unit) {
+  return dir / "units" / (unit.id() + ".json");
+}
+
+void WriteUnitResult(const fs::path& dir, const UnitResult& result) {
+  WriteFileAtomic(UnitResultPath(dir, result.unit), ToJson(result).dump(1) + "\n");
+}
+
+std::optional<UnitResult> ReadUnitResult(const fs::path& dir, const BenchUnit& unit) {
+  const fs::path path = UnitResultPath(dir, unit);
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return std::nullopt;
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(ReadFile(path));
+  } catch (const nlohmann::json::exception& e) {
+    Fail(ErrorKind::kParse, path.string(), std::string("corrupt unit result: ") + e.what());
+  }
+  UnitResult result = UnitResultFromJson(json, path.string());
+  if (result.unit.id() != unit.id()) {
+    Fail(ErrorKind::kInvalid, path.string(),
+         "holds unit " + result.unit.id() + ", expected " + unit.id());
+  }
+  return result;
+}
+
+std::vector<UnitResult> ReadAllUnitResults(const fs::path& dir) {
+  const fs::path units = dir / "units";
+  std::error_code ec;
+  if (!fs::is_directory(units, ec)) {
+    Fail(ErrorKind::kNotFound, units.string(), "no benchmark unit results (expected DIR/units/)");
+  }
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(units)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".json")
+      files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<UnitResult> results;
+  for (const auto& file : files) {
+    nlohmann::json json;
+    try {
+      json = nlohmann::json::parse(ReadFile(file));
+    } catch (const nlohmann::json::exception& e) {
+      Fail(ErrorKind::kParse, file.string(), std::string("corrupt unit result: ") + e.what());
+    }
+    results.push_back(UnitResultFromJson(json, file.string()));
+  }
+  return results;
+}
+
+double StdDev(const std::vector<double>& values) {
+  if (values.size() < 2) return 0.0;
+  const double mean = Mean(values);
+  double sum = 0.0;
+  for (double v : values) sum += (v - mean) * (v - mean);
+  return std::sqrt(sum / static_cast<double>(values.size()));
+}
+
+namespace {
+
+int KindRank(const std::string& kind) {
+  static const std::vector<std::string> order = {"table", "strategies", "epsilon", "revisit"};
+  const auto it = std::find(order.begin(), order.end(), kind);
+  return it == order.end() ? static_cast<int>(order.size()) : static_cast<int>(it - order.begin());
+}
+
+int SettingRank(const std::string& setting) { return setting == "cross-domain" ? 0 : 1; }
+
+int MethodRank(const std::string& method) {
+  static const std::vector<std::string> order = {"baseline", "finetune-gt", "eta-single",
+                                                 "eta-multi"};
+  const auto it = std::find(order.begin(), order.end(), method);
+  return it == order.end() ? static_cast<int>(order.size()) : static_cast<int>(it - order.begin());
+}
+
+int ValueRank(const std::string& value) {
+  static const std::vector<std::string> order = {"SE", "RV", "RO", "SO", "KR"};
+  const auto it = std::find(order.begin(), order.end(), value);
+  return it == order.end() ? static_cast<int>(order.size()) : static_cast<int>(it - order.begin());
+}
+
+}  // namespace
+
+std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
+  using Key = std::tuple<int, int, int, int, std::string, std::string>;
+  std::map<Key, std::vector<const UnitResult*>> groups;
+  for (const auto& r : results) {
+    const auto& u = r.unit;
+    groups[{KindRank(u.kind), SettingRank(u.setting), MethodRank(u.method), ValueRank(u.value),
+            u.method + "|" + u.value, u.kind + "|" + u.setting}]
+        .push_back(&r);
+  }
+  std::vector<SummaryRow> rows;
+  for (const auto& [key, members] : groups) {
+    SummaryRow row;
+    row.kind = members.front()->unit.kind;
+    row.setting = members.front()->unit.setting;
+    row.method = members.front()->unit.method;
+    row.value = members.front()->unit.value;
+    row.seeds = static_cast<int>(members.size());
+    row.objects = static_cast<int>(members.front()->objects.size());
+    std::vector<double> accuracy, success, ee, first, second;
+    for (const UnitResult* m : members) {
+      accuracy.push_back(m->accuracy());
+      success.push_back(m->success());
+      ee.push_back(m->mean_ee());
+      first.push_back(m->accuracy_at_visit(1));
+      second.push_back(m->accuracy_at_visit(2));
+    }
+    row.accuracy_mean = Mean(accuracy);
+    row.accuracy_std = StdDev(accuracy);
+    row.success_mean = Mean(success);
+    row.success_std = StdDev(success);
+    row.ee_mean = Mean(ee);
+    row.ee_std = StdDev(ee);
+    row.first_visit_accuracy = Mean(first);
+    row.second_visit_accuracy = Mean(second);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string UnitsCsv(const std::vector<UnitResult>& results) {
+  std::vector<const UnitResult*> sorted;
+  for (const auto& r : results) sorted.push_back(&r);
+  std::sort(sorted.begin(), sorted.end(),
+            [](const UnitResult* a, const UnitResult* b) { return a->unit.id() < b->unit.id(); });
+  std::string csv = "kind,setting,method,value,seed,objects,accuracy,success,ee\n";
+  for (const UnitResult* r : sorted) {
+    const auto& u = r->unit;
+    csv += u.kind + "," + u.setting + "," + u.method + "," + u.value + "," +
+           std::to_string(u.seed) + "," + std::to_string(r->objects.size()) + "," +
+           Fixed(r->accuracy()) + "," + Fixed(r->success()) + "," + Fixed(r->mean_ee()) + "\n";
+  }
+  return csv;
+}
+
+std::string ObjectsCsv(const std::vector<UnitResult>& results) {
+  std::vector<const UnitResult*> sorted;
+  for (const auto& r : results) sorted.push_back(&r);
+  std::sort(sorted.begin(), sorted.end(),
+            [](const UnitResult* a, const UnitResult* b) { return a->unit.id() < b->unit.id(); });
+  std::string csv =
+      "unit,object,category,visit,rect_correct,success,decided,steps,ee,retrieval,similarity,"
+      "predicted_group,adapt_loss_before,adapt_loss_after,adapt_rolled_back\n";
+  for (const UnitResult* r : sorted) {
+    for (const auto& o : r->objects) {
+      csv += r->unit.id() + "," + o.object + "," + o.category + "," + std::to_string(o.visit) +
+             "," + (o.rect_correct ? "1" : "0") + "," + (o.success ? "1" : "0") + "," +
+             (o.decided ? "1" : "0") + "," + std::to_string(o.steps) + "," + Fixed(o.ee) + "," +
+             o.retrieval + "," + Fixed(o.similarity) + "," + std::to_string(o.predicted_group) +
+             "," + Fixed(o.adapt_loss_before, 6) + "," + Fixed(o.adapt_loss_after, 6) + "," +
+             (o.adapt_rolled_back ? "1" : "0") + "\n";
+    }
+  }
+  return csv;
+}
+
+std::string SummaryCsv(const std::vector<SummaryRow>& rows) {
+  std::string csv =
+      "kind,setting,method,value,seeds,objects,accuracy_mean,accuracy_std,success_mean,"
+      "success_std,ee_mean,ee_std,first_visit_accuracy,second_visit_accuracy\n";
+  for (const auto& r : rows) {
+    csv += r.kind + "," + r.setting + "," + r.method + "," + r.value + "," +
+           std::to_string(r.seeds) + "," + std::to_string(r.objects) + "," +
+           Fixed(r.accuracy_mean) + "," + Fixed(r.accuracy_std) + "," + Fixed(r.success_mean) +
+           "," + Fixed(r.success_std) + "," + Fixed(r.ee_mean) + "," + Fixed(r.ee_std) + "," +
+           Fixed(r.first_visit_accuracy) + "," + Fixed(r.second_visit_accuracy) + "\n";
+  }
+  return csv;
+}
+
+std::optional<double> PaperAccuracy(const std::string& setting, const std::string& method) {
+  static const std::map<std::pair<std::string, std::string>, double> paper = {
+      {{"cross-domain", "baseline"}, 0.1852},   {{"cross-domain", "finetune-gt"}, 0.7037},
+      {{"cross-domain", "eta-single"}, 0.3333}, {{"cross-domain", "eta-multi"}, 0.5926},
+      {{"same-domain", "baseline"}, 0.3704},    {{"same-domain", "finetune-gt"}, 0.7778},
+      {{"same-domain", "eta-single"}, 0.5556},  {{"same-domain", "eta-multi"}, 0.6290},
+  };
+  const auto it = paper.find({setting, method});
+  if (it == paper.end()) return std::nullopt;
+  return it->second;
+}
+
+namespace {
+
+std::string MeanStd(double mean, double std, int seeds, bool percent) {
+  std::string text = percent ? Percent(mean) : Fixed(mean, 3);
+  if (seeds > 1) text += " ± " + (percent ? Fixed(100.0 * std, 2) : Fixed(std, 3));
+  return text;
+}
+
+}  // namespace
+
+std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
+  std::string md;
+  // Main tables.
+  std::map<std::string, double> baseline;  // per setting
+  for (const auto& r : rows) {
+    if (r.kind == "table" && r.method == "baseline") baseline[r.setting] = r.accuracy_mean;
+  }
+  bool header = false;
+  for (const auto& r : rows) {
+    if (r.kind != "table") continue;
+    if (!header) {
+      md +=
+          "| setting | method | accuracy | Δ vs baseline | grasp success | paper accuracy | "
+          "objects x seeds |\n|---|---|---|---|---|---|---|\n";
+      header = true;
+    }
+    const auto paper = PaperAccuracy(r.setting, r.method);
+    const auto base = baseline.find(r.setting);
+    std::string delta = "—";
+    if (base != baseline.end() && r.method != "baseline") {
+      delta = std::string(r.accuracy_mean >= base->second ? "+" : "");
+      delta.append(Fixed(100.0 * (r.accuracy_mean - base->second), 2)).append(" pt");
+    }
+    md += "| " + r.setting + " | " + r.method + " | " +
+          MeanStd(r.accuracy_mean, r.accuracy_std, r.seeds, true) + " | " + delta + " | " +
+          MeanStd(r.success_mean, r.success_std, r.seeds, true) + " | " +
+          (paper ? Percent(*paper) : std::string("—")) + " | " + std::to_string(r.objects) + " x " +
+          std::to_string(r.seeds) + " |\n";
+  }
+  // Strategy ablation.
+  header = false;
+  for (const auto& r : rows) {
+    if (r.kind != "strategies") continue;
+    if (!header) {
+      md += std::string(md.empty() ? "" : "\n") +
+            "| setting | strategy | accuracy | EE | grasp success |\n|---|---|---|---|---|\n";
+      header = true;
+    }
+    md += "| " + r.setting + " | " + r.value + " | " +
+          MeanStd(r.accuracy_mean, r.accuracy_std, r.seeds, true) + " | " +
+          MeanStd(r.ee_mean, r.ee_std, r.seeds, false) + " | " +
+          MeanStd(r.success_mean, r.success_std, r.seeds, true) + " |\n";
+  }
+  // Epsilon ablation, with the average over settings as in the paper.
+  header = false;
+  std::map<std::string, std::vector<double>> by_epsilon;
+  for (const auto& r : rows) {
+    if (r.kind != "epsilon") continue;
+    if (!header) {
+      md += std::string(md.empty() ? "" : "\n") +
+            "| setting | epsilon | accuracy | EE |\n|---|---|---|---|\n";
+      header = true;
+    }
+    by_epsilon[r.value].push_back(r.accuracy_mean);
+    md += "| " + r.setting + " | " + r.value + " | " +
+          MeanStd(r.accuracy_mean, r.accuracy_std, r.seeds, true) + " | " +
+          MeanStd(r.ee_mean, r.ee_std, r.seeds, false) + " |\n";
+  }
+  for (const auto& [epsilon, values] : by_epsilon) {
+    md += "| average | " + epsilon + " | " + Percent(Mean(values)) + " | |\n";
+  }
+  // Revisit ablation.
+  header = false;
+  for (const auto& r : rows) {
+    if (r.kind != "revisit") continue;
+    if (!header) {
+      md += std::string(md.empty() ? "" : "\n") +
+            "| setting | method | first visit | second visit |\n|---|---|---|---|\n";
+      header = true;
+    }
+    md += "| " + r.setting + " | " + r.method + " | " + Percent(r.first_visit_accuracy) + " | " +
+          Percent(r.second_visit_accuracy) + " |\n";
+  }
+  return md;
+}
+
+}  // namespace eta

@@ -1,0 +1,19 @@
+#include "sim/truth/scenario_truth.hpp"
+
+namespace eta::sim {
+
+std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,
+                                            const ScenarioTruthSettings& settings) {
+  const auto& object = scenario.scene().object(scenario.object_id());
+  const Eigen::Isometry3d pose = scenario.scene().ObjectPose(scenario.object_id());
+  AntipodalSettings antipodal;
+  antipodal.seed = seed;
+  // Ground truth may assume slightly more friction than the object has: the physics check, not
+  // the cone test, is the arbiter.
+  antipodal.friction = 1.2 * object.spec.friction;
+  return CheckGraspsInPhysics(SampleAntipodalGrasps(*object.spec.mesh, pose, antipodal),
+                              object.spec, pose, scenario.scene().table(), SimRobotSettings{},
+                              settings.max_checked, settings.max_kept);
+}
+
+}  // namespace eta::sim

@@ -1,0 +1,21 @@
+#pragma once
+// Ground truth of a scenario's object as every headless evaluation computes it: antipodal grasps
+// on the mesh at its current pose, each executed in a fresh physics copy, the ones that held.
+// Call it before anything touches the object. Evaluation only: the method never sees it.
+#include <cstdint>
+#include <vector>
+
+#include "sim/scenario/scenario.hpp"
+#include "sim/truth/antipodal.hpp"
+
+namespace eta::sim {
+
+struct ScenarioTruthSettings {
+  int max_checked = 16;  // physics checks
+  int max_kept = 10;     // grasps kept
+};
+
+std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,
+                                            const ScenarioTruthSettings& settings = {});
+
+}  // namespace eta::sim

@@ -1,0 +1,1 @@
+eta_test(eta_experiment_tests SOURCES experiment_test.cpp DEPS eta_experiment)

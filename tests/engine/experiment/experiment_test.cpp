@@ -1,0 +1,137 @@
+#include "engine/experiment/experiment.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "engine/core/error.hpp"
+#include "engine/experiment/bar_chart.hpp"
+
+namespace eta {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("eta_experiment_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+UnitResult MakeResult(const std::string& method, uint64_t seed, std::vector<bool> correct) {
+  UnitResult r;
+  r.unit.method = method;
+  r.unit.seed = seed;
+  r.unit.objects = static_cast<int>(correct.size());
+  for (size_t i = 0; i < correct.size(); ++i) {
+    ObjectOutcome o;
+    o.object = "object" + std::to_string(i);
+    o.rect_correct = correct[i];
+    o.success = i % 2 == 0;
+    o.steps = static_cast<int>(i + 1);
+    o.ee = 1.0 / o.steps;
+    r.objects.push_back(o);
+  }
+  r.seconds = 1.5 + seed;  // differs between runs; must not reach the CSV
+  return r;
+}
+
+TEST(Experiment, UnitIdsAreFileSafeAndDistinct) {
+  BenchUnit a, b;
+  b.value = "4";
+  EXPECT_EQ(a.id(), "table_cross-domain_baseline_s0");
+  EXPECT_EQ(b.id(), "table_cross-domain_baseline_4_s0");
+  b.value = "a/b c";
+  EXPECT_EQ(b.id().find('/'), std::string::npos);
+}
+
+TEST(Experiment, AccuracySuccessAndEeFromObjects) {
+  const UnitResult r = MakeResult("baseline", 0, {true, false, true, true});
+  EXPECT_DOUBLE_EQ(r.accuracy(), 0.75);
+  EXPECT_DOUBLE_EQ(r.success(), 0.5);
+  EXPECT_NEAR(r.mean_ee(), (1.0 + 0.5 + 1.0 / 3 + 0.25) / 4, 1e-12);
+}
+
+TEST(Experiment, MergedFilesGiveTheSameCsvAsInMemoryResults) {
+  const fs::path dir = TempDir("merge");
+  std::vector<UnitResult> local = {MakeResult("eta-multi", 1, {true, true, false}),
+                                   MakeResult("baseline", 0, {false, true, false}),
+                                   MakeResult("baseline", 1, {true, true, false}),
+                                   MakeResult("eta-multi", 0, {true, false, false})};
+  // Written in another order (as shards finish), with different wall times.
+  for (size_t i = local.size(); i-- > 0;) {
+    UnitResult copy = local[i];
+    copy.seconds += 100;
+    WriteUnitResult(dir, copy);
+  }
+  const auto merged = ReadAllUnitResults(dir);
+  ASSERT_EQ(merged.size(), 4u);
+  EXPECT_EQ(UnitsCsv(merged), UnitsCsv(local));
+  EXPECT_EQ(ObjectsCsv(merged), ObjectsCsv(local));
+  EXPECT_EQ(SummaryCsv(Summarise(merged)), SummaryCsv(Summarise(local)));
+  fs::remove_all(dir);
+}
+
+TEST(Experiment, SummaryAveragesSeedsInPaperOrder) {
+  const auto rows =
+      Summarise({MakeResult("eta-multi", 0, {true, true}), MakeResult("baseline", 0, {true, false}),
+                 MakeResult("baseline", 1, {false, false})});
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].method, "baseline");
+  EXPECT_EQ(rows[0].seeds, 2);
+  EXPECT_DOUBLE_EQ(rows[0].accuracy_mean, 0.25);
+  EXPECT_DOUBLE_EQ(rows[0].accuracy_std, 0.25);
+  EXPECT_EQ(rows[1].method, "eta-multi");
+  const std::string md = MarkdownTables(rows);
+  EXPECT_NE(md.find("+75.00 pt"), std::string::npos) << md;
+  EXPECT_NE(md.find("18.52 %"), std::string::npos) << md;  // the paper's baseline beside ours
+}
+
+TEST(Experiment, MissingUnitIsNulloptCorruptUnitIsAnError) {
+  const fs::path dir = TempDir("corrupt");
+  BenchUnit unit;
+  EXPECT_FALSE(ReadUnitResult(dir, unit).has_value());
+  fs::create_directories(dir / "units");
+  std::ofstream(UnitResultPath(dir, unit)) << "{\"format\": \"eta-bench-unit\", \"version\": 1, ";
+  try {
+    ReadUnitResult(dir, unit);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kParse);
+    EXPECT_NE(std::string(e.what()).find(unit.id()), std::string::npos) << e.what();
+  }
+  std::ofstream(UnitResultPath(dir, unit)) << R"({"format": "eta-bench-unit", "version": 9})";
+  try {
+    ReadUnitResult(dir, unit);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUnsupported);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(BarChart, DrawsBarsOfTheRightHeightAndRejectsBadShapes) {
+  BarChart chart;
+  chart.title = "t";
+  chart.groups = {"a", "b"};
+  chart.series = {"x"};
+  chart.values = {{1.0, 0.0}};
+  const cv::Mat image = DrawBarChart(chart);
+  ASSERT_EQ(image.size(), chart.size);
+  // Group a's bar fills the plot from the axis to the top: a pixel half-way up is coloured;
+  // group b's is empty there.
+  const int mid_y = 50 + (chart.size.height - 50 - 90) / 2;
+  const int plot_w = chart.size.width - 70 - 20;
+  const cv::Vec3b a = image.at<cv::Vec3b>(mid_y, 70 + plot_w / 4);
+  const cv::Vec3b b = image.at<cv::Vec3b>(mid_y, 70 + 3 * plot_w / 4);
+  EXPECT_NE(a, cv::Vec3b(255, 255, 255));
+  EXPECT_EQ(b, cv::Vec3b(255, 255, 255));
+  chart.values = {{1.0}};
+  EXPECT_THROW(DrawBarChart(chart), Error);
+}
+
+}  // namespace
+}  // namespace eta
