@@ -63,11 +63,11 @@ endfunction()
 
 # eta_test(NAME SOURCES ... DEPS ...): a GoogleTest executable registered with CTest.
 function(eta_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main eta_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
-    PROPERTIES ENVIRONMENT "ETA_SHARED_DIR=${ETA_SOURCE_ROOT}/../shared")
+    PROPERTIES ENVIRONMENT "ETA_SHARED_DIR=${ETA_SOURCE_ROOT}/../shared" LABELS "${ARG_LABELS}")
 endfunction()
 
 # Adds every listed sub-directory that has a CMakeLists.txt (components land independently).

@@ -41,6 +41,60 @@ std::vector<uint64_t> ParseSeeds(const std::string& text, const std::string& fla
   return seeds;
 }
 
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> items;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    if (!item.empty()) items.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return items;
+}
+
+std::vector<std::string> ParseSettingList(const std::string& text) {
+  if (text == "both") return {"cross-domain", "same-domain"};
+  auto settings = SplitList(text);
+  for (const auto& s : settings) {
+    if (s != "cross-domain" && s != "same-domain") {
+      Fail(ErrorKind::kInvalid, "--setting",
+           "expected cross-domain, same-domain or both; got '" + s + "'");
+    }
+  }
+  if (settings.empty()) Fail(ErrorKind::kInvalid, "--setting", "no setting given");
+  return settings;
+}
+
+const std::vector<std::string>& TableMethods() {
+  static const std::vector<std::string> methods = {"baseline", "finetune-gt"};
+  return methods;
+}
+
+std::vector<BenchUnit> ExpandUnits(const UnitRequest& request) {
+  std::vector<BenchUnit> units;
+  for (const auto& setting : request.settings) {
+    for (const uint64_t seed : request.seeds) {
+      for (const auto& method : request.methods) {
+        const std::vector<std::string> values =
+            request.values.empty() ? std::vector<std::string>{""} : request.values;
+        for (const auto& value : values) {
+          BenchUnit unit;
+          unit.kind = request.kind;
+          unit.setting = setting;
+          unit.method = method;
+          unit.value = value;
+          unit.seed = seed;
+          unit.objects = request.objects;
+          units.push_back(unit);
+        }
+      }
+    }
+  }
+  return units;
+}
+
 Shard ParseShard(const std::string& text) {
   Shard shard;
   const size_t slash = text.find('/');

@@ -16,6 +16,26 @@ namespace eta::app {
 // "0", "0-9" or "0,3,5" -> seeds. Throws Error(kInvalid) naming the flag.
 std::vector<uint64_t> ParseSeeds(const std::string& text, const std::string& flag);
 
+// The units of a run, in a fixed order (setting, seed, method or ablation value): every process
+// that expands the same request gets the same list, so unit I of N is the same everywhere.
+struct UnitRequest {
+  std::string kind = "table";
+  std::vector<std::string> settings = {"cross-domain"};
+  std::vector<uint64_t> seeds = {0};
+  std::vector<std::string> methods;  // table: the methods; ablations: the method they run
+  std::vector<std::string> values;   // ablations: the values swept; empty for tables
+  int objects = 27;
+};
+std::vector<BenchUnit> ExpandUnits(const UnitRequest& request);
+
+// "cross-domain", "same-domain", "both" or a comma list; Error(kInvalid) otherwise.
+std::vector<std::string> ParseSettingList(const std::string& text);
+// The methods of the main tables, in the paper's column order.
+const std::vector<std::string>& TableMethods();
+
+// "a,b,c" -> {"a", "b", "c"} (empty items dropped).
+std::vector<std::string> SplitList(const std::string& text);
+
 // "I/N" with 0 <= I < N. Throws Error(kInvalid).
 struct Shard {
   int index = 0;

@@ -19,37 +19,6 @@ namespace eta::app {
 namespace {
 namespace fs = std::filesystem;
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> items;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
-    if (!item.empty()) items.push_back(item);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return items;
-}
-
-std::vector<std::string> ParseSettings(const std::string& text) {
-  if (text == "both") return {"cross-domain", "same-domain"};
-  auto settings = SplitList(text);
-  for (const auto& s : settings) {
-    if (s != "cross-domain" && s != "same-domain") {
-      Fail(ErrorKind::kInvalid, "--setting",
-           "expected cross-domain, same-domain or both; got '" + s + "'");
-    }
-  }
-  if (settings.empty()) Fail(ErrorKind::kInvalid, "--setting", "no setting given");
-  return settings;
-}
-
-const std::vector<std::string>& KnownMethods() {
-  static const std::vector<std::string> methods = {"baseline", "finetune-gt"};
-  return methods;
-}
-
 struct RunOptions {
   BenchEnvironment env;
   Shard shard;
@@ -123,31 +92,23 @@ int RunBenchTable(Args& args) {
   const auto catalogue = LoadCatalogue(args);
   sim::MeshLibrary meshes;
   RunOptions options = ReadRunOptions(args, catalogue, meshes);
-  const auto settings = ParseSettings(args.ValueOr("--setting", "cross-domain"));
+  const auto settings = ParseSettingList(args.ValueOr("--setting", "cross-domain"));
   const int objects = args.Int("--objects", 27);
   const auto seeds = ParseSeeds(args.ValueOr("--seed", "0"), "--seed");
   auto methods = SplitList(args.ValueOr("--methods", ""));
-  if (methods.empty()) methods = KnownMethods();
+  if (methods.empty()) methods = TableMethods();
   args.Finish();
   for (const auto& m : methods) {
-    if (std::find(KnownMethods().begin(), KnownMethods().end(), m) == KnownMethods().end()) {
+    if (std::find(TableMethods().begin(), TableMethods().end(), m) == TableMethods().end()) {
       Fail(ErrorKind::kInvalid, "--methods", "unknown method '" + m + "'");
     }
   }
-  std::vector<BenchUnit> units;
-  for (const auto& setting : settings) {
-    for (const uint64_t seed : seeds) {
-      for (const auto& method : methods) {
-        BenchUnit unit;
-        unit.kind = "table";
-        unit.setting = setting;
-        unit.method = method;
-        unit.seed = seed;
-        unit.objects = objects;
-        units.push_back(unit);
-      }
-    }
-  }
+  UnitRequest request;
+  request.settings = settings;
+  request.seeds = seeds;
+  request.methods = methods;
+  request.objects = objects;
+  const auto units = ExpandUnits(request);
   auto context = sim::CreateHeadlessContext();
   auto results = RunUnits(units, options.shard, options.env.out,
                           [&](const BenchUnit& unit, int number, int total) {

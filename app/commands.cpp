@@ -56,6 +56,13 @@ const std::vector<Command>& AllCommands() {
       {"bench merge", "DIR [--json]",
        "combine the unit results of a sharded benchmark into its tables, CSV and plots",
        RunBenchMerge},
+      {"sweep",
+       "--out DIR [--seeds 0-9] [--settings cross-domain,same-domain] [--methods ...] "
+       "[--objects N] (--slurm [--partition P] [--time T] [--max-parallel K] [--dry-run] | "
+       "--local-jobs J)",
+       "seeds x settings x methods as a Slurm job array plus a merge job, or as local processes; "
+       "finished units are skipped",
+       RunSweep},
   };
   return commands;
 }

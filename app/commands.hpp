@@ -34,5 +34,6 @@ int RunEval(Args& args);
 int RunBenchGnet(Args& args);
 int RunBenchTable(Args& args);
 int RunBenchMerge(Args& args);
+int RunSweep(Args& args);
 
 }  // namespace eta::app
