@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/robot_backend.hpp"
 #include "app/scene_options.hpp"
 #include "engine/assess/reachability.hpp"
 #include "engine/core/error.hpp"
@@ -40,6 +41,7 @@ int RunExplore(Args& args) {
   const bool json = args.Flag("--json");
   const bool no_execute = args.Flag("--no-execute");
   const auto session_dir = args.Value("--session");
+  const RobotBackendOptions robot_options = ReadRobotBackendOptions(args);
   args.Finish();
   settings.execute_grasp = !no_execute;
   settings.assess.Validate();
@@ -54,10 +56,13 @@ int RunExplore(Args& args) {
   GraspDetector detector = GraspDetector::Load(weights);
   InstanceMaskSegmenter segmenter(static_cast<int32_t>(scenario.object_id()));
   auto reachability = std::make_shared<IkReachability>(scenario.robot().arm());
-  settings.assess.embodied.gripper_max_opening_m = scenario.robot().max_opening_m();
-  ExplorationLoop loop(scenario.robot(), detector, segmenter, reachability, settings);
-  loop.BeginObject(scenario.object().name, scenario.object().category, scenario.ObjectCentre(),
-                   knowledge_group);
+  // --robot sim|ros: the loop below is the same for both (app/robot_backend.hpp).
+  RobotBackend backend = MakeRobotBackend(robot_options, scenario, reachability);
+  settings.assess.embodied.gripper_max_opening_m = backend.robot->max_opening_m();
+  ExplorationLoop loop(*backend.robot, detector, backend.segmenter ? *backend.segmenter : segmenter,
+                       backend.reachability, settings);
+  loop.BeginObject(scenario.object().name, scenario.object().category,
+                   backend.target.value_or(scenario.ObjectCentre()), knowledge_group);
 
   // Ground truth before anything touches the object: antipodal grasps that held in physics.
   const auto& object = scenario.scene().object(scenario.object_id());
@@ -65,7 +70,7 @@ int RunExplore(Args& args) {
   sim::AntipodalSettings antipodal;
   antipodal.seed = scenario_settings.seed;
   antipodal.friction = 1.2 * object.spec.friction;
-  const auto truth = sim::CheckGraspsInPhysics(
+  const auto truth = !backend.simulated() ? std::vector<sim::TruthGrasp>{} : sim::CheckGraspsInPhysics(
       sim::SampleAntipodalGrasps(*object.spec.mesh, object_pose, antipodal), object.spec,
       object_pose, scenario.scene().table(), sim::SimRobotSettings{}, 16, 10);
 

@@ -26,6 +26,7 @@ const std::vector<Command>& AllCommands() {
        RunSessionExportCornell},
       {"explore",
        "--object NAME [--strategy SE|RV|RO|SO|knowledge] [--epsilon 4] [--seed S] [--weights W] "
+       "[--robot sim|ros [--config FILE] [--confirm-all]] "
        "[--session DIR] [--json]",
        "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
       {"bench explore", "[--episodes N] [--object NAME] [--weights W] [--json]",

@@ -1,2 +1,6 @@
 # Mirrors the source tree.
 eta_add_components(support engine sim app ui)
+# The ROS 1 backend's tests exist when the backend does (ETA_WITH_ROS, see sim/CMakeLists.txt).
+if(ETA_WITH_ROS)
+  eta_add_components(ros)
+endif()

@@ -1,0 +1,142 @@
+#include "app/robot_backend.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include "engine/core/error.hpp"
+#include "engine/perception/depth_plane_segmenter.hpp"
+
+#ifdef ETA_HAVE_ROS
+#include "sim/ros/ros_node.hpp"
+#include "sim/ros/ros_robot.hpp"
+#endif
+
+namespace eta::app {
+namespace {
+
+#ifdef ETA_HAVE_ROS
+// A signal handler can only reach static storage: the one flag SIGINT sets. The robot's watchdog
+// polls it and turns it into STOP.
+std::atomic<bool> g_sigint_received{false};
+
+extern "C" void OnSigint(int) { g_sigint_received.store(true); }
+
+// Installs the STOP handler for the robot's lifetime (SA_RESETHAND: a second Ctrl-C kills).
+class SigintStop {
+ public:
+  SigintStop() {
+    struct sigaction action {};
+    action.sa_handler = OnSigint;
+    action.sa_flags = SA_RESETHAND;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_);
+  }
+  ~SigintStop() { sigaction(SIGINT, &previous_, nullptr); }
+
+ private:
+  struct sigaction previous_ {};
+};
+
+struct RealRobot {
+  SigintStop sigint;
+  std::unique_ptr<ros1::RosRobot> robot;
+};
+
+void PrintPreview(const ros1::MotionPreview& preview) {
+  std::fprintf(stderr, "dry run: %s (speed scaling %.2f)\n", preview.what.c_str(),
+               preview.speed_scaling);
+  for (const auto& p : preview.poses) {
+    const Eigen::Vector3d t = p.tcp_in_world.translation();
+    const Eigen::Vector3d z = p.tcp_in_world.linear().col(2);
+    std::fprintf(stderr,
+                 "  %-10s TCP (%.3f, %.3f, %.3f) m, approach (%.2f, %.2f, %.2f), joints [%.3f %.3f "
+                 "%.3f %.3f %.3f %.3f] rad\n",
+                 p.label.c_str(), t.x(), t.y(), t.z(), z.x(), z.y(), z.z(), p.joints[0],
+                 p.joints[1], p.joints[2], p.joints[3], p.joints[4], p.joints[5]);
+  }
+}
+
+ros1::PreviewHook HeadlessPreview(bool confirm_all, ros1::RosRobot* robot) {
+  auto all = std::make_shared<bool>(confirm_all);
+  return [all, robot](const ros1::MotionPreview& preview) {
+    PrintPreview(preview);
+    if (*all) {
+      std::fprintf(stderr, "  confirmed (--confirm-all)\n");
+      return true;
+    }
+    while (true) {
+      std::fprintf(stderr, "  send it? [y]es / [n]o / [a]ll from now / [q] STOP: ");
+      std::string answer;
+      if (!std::getline(std::cin, answer)) answer = "q";  // no operator: nothing moves
+      if (answer == "y" || answer == "yes") return true;
+      if (answer == "n" || answer == "no") return false;
+      if (answer == "a" || answer == "all") {
+        *all = true;
+        return true;
+      }
+      if (answer == "q") {
+        robot->Stop();
+        return false;
+      }
+    }
+  };
+}
+#endif
+
+}  // namespace
+
+RobotBackendOptions ReadRobotBackendOptions(Args& args) {
+  RobotBackendOptions options;
+  options.kind = args.ValueOr("--robot", "sim");
+  if (const auto config = args.Value("--config")) options.config = *config;
+  options.confirm_all = args.Flag("--confirm-all");
+  if (options.kind != "sim" && options.kind != "ros") {
+    Fail(ErrorKind::kInvalid, "--robot", "expected sim or ros, got '" + options.kind + "'");
+  }
+  if (options.kind == "sim" && (options.config || options.confirm_all)) {
+    Fail(ErrorKind::kInvalid, options.config ? "--config" : "--confirm-all",
+         "only applies to --robot ros");
+  }
+  return options;
+}
+
+RobotBackend MakeRobotBackend(const RobotBackendOptions& options, sim::Scenario& scenario,
+                              std::shared_ptr<const Reachability> simulated_reachability) {
+  RobotBackend backend;
+  if (options.kind == "sim") {
+    backend.robot = &scenario.robot();
+    backend.reachability = std::move(simulated_reachability);
+    return backend;
+  }
+#ifdef ETA_HAVE_ROS
+  const ros1::RosRobotConfig config =
+      options.config ? ros1::LoadRosRobotConfig(*options.config) : ros1::RosRobotConfig{};
+  ros1::StartRos("eta", config.connect_timeout_s);
+  auto real = std::make_shared<RealRobot>();
+  real->robot = std::make_unique<ros1::RosRobot>(config);
+  ros1::RosRobot* robot = real->robot.get();
+  robot->set_preview_hook(HeadlessPreview(options.confirm_all, robot));
+  robot->set_stop_request([] { return g_sigint_received.load(); });
+  std::fprintf(stderr,
+               "robot: %s, dry run %s, speed scaling %.2f, workspace [%.2f %.2f] x [%.2f %.2f] x "
+               "[%.2f %.2f] m\n",
+               robot->name().c_str(), config.dry_run ? "ON" : "off", config.speed_scaling,
+               config.workspace.min().x(), config.workspace.max().x(), config.workspace.min().y(),
+               config.workspace.max().y(), config.workspace.min().z(), config.workspace.max().z());
+  backend.robot = robot;
+  backend.reachability = std::make_shared<IkReachability>(robot->gate().arm());
+  backend.segmenter = std::make_unique<DepthPlaneSegmenter>();
+  backend.target = config.target;
+  backend.owned = std::move(real);
+  return backend;
+#else
+  (void)scenario;
+  Fail(ErrorKind::kUnsupported, "--robot ros",
+       "this build has no ROS 1 backend (ETA_WITH_ROS=OFF or the ROS packages were missing); run "
+       "scripts/setup and rebuild");
+#endif
+}
+
+}  // namespace eta::app
