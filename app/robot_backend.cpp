@@ -69,7 +69,10 @@ ros1::PreviewHook HeadlessPreview(bool confirm_all, ros1::RosRobot* robot) {
     while (true) {
       std::fprintf(stderr, "  send it? [y]es / [n]o / [a]ll from now / [q] STOP: ");
       std::string answer;
-      if (!std::getline(std::cin, answer)) answer = "q";  // no operator: nothing moves
+      if (!std::getline(std::cin, answer)) {  // no operator (stdin closed): nothing moves
+        robot->Stop();
+        return false;
+      }
       if (answer == "y" || answer == "yes") return true;
       if (answer == "n" || answer == "no") return false;
       if (answer == "a" || answer == "all") {

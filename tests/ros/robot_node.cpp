@@ -10,9 +10,11 @@
 //   eta_test_robot_node --config FILE [--object NAME] [--seed S] [--domain source|target]
 //                       [--depth-encoding 32FC1|16UC1]
 //                       [--camera-hz 15] [--speed-mps 0.5]
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -78,13 +80,26 @@ class RobotNode {
            "the node simulates the default cell geometry only");
     }
     flange_ = CurrentFlange();
-    // Heartbeats during a simulated grasp: feedback, registers and camera keep flowing.
-    scenario_.robot().set_step_observer([this](std::string_view) { Heartbeat(false); });
+    UpdateReport();
+    // During a simulated grasp the reported pose follows the palm and the camera keeps streaming.
+    scenario_.robot().set_step_observer([this](std::string_view) {
+      UpdateReport();
+      Heartbeat(false);
+    });
+    // Feedback and registers go out from their own thread, so a slow render (llvmpipe on a busy
+    // machine) does not silence the arm; the camera is as slow as its renderer, as on a real cell.
+    publisher_ = std::thread([this] { PublishLoop(); });
+  }
+
+  ~RobotNode() {
+    quit_ = true;
+    if (publisher_.joinable()) publisher_.join();
   }
 
   void Run() {
     while (true) {  // until killed: the fixture stops the node by its PID
       Serve();
+      UpdateReport();
       Heartbeat(true);
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
@@ -179,22 +194,36 @@ class RobotNode {
     }
   }
 
+  void UpdateReport() {
+    Report report;
+    report.flange = in_grasp_ ? CurrentFlange() : flange_;
+    const auto q =
+        scenario_.robot().arm().SolveFlangeNearest(report.flange, scenario_.robot().joints());
+    report.joints = q ? *q : scenario_.robot().joints();
+    report.gripper = gripper_;
+    std::lock_guard lock(report_mutex_);
+    report_ = report;
+  }
+
+  void PublishLoop() {
+    for (int tick = 0; !quit_; ++tick) {
+      Report report;
+      {
+        std::lock_guard lock(report_mutex_);
+        report = report_;
+      }
+      if (config_.feedback == FeedbackKind::kPose) {
+        io_.PublishPose(config_.base_to_world.inverse() * report.flange);
+      } else {
+        io_.PublishJoints(report.joints);
+      }
+      if (tick % 2 == 0) io_.PublishGripper(report.gripper);       // 50 Hz
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));  // 100 Hz feedback
+    }
+  }
+
   void Heartbeat(bool render) {
     const auto now = Clock::now();
-    if (now - last_feedback_ >= std::chrono::milliseconds(10)) {
-      last_feedback_ = now;
-      if (config_.feedback == FeedbackKind::kPose) {
-        io_.PublishPose(config_.base_to_world.inverse() * (in_grasp_ ? CurrentFlange() : flange_));
-      } else {
-        const auto& arm = scenario_.robot().arm();
-        const auto q = arm.SolveFlangeNearest(flange_, scenario_.robot().joints());
-        io_.PublishJoints(q ? *q : scenario_.robot().joints());
-      }
-    }
-    if (now - last_gripper_ >= std::chrono::milliseconds(20)) {
-      last_gripper_ = now;
-      io_.PublishGripper(gripper_);
-    }
     const auto camera_period = std::chrono::duration<double>(1.0 / options_.camera_hz);
     if ((render || in_grasp_) && now - last_camera_ >= camera_period) {
       last_camera_ = now;
@@ -210,8 +239,17 @@ class RobotNode {
   RobotNodeIo io_;
   Eigen::Isometry3d flange_;  // what the feedback reports
   bool moving_ = false, in_grasp_ = false;
-  Clock::time_point arrive_at_, last_feedback_, last_gripper_, last_camera_;
+  Clock::time_point arrive_at_, last_camera_;
   GripperRegisters gripper_;
+  struct Report {
+    Eigen::Isometry3d flange = Eigen::Isometry3d::Identity();
+    JointVector joints = JointVector::Zero();
+    GripperRegisters gripper;
+  };
+  std::mutex report_mutex_;
+  Report report_;
+  std::atomic<bool> quit_{false};
+  std::thread publisher_;
 };
 
 }  // namespace
