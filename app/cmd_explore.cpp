@@ -70,9 +70,12 @@ int RunExplore(Args& args) {
   sim::AntipodalSettings antipodal;
   antipodal.seed = scenario_settings.seed;
   antipodal.friction = 1.2 * object.spec.friction;
-  const auto truth = !backend.simulated() ? std::vector<sim::TruthGrasp>{} : sim::CheckGraspsInPhysics(
-      sim::SampleAntipodalGrasps(*object.spec.mesh, object_pose, antipodal), object.spec,
-      object_pose, scenario.scene().table(), sim::SimRobotSettings{}, 16, 10);
+  const auto truth =
+      !backend.simulated()
+          ? std::vector<sim::TruthGrasp>{}  // a real cell has no simulator ground truth
+          : sim::CheckGraspsInPhysics(
+                sim::SampleAntipodalGrasps(*object.spec.mesh, object_pose, antipodal), object.spec,
+                object_pose, scenario.scene().table(), sim::SimRobotSettings{}, 16, 10);
 
   if (!json) {
     std::printf("object %s (%s), %s domain, strategy %s, epsilon %.2f, seed %llu, %zu ground-truth grasps\n",
