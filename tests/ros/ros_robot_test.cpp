@@ -77,6 +77,9 @@ RosRobotConfig FastConfig() {
   config.dry_run = false;
   config.speed_scaling = 1.0;
   config.connect_timeout_s = 60.0;  // the node loads meshes and a GL context first
+  // Tests that are not about the watchdog tolerate a render stalled by a busy machine; the kill
+  // test sets the default 0.5 s back.
+  config.watchdog_s = 3.0;
   return config;
 }
 
@@ -164,7 +167,10 @@ TEST(RosRobot, FullEpisodeOverRos) {
 }
 
 TEST(RosRobot, NodeKilledMidEpisodeStopsTheLoopAndKeepsTheSession) {
-  Cell cell(FastConfig(), {"--object", "comb"});
+  RosRobotConfig config = FastConfig();
+  config.watchdog_s = RosRobotConfig().watchdog_s;  // the 0.5 s
+  ASSERT_EQ(config.watchdog_s, 0.5);
+  Cell cell(config, {"--object", "comb"});
   RosRobot robot(cell.config);
   GraspDetector detector = MakeDetector();
   DepthPlaneSegmenter segmenter;
