@@ -21,7 +21,10 @@ class ChildProcess {
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
   pid_t pid() const { return pid_; }
-  void Kill(int signal);  // sends and reaps
+  void Kill(int signal);    // sends and reaps
+  void Signal(int signal);  // sends only
+  // Waits up to timeout_s for the exit; the exit status, or -1 on timeout / death by a signal.
+  int Wait(double timeout_s);
   bool running();
 
  private:

@@ -15,6 +15,7 @@
 #include "engine/assess/reachability.hpp"
 #include "engine/core/error.hpp"
 #include "engine/gnet/detector.hpp"
+#include "engine/gnet/network.hpp"
 #include "engine/loop/exploration_loop.hpp"
 #include "engine/perception/depth_plane_segmenter.hpp"
 #include "engine/session/session.hpp"
@@ -164,6 +165,54 @@ TEST(RosRobot, FullEpisodeOverRos) {
     ASSERT_NE(at, std::string::npos) << "the node ran no grasp";
     std::printf("%s", log.substr(at, log.find('\n', at) - at + 1).c_str());
   }
+}
+
+size_t Count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The switch end to end: `eta explore --robot ros` with the dry run confirmed by --confirm-all,
+// and SIGINT turned into STOP (the episode ends with the remaining views refused, exit 0).
+TEST(RosRobot, EtaExploreRobotRosRunsHeadlessAndSigintIsStop) {
+  RosRobotConfig config = FastConfig();
+  config.dry_run = true;
+  Cell cell(config, {"--object", "comb"});
+  std::filesystem::path weights =
+      eta::testing::SharedDir() + "/reference/ggcnn-cornell/ggcnn_epoch_23_cornell_statedict.pt";
+  if (eta::testing::SharedDir().empty() || !std::filesystem::exists(weights)) {
+    weights = cell.dir / "random_ggcnn.pt";
+    GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 7).Save(weights);
+  }
+  const auto log_path = cell.dir / "eta.log";
+  ChildProcess eta(
+      {ETA_BINARY, "explore", "--robot", "ros", "--config", (cell.dir / "robot.json").string(),
+       "--confirm-all", "--object", "comb", "--epsilon", "1e9", "--weights", weights.string(),
+       "--session", (cell.dir / "session").string()},
+      log_path);
+  const auto read_log = [&] {
+    std::ifstream in(log_path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const auto deadline = Clock::now() + std::chrono::seconds(120);
+  while (Count(read_log(), "confirmed (--confirm-all)") < 3 && Clock::now() < deadline) {
+    ASSERT_TRUE(eta.running()) << read_log();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_GE(Count(read_log(), "confirmed (--confirm-all)"), 3u) << read_log();
+  eta.Signal(SIGINT);
+  const int status = eta.Wait(60);
+  const std::string log = read_log();
+  EXPECT_EQ(status, 0) << log;
+  EXPECT_NE(log.find("dry run ON"), std::string::npos) << log;
+  EXPECT_NE(log.find("skipped: stopped by user (STOP)"), std::string::npos) << log;
+  const size_t confirmed = Count(log, "confirmed (--confirm-all)");
+  EXPECT_LT(confirmed, 12u);  // nothing was sent after the STOP
+  const SessionReader reader = SessionReader::Open(cell.dir / "session");
+  // One recorded view per confirmed motion, but for the one the STOP may have cancelled.
+  EXPECT_LE(reader.steps().size(), confirmed);
+  EXPECT_GE(reader.steps().size() + 1, confirmed);
 }
 
 TEST(RosRobot, NodeKilledMidEpisodeStopsTheLoopAndKeepsTheSession) {
