@@ -8,6 +8,7 @@
 
 #include "app/commands.hpp"
 #include "app/scene_options.hpp"
+#include "engine/adapt/adaptation.hpp"
 #include "engine/assess/reachability.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/paths.hpp"
@@ -40,6 +41,13 @@ int RunExplore(Args& args) {
   const bool json = args.Flag("--json");
   const bool no_execute = args.Flag("--no-execute");
   const auto session_dir = args.Value("--session");
+  const bool adapt = args.Flag("--adapt");
+  AdaptSettings adapt_settings;
+  adapt_settings.views = ParseAdaptViews(args.ValueOr("--views", "multi"));
+  adapt_settings.learning_rate = args.Double("--lr", adapt_settings.learning_rate);
+  adapt_settings.steps = args.Int("--adapt-steps", adapt_settings.steps);
+  adapt_settings.trainable = ParseTrainableSet(args.ValueOr("--trainable", "all"));
+  adapt_settings.seed = scenario_settings.seed;
   args.Finish();
   settings.execute_grasp = !no_execute;
   settings.assess.Validate();
@@ -90,8 +98,10 @@ int RunExplore(Args& args) {
   }
   bool rect_correct = false;
   std::vector<double> perception_ms;
+  std::vector<StepRecord> records;  // kept for adaptation after the object
   while (!loop.done()) {
-    const StepRecord step = loop.Step();
+    records.push_back(loop.Step());
+    const StepRecord& step = records.back();
     if (session) {
       StepData data;
       data.rgb = step.frame.rgb;
@@ -137,6 +147,30 @@ int RunExplore(Args& args) {
   nlohmann::json result = ToJson(summary);
   result["rect_correct"] = rect_correct;
   result["ground_truth_grasps"] = truth.size();
+  if (adapt) {
+    // After the object, GNet (frozen while exploring) is fine-tuned on the accepted candidates.
+    const auto views = CollectPseudoLabels(records, adapt_settings.views, adapt_settings.max_labels_per_view);
+    const auto samples = MakePseudoLabelSamples(views, detector.network().info().input_channels);
+    AdaptReport report = AdaptGnet(detector.network(), samples, {}, adapt_settings);
+    for (const auto& v : views) report.labels += static_cast<int>(v.labels.size());
+    result["adapt"] = ToJson(report);
+    result["adapt_settings"] = ToJson(adapt_settings);
+    if (session && report.attempted && !report.rolled_back) {
+      session->WriteAuxFile("models/gnet_adapted_" + scenario.object().name + ".pt",
+                            GnetCheckpointBytes(detector.network()));
+      result["adapted_weights"] = "models/gnet_adapted_" + scenario.object().name + ".pt";
+    }
+    if (!json) {
+      if (report.attempted) {
+        std::printf("adapted (%s-view): %d views, %d pseudo-labels, %d steps, L_act %.5f -> %.5f, %.0f ms%s\n",
+                    ToString(adapt_settings.views), report.views, report.labels, report.steps,
+                    report.loss_before, report.loss_after, report.ms,
+                    report.rolled_back ? (", rolled back: " + report.note).c_str() : "");
+      } else {
+        std::printf("not adapted: %s\n", report.note.c_str());
+      }
+    }
+  }
   if (session) session->SetObjects(nlohmann::json::array({result}));
   if (!json) {
     std::printf("SG = %d, EE = %.3f, decided grasp: %s, physical success: %s, rectangle metric: %s\n",

@@ -26,7 +26,8 @@ const std::vector<Command>& AllCommands() {
        RunSessionExportCornell},
       {"explore",
        "--object NAME [--strategy SE|RV|RO|SO|knowledge] [--epsilon 4] [--seed S] [--weights W] "
-       "[--session DIR] [--json]",
+       "[--session DIR] [--json] [--adapt [--views single|multi] [--lr 0.0005] [--adapt-steps 10] "
+       "[--trainable all|decoder|heads]]",
        "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
       {"bench explore", "[--episodes N] [--object NAME] [--weights W] [--json]",
        "median exploration-step latency by stage (render, detect, segment, hull + score)",
@@ -47,6 +48,22 @@ const std::vector<Command>& AllCommands() {
        "[--iterations N] [--threads N] [--arch ggcnn|ggcnn2] [--weights W] [--depth D.tiff] [--json]",
        "medians of the GNet forward pass, the whole predict call and one batch-8 training step",
        RunBenchGnet},
+      {"run", "--objects a,b,c [--seed S] [--session DIR] [--json] [--domain source|target] [--epsilon 4] "
+       "[--no-knowledge] [--strategy SE|RV|RO|SO] [--no-adapt] [--views single|multi] [--lr 0.0005] "
+       "[--adapt-steps 10] [--trainable all|decoder|heads] [--no-rollback] [--novelty 0.95] "
+       "[--no-eval] [--weights W] [--encoder E]",
+       "a sequence of objects continually: retrieval, exploration, grasp, adaptation, knowledge "
+       "update; one line per object",
+       RunRun},
+      {"bench adapt", "[--objects N] [--pool 100000] [--weights W] [--encoder E] [--json]",
+       "median time of one object's GNet adaptation (adapt_ms) and of a 100k-entry pool query "
+       "(retrieval_ms_100k), plus the encoder's median encoding time",
+       RunBenchAdapt},
+      {"train encoder",
+       "--out FILE [--seeds N] [--views N] [--steps N] [--width 16] [--input 128] [--seed S] [--json]",
+       "train the knowledge encoder on rendered source-object views (supervised contrastive by "
+       "category) and report retrieval figures on the target objects",
+       RunTrainEncoder},
   };
   return commands;
 }

@@ -32,5 +32,8 @@ int RunPredict(Args& args);
 int RunTrain(Args& args);
 int RunEval(Args& args);
 int RunBenchGnet(Args& args);
+int RunRun(Args& args);
+int RunBenchAdapt(Args& args);
+int RunTrainEncoder(Args& args);
 
 }  // namespace eta::app

@@ -1,0 +1,144 @@
+// eta bench adapt: the costs of knowledge and adaptation on this machine —
+//   adapt_ms          median over objects of one object's GNet adaptation (pseudo-labels -> target
+//                     maps -> Smooth L1 steps -> rollback check), from real episodes;
+//   retrieval_ms_100k median of one exact top-1 query against a 100 000-entry pool;
+//   encode_ms         median of one first-view encoding (crop, resize, ResNet forward).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <random>
+
+#include "app/commands.hpp"
+#include "app/run_options.hpp"
+#include "app/scene_options.hpp"
+#include "engine/core/error.hpp"
+#include "engine/gnet/network.hpp"
+#include "engine/knowledge/knowledge_pool.hpp"
+#include "sim/gl/context.hpp"
+
+namespace eta::app {
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+}  // namespace
+
+int RunBenchAdapt(Args& args) {
+  const auto catalogue = LoadCatalogue(args);
+  const int object_count = args.Int("--objects", 6);
+  const int pool_size = args.Int("--pool", 100000);
+  const int queries = args.Int("--queries", 50);
+  ContinualOptions options = ReadContinualOptions(args);
+  const bool json = args.Flag("--json");
+  args.Finish();
+  if (object_count < 1 || pool_size < 1 || queries < 1) {
+    Fail(ErrorKind::kInvalid, args.command(), "--objects, --pool and --queries must be >= 1");
+  }
+  auto& s = options.settings;
+  s.evaluate = false;
+  s.adapt.enabled = true;
+  auto encoder = LoadEncoderFor(s, options.encoder);
+  const int dim = encoder ? encoder->embedding_dim() : 512;
+
+  // Encoder: median of single encodings of a camera-sized image.
+  std::vector<double> encode_ms;
+  if (encoder) {
+    cv::Mat image(480, 640, CV_8UC3);
+    cv::randu(image, 0, 255);
+    encoder->Encode(image);  // warm-up
+    for (int i = 0; i < 30; ++i) {
+      const auto t0 = Clock::now();
+      encoder->Encode(image);
+      encode_ms.push_back(Ms(t0, Clock::now()));
+    }
+  }
+
+  // Retrieval: random embeddings (non-negative like pooled ReLU features), exact check included.
+  KnowledgePool pool(dim);
+  pool.Reserve(static_cast<size_t>(pool_size));
+  std::mt19937_64 rng(s.seed + 1);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int k = 0; k < pool_size; ++k) {
+    KnowledgeEntry e;
+    e.embedding.resize(static_cast<size_t>(dim));
+    for (auto& v : e.embedding) v = unit(rng);
+    e.best_group = k % 4;
+    e.object = std::string("random_").append(std::to_string(k));
+    pool.Add(std::move(e));
+  }
+  std::vector<double> retrieval_ms;
+  int exact = 0;
+  for (int q = 0; q < queries; ++q) {
+    std::vector<float> query(static_cast<size_t>(dim));
+    for (auto& v : query) v = unit(rng);
+    const auto t0 = Clock::now();
+    const Retrieval hit = pool.Query(query);
+    retrieval_ms.push_back(Ms(t0, Clock::now()));
+    const Retrieval reference = pool.QueryBruteForce(query);
+    exact += (hit.index == reference.index && hit.similarity == reference.similarity) ? 1 : 0;
+  }
+
+  // Adaptation on real episodes of the first target objects (knowledge on when an encoder is
+  // given, so the episodes are the ones `eta run` produces).
+  std::vector<std::string> objects;
+  for (const auto& entry : catalogue.InSet(sim::ObjectSet::kTarget)) {
+    if (static_cast<int>(objects.size()) < object_count) objects.push_back(entry.name);
+  }
+  auto context = sim::CreateHeadlessContext();
+  sim::MeshLibrary meshes;
+  sim::ContinualRunner runner(catalogue, meshes, LoadDetectorOrFail(options.weights),
+                              std::move(encoder), s);
+  std::vector<double> adapt_ms;
+  int rolled_back = 0;
+  for (const auto& name : objects) {
+    const sim::ObjectResult r = runner.RunObject(name);
+    if (r.adapt.attempted) {
+      adapt_ms.push_back(r.adapt.ms);
+      rolled_back += r.adapt.rolled_back ? 1 : 0;
+    }
+    if (!json) {
+      std::printf("  %-14s adapt %s %.1f ms (%d views, %d labels, L_act %.4f -> %.4f)%s\n",
+                  name.c_str(), r.adapt.attempted ? "" : "skipped:", r.adapt.ms, r.adapt.views,
+                  r.adapt.labels, r.adapt.loss_before, r.adapt.loss_after,
+                  r.adapt.rolled_back ? " rolled back" : "");
+    }
+  }
+  const nlohmann::json result = {
+      {"adapt_ms", Median(adapt_ms)},
+      {"adapt_objects", adapt_ms.size()},
+      {"adapt_rolled_back", rolled_back},
+      {"adapt_steps", s.adapt.steps},
+      {"adapt_views", ToString(s.adapt.views)},
+      {"retrieval_ms_100k",
+       pool_size == 100000 ? nlohmann::json(Median(retrieval_ms)) : nlohmann::json(nullptr)},
+      {"retrieval_ms", Median(retrieval_ms)},
+      {"retrieval_pool", pool_size},
+      {"retrieval_dim", dim},
+      {"retrieval_exact", exact},
+      {"retrieval_queries", queries},
+      {"encode_ms", Median(encode_ms)},
+      {"torch_threads", TorchThreads()}};
+  if (!json) {
+    std::printf(
+        "adapt_ms (median over %zu objects, %d steps) %.1f ms; retrieval %d x %d: %.3f ms "
+        "(%d / %d exact); encode %.2f ms\n",
+        adapt_ms.size(), s.adapt.steps, Median(adapt_ms), pool_size, dim, Median(retrieval_ms),
+        exact, queries, Median(encode_ms));
+  }
+  std::printf("%s\n", result.dump().c_str());
+  return 0;
+}
+
+}  // namespace eta::app

@@ -1,0 +1,178 @@
+#include "engine/adapt/adaptation.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "engine/core/error.hpp"
+#include "engine/core/files.hpp"
+#include "engine/gnet/processing.hpp"
+
+namespace eta {
+
+const char* ToString(AdaptViews views) { return views == AdaptViews::kSingle ? "single" : "multi"; }
+
+AdaptViews ParseAdaptViews(const std::string& text) {
+  if (text == "single" || text == "single-view") return AdaptViews::kSingle;
+  if (text == "multi" || text == "multi-view") return AdaptViews::kMulti;
+  Fail(ErrorKind::kInvalid, "adapt views", "'" + text + "' is not single or multi");
+}
+
+nlohmann::json ToJson(const AdaptSettings& s) {
+  return {{"enabled", s.enabled},
+          {"views", ToString(s.views)},
+          {"learning_rate", s.learning_rate},
+          {"steps", s.steps},
+          {"trainable", ToString(s.trainable)},
+          {"replay_samples", s.replay_samples},
+          {"rollback", s.rollback},
+          {"max_labels_per_view", s.max_labels_per_view},
+          {"seed", s.seed}};
+}
+
+nlohmann::json ToJson(const AdaptReport& r) {
+  auto finite = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
+  nlohmann::json losses = nlohmann::json::array();
+  for (double v : r.step_losses) losses.push_back(finite(v));
+  return {{"attempted", r.attempted},
+          {"views", r.views},
+          {"labels", r.labels},
+          {"steps", r.steps},
+          {"replay", r.replay},
+          {"loss_before", finite(r.loss_before)},
+          {"loss_after", finite(r.loss_after)},
+          {"step_losses", losses},
+          {"rolled_back", r.rolled_back},
+          {"note", r.note},
+          {"ms", r.ms}};
+}
+
+std::vector<ImageGrasp> AcceptedCandidates(const ViewDecision& decision, int max_labels) {
+  std::vector<const CandidateRecord*> accepted;
+  for (const auto& c : decision.candidates) {
+    if (c.kept && std::isfinite(c.score.score) && c.score.score >= decision.epsilon)
+      accepted.push_back(&c);
+  }
+  std::stable_sort(accepted.begin(), accepted.end(),
+                   [](const CandidateRecord* a, const CandidateRecord* b) {
+                     return a->score.score > b->score.score;
+                   });
+  std::vector<ImageGrasp> out;
+  for (const auto* c : accepted) {
+    if (static_cast<int>(out.size()) >= max_labels) break;
+    out.push_back(c->grasp);
+  }
+  return out;
+}
+
+std::vector<PseudoLabelView> CollectPseudoLabels(const std::vector<StepRecord>& steps,
+                                                 AdaptViews views, int max_labels_per_view) {
+  std::vector<PseudoLabelView> out;
+  for (const StepRecord& step : steps) {
+    if (step.kind != StepKind::kView || step.frame.depth.empty()) continue;
+    const bool grasp = step.decision.action == ViewAction::kGrasp;
+    if (views == AdaptViews::kMulti && !grasp) continue;
+    PseudoLabelView view;
+    view.step_index = step.index;
+    view.viewpoint = step.viewpoint;
+    view.group = step.group;
+    view.depth = step.frame.depth;
+    view.rgb = step.frame.rgb;
+    view.crop_origin = CentredCropOrigin(step.frame.depth.size());
+    view.labels = AcceptedCandidates(step.decision, max_labels_per_view);
+    if (!view.labels.empty()) out.push_back(std::move(view));
+    if (views == AdaptViews::kSingle) break;  // the first visited view only
+  }
+  return out;
+}
+
+std::vector<TrainingSample> MakePseudoLabelSamples(const std::vector<PseudoLabelView>& views,
+                                                   int channels) {
+  std::vector<TrainingSample> samples;
+  for (const auto& v : views)
+    samples.push_back(MakeTrainingSample(v.depth, v.crop_origin, v.rgb, channels, v.labels));
+  return samples;
+}
+
+AdaptReport AdaptGnet(GraspNetwork& network, const std::vector<TrainingSample>& pseudo,
+                      const std::vector<TrainingSample>& replay, const AdaptSettings& settings) {
+  const auto t0 = std::chrono::steady_clock::now();
+  AdaptReport report;
+  report.views = static_cast<int>(pseudo.size());
+  if (!settings.enabled) {
+    report.note = "adaptation disabled";
+    return report;
+  }
+  if (pseudo.empty()) {
+    report.note = "no pseudo-labels";
+    return report;
+  }
+  if (!(settings.learning_rate > 0) || settings.steps < 1) {
+    Fail(ErrorKind::kInvalid, "adapt", "learning_rate > 0 and steps >= 1 required");
+  }
+  report.attempted = true;
+  std::vector<const TrainingSample*> own;
+  for (const auto& s : pseudo) own.push_back(&s);
+  GraspNetwork previous = network.Clone();
+  std::mt19937_64 rng(settings.seed * 0x9E3779B97F4A7C15ull + 11);
+  std::string failure;
+  {
+    TrainerSettings ts;
+    ts.learning_rate = settings.learning_rate;
+    ts.batch_size = static_cast<int>(pseudo.size());
+    ts.trainable = settings.trainable;
+    ts.seed = settings.seed;
+    GnetTrainer trainer(network, ts);
+    try {
+      report.loss_before = trainer.Evaluate(own).total;
+      const int replay_count = replay.empty() ? 0 : std::max(0, settings.replay_samples);
+      for (int step = 0; step < settings.steps; ++step) {
+        std::vector<const TrainingSample*> batch = own;
+        for (int r = 0; r < replay_count; ++r) {
+          batch.push_back(
+              &replay[std::uniform_int_distribution<size_t>(0, replay.size() - 1)(rng)]);
+        }
+        report.replay = replay_count;
+        report.step_losses.push_back(trainer.Step(batch).total);
+        ++report.steps;
+      }
+      report.loss_after = trainer.Evaluate(own).total;
+    } catch (const Error& error) {
+      failure = std::string("update failed: ") + error.what();
+      report.loss_after = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  if (!failure.empty()) {
+    report.note = failure;
+  } else if (!std::isfinite(report.loss_after)) {
+    report.note = "L_act after the update is not finite";
+  } else if (report.loss_after > report.loss_before) {
+    report.note = "L_act rose on the pseudo-labels";
+  }
+  if (!report.note.empty() && (settings.rollback || !failure.empty())) {
+    network = std::move(previous);
+    report.rolled_back = true;
+  }
+  report.ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+std::string GnetCheckpointBytes(const GraspNetwork& network) {
+  const auto tmp = std::filesystem::temp_directory_path() /
+                   ("eta_gnet_" + std::to_string(getpid()) + "_" +
+                    std::to_string(reinterpret_cast<uintptr_t>(&network)) + ".pt");
+  network.Save(tmp);
+  std::string bytes = ReadFile(tmp);
+  std::filesystem::remove(tmp);
+  return bytes;
+}
+
+}  // namespace eta

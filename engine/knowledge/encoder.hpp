@@ -1,0 +1,85 @@
+#pragma once
+// The knowledge encoder (SPEC section 3): a ResNet mapping the RGB image of the first viewpoint to
+// an embedding f_I in R^D (the global-average-pooled output of layer4, D = 8 * base width).
+//
+// Parameters and buffers carry torchvision's names (conv1, bn1, layer1.0.conv1, ...,
+// layer4.1.downsample.0, fc), so a torchvision ResNet-18/34 state dict loads directly (its `fc.*`
+// classifier is not part of the embedding and is ignored; see Load for num_batches_tracked).
+// Width and input size are configurable because the shipped weights use a reduced-width ResNet-18
+// (assets/models/README.md "## encoder" gives the reasons and the figures).
+//
+// Preprocessing: the central square of side crop_fraction * min(height, width) (the viewpoints
+// look at the object centre, so the object sits there), resized to input_size (area), scaled to
+// [0, 1] and normalised with ImageNet's mean and std, as torchvision's transforms do.
+//
+// Torch-free header. One instance per thread.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/gnet/state_dict.hpp"
+
+namespace eta {
+
+struct EncoderConfig {
+  int depth = 18;              // 18 or 34 (basic blocks [2,2,2,2] / [3,4,6,3])
+  int base_width = 64;         // channels of conv1 / layer1; torchvision: 64, D = 8 * base_width
+  int input_size = 224;        // square network input, pixels
+  double crop_fraction = 0.6;  // central square of the image fed to the network
+
+  int embedding_dim() const { return 8 * base_width; }
+  void Validate() const;  // Error(kInvalid) naming the field
+};
+
+struct EncoderInfo {
+  EncoderConfig config;
+  std::string training;  // what the weights were trained on
+  uint64_t seed = 0;
+  std::string origin;  // "eta checkpoint", "torchvision state dict", "initialised"
+};
+
+class ImageEncoder {
+ public:
+  // torchvision's initialisation (Kaiming-normal convs, BN weight 1 / bias 0), seeded.
+  static ImageEncoder Create(const EncoderConfig& config, uint64_t seed);
+  // A project checkpoint (its config travels in the archive record "eta_encoder.json") or a
+  // torchvision ResNet-18/34 state dict (depth and width inferred from the names and shapes;
+  // input_size / crop_fraction from `fallback`). `fc.*` and `*.num_batches_tracked` entries are
+  // ignored; anything else unknown, missing or mis-shaped -> Error(kInvalid) naming the entry.
+  static ImageEncoder Load(const std::filesystem::path& path, const EncoderConfig& fallback = {});
+  // torch.load() of the file gives the state dict (torchvision names, no fc).
+  void Save(const std::filesystem::path& path) const;
+
+  ImageEncoder(ImageEncoder&&) noexcept;
+  ImageEncoder& operator=(ImageEncoder&&) noexcept;
+  ~ImageEncoder();
+
+  // f_I for one RGB image (CV_8UC3, RGB order, any size >= 16x16). Eval mode (BN running stats).
+  std::vector<float> Encode(const cv::Mat& rgb);
+  // The central crop resized to input_size x input_size (CV_8UC3), the network's view of `rgb`.
+  cv::Mat CropForInput(const cv::Mat& rgb) const;
+
+  int embedding_dim() const;
+  const EncoderInfo& info() const;
+  EncoderInfo& mutable_info();
+  int64_t ParameterCount() const;
+
+  // Parameters and BN running statistics (float); num_batches_tracked is not exported.
+  StateDict ExportStateDict() const;
+  void ImportStateDict(const StateDict& state, std::string_view source);
+
+  struct Impl;  // torch side (encoder.cpp, encoder_training.cpp)
+  Impl& impl() { return *impl_; }
+
+ private:
+  explicit ImageEncoder(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Cosine similarity of two equal-length vectors, in double; 0 when either has zero norm.
+double CosineSimilarity(const std::vector<float>& a, const std::vector<float>& b);
+
+}  // namespace eta

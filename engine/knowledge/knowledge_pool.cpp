@@ -1,0 +1,284 @@
+#include "engine/knowledge/knowledge_pool.hpp"
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstring>
+
+#include "engine/core/error.hpp"
+#include "engine/core/files.hpp"
+
+namespace eta {
+namespace {
+
+constexpr char kMagic[8] = {'E', 'T', 'A', 'K', 'P', 'O', 'O', 'L'};
+constexpr uint32_t kMaxString = 4096;
+
+uint64_t Fnv1a(std::string_view bytes) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+template <typename T>
+void Put(std::string& out, T value) {
+  char raw[sizeof(T)];
+  std::memcpy(raw, &value, sizeof(T));
+  out.append(raw, sizeof(T));
+}
+
+void PutString(std::string& out, const std::string& s) {
+  Put<uint32_t>(out, static_cast<uint32_t>(s.size()));
+  out += s;
+}
+
+class Reader {
+ public:
+  Reader(std::string_view bytes, std::string_view where) : bytes_(bytes), where_(where) {}
+  template <typename T>
+  T Get(const std::string& what) {
+    Need(sizeof(T), what);
+    T value;
+    std::memcpy(&value, bytes_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return value;
+  }
+  std::string GetString(const std::string& what) {
+    const uint32_t n = Get<uint32_t>(what + " length");
+    if (n > kMaxString) {
+      Fail(ErrorKind::kParse, where_,
+           what + " length " + std::to_string(n) + " exceeds " + std::to_string(kMaxString) +
+               " (corrupt file)");
+    }
+    Need(n, what);
+    std::string s(bytes_.substr(pos_, n));
+    pos_ += n;
+    return s;
+  }
+  void Floats(float* out, size_t n, const std::string& what) {
+    Need(n * sizeof(float), what);
+    std::memcpy(out, bytes_.data() + pos_, n * sizeof(float));
+    pos_ += n * sizeof(float);
+  }
+  size_t pos() const { return pos_; }
+  void Need(size_t n, const std::string& what) const {
+    if (bytes_.size() - pos_ < n) {
+      Fail(ErrorKind::kParse, where_,
+           "truncated: " + what + " needs " + std::to_string(n) + " bytes at offset " +
+               std::to_string(pos_) + ", file has " + std::to_string(bytes_.size()));
+    }
+  }
+
+ private:
+  std::string_view bytes_;
+  std::string where_;
+  size_t pos_ = 0;
+};
+
+}  // namespace
+
+KnowledgePool::KnowledgePool(int dim, double novelty_threshold)
+    : dim_(dim), threshold_(novelty_threshold) {
+  if (dim < 1) Fail(ErrorKind::kInvalid, "KnowledgePool", "dimension must be >= 1");
+  if (!(novelty_threshold >= -1.0 && novelty_threshold <= 1.0)) {
+    Fail(ErrorKind::kInvalid, "KnowledgePool", "novelty threshold must be in [-1, 1]");
+  }
+}
+
+void KnowledgePool::Reserve(size_t count) {
+  matrix_.reserve(count * static_cast<size_t>(dim_));
+  norms_.reserve(count);
+  inv_norms_.reserve(count);
+  groups_.reserve(count);
+  objects_.reserve(count);
+  categories_.reserve(count);
+  provenance_.reserve(count);
+}
+
+void KnowledgePool::Add(KnowledgeEntry entry) {
+  const std::string where = "knowledge entry '" + entry.object + "'";
+  if (static_cast<int>(entry.embedding.size()) != dim_) {
+    Fail(ErrorKind::kInvalid, where,
+         "embedding has " + std::to_string(entry.embedding.size()) + " values, the pool holds " +
+             std::to_string(dim_));
+  }
+  double sq = 0;
+  for (float v : entry.embedding) {
+    if (!std::isfinite(v)) Fail(ErrorKind::kInvalid, where, "embedding holds NaN/inf");
+    sq += static_cast<double>(v) * v;
+  }
+  if (sq <= 0) Fail(ErrorKind::kInvalid, where, "embedding is the zero vector (no direction)");
+  if (entry.best_group < 0) Fail(ErrorKind::kInvalid, where, "best_group must be >= 0");
+  matrix_.insert(matrix_.end(), entry.embedding.begin(), entry.embedding.end());
+  norms_.push_back(std::sqrt(sq));
+  inv_norms_.push_back(static_cast<float>(1.0 / std::sqrt(sq)));
+  groups_.push_back(entry.best_group);
+  objects_.push_back(std::move(entry.object));
+  categories_.push_back(std::move(entry.category));
+  provenance_.push_back(std::move(entry.provenance));
+}
+
+KnowledgeEntry KnowledgePool::entry(size_t index) const {
+  KnowledgeEntry e;
+  e.embedding.assign(embedding(index), embedding(index) + dim_);
+  e.best_group = groups_[index];
+  e.object = objects_[index];
+  e.category = categories_[index];
+  e.provenance = provenance_[index];
+  return e;
+}
+
+Retrieval KnowledgePool::Query(const std::vector<float>& embedding) const {
+  if (static_cast<int>(embedding.size()) != dim_) {
+    Fail(ErrorKind::kInvalid, "KnowledgePool::Query",
+         "query has " + std::to_string(embedding.size()) + " values, the pool holds " +
+             std::to_string(dim_));
+  }
+  return Query(embedding.data());
+}
+
+Retrieval KnowledgePool::Query(const float* q) const {
+  Retrieval result;
+  if (empty()) return result;
+  double qsq = 0;
+  for (int i = 0; i < dim_; ++i) qsq += static_cast<double>(q[i]) * q[i];
+  const double qnorm = std::sqrt(qsq);
+  if (!(qnorm > 0) || !std::isfinite(qnorm)) {
+    Fail(ErrorKind::kInvalid, "KnowledgePool::Query", "query is zero or not finite");
+  }
+  const Eigen::Index n = static_cast<Eigen::Index>(size());
+  using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const Eigen::Map<const RowMatrix> v(matrix_.data(), n, dim_);
+  const Eigen::Map<const Eigen::VectorXf> qv(q, dim_);
+  const Eigen::Map<const Eigen::VectorXf> inv(inv_norms_.data(), n);
+  const Eigen::VectorXf scores = (v * (qv * static_cast<float>(1.0 / qnorm))).cwiseProduct(inv);
+  Eigen::Index best_float = 0;
+  const float max_float = scores.maxCoeff(&best_float);
+  // Float error of a unit-vector dot product in D terms is below D * 2^-23 with a wide margin; any
+  // row whose exact score could exceed the float maximum lies within this bound of it.
+  const float bound = 4.0f * static_cast<float>(dim_ + 8) * 1.2e-7f + 1e-6f;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (scores[k] < max_float - bound) continue;
+    const float* row = embedding(static_cast<size_t>(k));
+    double dot = 0;
+    for (int i = 0; i < dim_; ++i) dot += static_cast<double>(row[i]) * q[i];
+    const double s = dot / (norms_[static_cast<size_t>(k)] * qnorm);
+    if (result.index < 0 || s > result.similarity) {
+      result.index = static_cast<int>(k);
+      result.similarity = s;
+    }
+  }
+  (void)best_float;
+  result.matched = result.similarity >= threshold_;
+  return result;
+}
+
+Retrieval KnowledgePool::QueryBruteForce(const std::vector<float>& q) const {
+  Retrieval result;
+  double qsq = 0;
+  for (float x : q) qsq += static_cast<double>(x) * x;
+  const double qnorm = std::sqrt(qsq);
+  for (size_t k = 0; k < size(); ++k) {
+    const float* row = embedding(k);
+    double dot = 0;
+    for (int i = 0; i < dim_; ++i) dot += static_cast<double>(row[i]) * q[static_cast<size_t>(i)];
+    const double s = dot / (norms_[k] * qnorm);
+    if (result.index < 0 || s > result.similarity) {
+      result.index = static_cast<int>(k);
+      result.similarity = s;
+    }
+  }
+  result.matched = result.index >= 0 && result.similarity >= threshold_;
+  return result;
+}
+
+std::string KnowledgePool::Serialize() const {
+  std::string out(kMagic, sizeof(kMagic));
+  Put<uint32_t>(out, kKnowledgePoolVersion);
+  Put<uint32_t>(out, static_cast<uint32_t>(dim_));
+  Put<uint64_t>(out, size());
+  Put<double>(out, threshold_);
+  for (size_t k = 0; k < size(); ++k) {
+    Put<int32_t>(out, groups_[k]);
+    PutString(out, objects_[k]);
+    PutString(out, categories_[k]);
+    PutString(out, provenance_[k]);
+    out.append(reinterpret_cast<const char*>(embedding(k)), sizeof(float) * dim_);
+  }
+  Put<uint64_t>(out, Fnv1a(out));
+  return out;
+}
+
+KnowledgePool KnowledgePool::Deserialize(std::string_view bytes, std::string_view where_view) {
+  const std::string where(where_view);
+  if (bytes.size() < sizeof(kMagic) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
+    Fail(ErrorKind::kParse, where,
+         "not a knowledge pool file (expected the magic bytes \"ETAKPOOL\")");
+  }
+  Reader r(bytes, where);
+  r.Need(sizeof(kMagic), "magic");
+  for (size_t i = 0; i < sizeof(kMagic); ++i) r.Get<char>("magic");
+  const uint32_t version = r.Get<uint32_t>("version");
+  if (version > static_cast<uint32_t>(kKnowledgePoolVersion)) {
+    Fail(ErrorKind::kUnsupported, where,
+         "knowledge pool version " + std::to_string(version) +
+             " is newer than this build supports (" + std::to_string(kKnowledgePoolVersion) + ")");
+  }
+  if (version < 1) Fail(ErrorKind::kParse, where, "field \"version\" is 0 (corrupt file)");
+  const uint32_t dim = r.Get<uint32_t>("dim");
+  const uint64_t count = r.Get<uint64_t>("count");
+  const double threshold = r.Get<double>("novelty_threshold");
+  if (dim < 1 || dim > (1u << 16)) {
+    Fail(ErrorKind::kParse, where,
+         "field \"dim\" = " + std::to_string(dim) + " is out of [1, 65536] (corrupt file)");
+  }
+  // A count the file cannot possibly hold is corruption, caught before any allocation.
+  const uint64_t min_entry = 4 + 12 + 4ull * dim;
+  if (count > bytes.size() / min_entry) {
+    Fail(ErrorKind::kParse, where,
+         "field \"count\" = " + std::to_string(count) + " entries cannot fit in " +
+             std::to_string(bytes.size()) + " bytes (corrupt or truncated file)");
+  }
+  if (!(threshold >= -1.0 && threshold <= 1.0)) {
+    Fail(ErrorKind::kParse, where, "field \"novelty_threshold\" is not in [-1, 1] (corrupt file)");
+  }
+  KnowledgePool pool(static_cast<int>(dim), threshold);
+  pool.Reserve(count);
+  for (uint64_t k = 0; k < count; ++k) {
+    const std::string e = "entry " + std::to_string(k);
+    KnowledgeEntry entry;
+    entry.best_group = r.Get<int32_t>(e + " best_group");
+    entry.object = r.GetString(e + " object");
+    entry.category = r.GetString(e + " category");
+    entry.provenance = r.GetString(e + " provenance");
+    entry.embedding.resize(dim);
+    r.Floats(entry.embedding.data(), dim, e + " embedding");
+    try {
+      pool.Add(std::move(entry));
+    } catch (const Error& error) {
+      Fail(ErrorKind::kParse, where, e + ": " + error.what() + " (corrupt file)");
+    }
+  }
+  const size_t body = r.pos();
+  const uint64_t stored = r.Get<uint64_t>("checksum");
+  if (r.pos() != bytes.size()) {
+    Fail(ErrorKind::kParse, where,
+         std::to_string(bytes.size() - r.pos()) + " unexpected bytes after the checksum");
+  }
+  if (stored != Fnv1a(bytes.substr(0, body))) {
+    Fail(ErrorKind::kParse, where, "checksum mismatch: the file is corrupt");
+  }
+  return pool;
+}
+
+void KnowledgePool::Save(const std::filesystem::path& path) const {
+  WriteFileAtomic(path, Serialize());
+}
+
+KnowledgePool KnowledgePool::Load(const std::filesystem::path& path) {
+  return Deserialize(ReadFile(path), path.string());
+}
+
+}  // namespace eta

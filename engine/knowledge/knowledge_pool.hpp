@@ -1,0 +1,83 @@
+#pragma once
+// The knowledge pool (SPEC section 3): one entry per grasped object — its first-view embedding
+// ResNet(I_t1), the observation group whose best score won, the object's name and category, and
+// where the entry came from. Retrieval is the exact brute-force cosine top-1:
+//
+//   delta_k = f_I . v_k / (|f_I| |v_k|);  k* = argmax delta_k (ties: the lower index);
+//   new object  <=>  every delta_k < novelty_threshold (0.95), i.e. matched iff delta_k* >= 0.95.
+//
+// Speed: the embeddings are one contiguous row-major float matrix; a query is one Eigen
+// matrix-vector product scaled by the stored inverse row norms, after which every row whose float
+// score is within a safe bound of the maximum is re-scored in double exactly as CosineSimilarity
+// does. The result is therefore the double-precision brute-force top-1, bit for bit, including at
+// the threshold edge. Torch-free.
+//
+// Pool file (little-endian), written atomically:
+//   "ETAKPOOL" | u32 version (1) | u32 dim | u64 count | f64 novelty_threshold
+//   count x { i32 best_group | str object | str category | str provenance | dim x f32 }
+//   u64 FNV-1a 64 of every preceding byte        (str = u32 length + UTF-8 bytes, <= 4096)
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace eta {
+
+inline constexpr int kKnowledgePoolVersion = 1;
+inline constexpr double kDefaultNoveltyThreshold = 0.95;
+
+struct KnowledgeEntry {
+  std::vector<float> embedding;  // D values, as the encoder produced them (not normalised)
+  int best_group = 0;            // 0-based observation group o_{k+1} whose best S won
+  std::string object;
+  std::string category;
+  std::string provenance;  // e.g. "run seed 3, object 5 (target domain)"
+};
+
+struct Retrieval {
+  bool matched = false;      // top similarity >= the novelty threshold
+  int index = -1;            // top-1 entry (also when not matched); -1 for an empty pool
+  double similarity = -2.0;  // its cosine similarity (-2 for an empty pool)
+};
+
+class KnowledgePool {
+ public:
+  explicit KnowledgePool(int dim, double novelty_threshold = kDefaultNoveltyThreshold);
+
+  // Error(kInvalid) for a wrong dimension, non-finite values, a zero vector or a negative group.
+  void Add(KnowledgeEntry entry);
+  void Reserve(size_t count);
+  Retrieval Query(const std::vector<float>& embedding) const;
+  Retrieval Query(const float* embedding) const;
+  // The reference: double-precision cosine against every entry (tests and benchmarks).
+  Retrieval QueryBruteForce(const std::vector<float>& embedding) const;
+
+  int dim() const { return dim_; }
+  size_t size() const { return groups_.size(); }
+  bool empty() const { return groups_.empty(); }
+  double novelty_threshold() const { return threshold_; }
+  KnowledgeEntry entry(size_t index) const;
+  const float* embedding(size_t index) const { return matrix_.data() + index * dim_; }
+  int best_group(size_t index) const { return groups_[index]; }
+  const std::string& object(size_t index) const { return objects_[index]; }
+  const std::string& category(size_t index) const { return categories_[index]; }
+
+  std::string Serialize() const;
+  // `where` names the source in errors: bad magic / truncation / checksum / bad values -> kParse,
+  // a newer version -> kUnsupported.
+  static KnowledgePool Deserialize(std::string_view bytes, std::string_view where);
+  void Save(const std::filesystem::path& path) const;            // atomic
+  static KnowledgePool Load(const std::filesystem::path& path);  // kNotFound when absent
+
+ private:
+  int dim_;
+  double threshold_;
+  std::vector<float> matrix_;     // size() x dim_, row-major, as added
+  std::vector<double> norms_;     // |v_k| in double
+  std::vector<float> inv_norms_;  // 1 / |v_k| for the float pass
+  std::vector<int> groups_;
+  std::vector<std::string> objects_, categories_, provenance_;
+};
+
+}  // namespace eta

@@ -1,0 +1,146 @@
+// Knowledge encoder: torchvision names and shapes, checkpoint round trip, torchvision-format
+// state dicts (fc ignored, width inferred), clear errors, and contrastive training that separates
+// two labels.
+#include "engine/knowledge/encoder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/core/error.hpp"
+#include "engine/knowledge/encoder_training.hpp"
+
+namespace eta {
+namespace {
+
+EncoderConfig Tiny() {
+  EncoderConfig c;
+  c.base_width = 8;
+  c.input_size = 64;
+  return c;
+}
+
+cv::Mat Scene(bool circle, int variant) {
+  cv::Mat image(240, 320, CV_8UC3, cv::Scalar(200, 190, 180));
+  const cv::Point centre(160 + (variant % 5) * 3 - 6, 120 + (variant % 3) * 3 - 3);
+  const int size = 30 + (variant % 4) * 4;
+  if (circle) {
+    cv::circle(image, centre, size, cv::Scalar(40, 60, 200), cv::FILLED);
+  } else {
+    cv::rectangle(image, cv::Rect(centre.x - size, centre.y - size / 3, 2 * size, 2 * size / 3),
+                  cv::Scalar(200, 60, 40), cv::FILLED);
+  }
+  return image;
+}
+
+std::filesystem::path TempFile(const std::string& name) {
+  return std::filesystem::temp_directory_path() /
+         ("eta_encoder_test_" + std::to_string(::getpid()) + "_" + name);
+}
+
+TEST(ImageEncoder, TorchvisionNamesAndEmbeddingSize) {
+  ImageEncoder encoder = ImageEncoder::Create(Tiny(), 1);
+  EXPECT_EQ(encoder.embedding_dim(), 64);
+  const StateDict state = encoder.ExportStateDict();
+  ASSERT_NE(state.Find("conv1.weight"), nullptr);
+  EXPECT_EQ(state.Find("conv1.weight")->ShapeString(), "[8, 3, 7, 7]");
+  ASSERT_NE(state.Find("layer2.0.downsample.0.weight"), nullptr);
+  ASSERT_NE(state.Find("layer4.1.bn2.running_var"), nullptr);
+  EXPECT_EQ(state.Find("layer4.1.conv2.weight")->ShapeString(), "[64, 64, 3, 3]");
+  const auto f = encoder.Encode(Scene(true, 0));
+  ASSERT_EQ(f.size(), 64u);
+  for (float v : f) EXPECT_TRUE(std::isfinite(v));
+  EXPECT_EQ(encoder.Encode(Scene(true, 0)), f);  // deterministic in eval mode
+}
+
+TEST(ImageEncoder, CheckpointRoundTripGivesIdenticalEmbeddings) {
+  ImageEncoder encoder = ImageEncoder::Create(Tiny(), 2);
+  encoder.mutable_info().training = "unit test";
+  const auto path = TempFile("ckpt.pt");
+  encoder.Save(path);
+  ImageEncoder loaded = ImageEncoder::Load(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(loaded.info().origin, "eta checkpoint");
+  EXPECT_EQ(loaded.info().config.input_size, 64);
+  EXPECT_EQ(loaded.info().training, "unit test");
+  EXPECT_EQ(loaded.Encode(Scene(false, 1)), encoder.Encode(Scene(false, 1)));
+}
+
+TEST(ImageEncoder, LoadsATorchvisionStyleStateDict) {
+  ImageEncoder source = ImageEncoder::Create(Tiny(), 3);
+  StateDict state = source.ExportStateDict();
+  state.tensors.push_back({"fc.weight", {1000, 64}, std::vector<float>(64000, 0.01f)});
+  state.tensors.push_back({"fc.bias", {1000}, std::vector<float>(1000, 0.0f)});
+  const auto path = TempFile("torchvision.pt");
+  WriteStateDictArchive(path, state);  // no eta metadata: as torch.save(model.state_dict()) writes
+  EncoderConfig fallback;
+  fallback.input_size = 64;
+  ImageEncoder loaded = ImageEncoder::Load(path, fallback);
+  EXPECT_EQ(loaded.info().origin, "torchvision state dict");
+  EXPECT_EQ(loaded.info().config.base_width, 8);
+  EXPECT_EQ(loaded.info().config.depth, 18);
+  EXPECT_EQ(loaded.Encode(Scene(true, 2)), source.Encode(Scene(true, 2)));
+
+  // A mis-shaped entry is named.
+  for (auto& t : state.tensors) {
+    if (t.name == "layer3.0.conv1.weight") {
+      t.shape = {32, 16, 3, 1};
+      t.values.resize(32 * 16 * 3);
+    }
+  }
+  WriteStateDictArchive(path, state);
+  try {
+    ImageEncoder::Load(path, fallback);
+    ADD_FAILURE();
+  } catch (const Error& error) {
+    EXPECT_EQ(error.kind(), ErrorKind::kInvalid);
+    EXPECT_NE(std::string(error.what()).find("layer3.0.conv1.weight"), std::string::npos)
+        << error.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(ImageEncoder, ContrastiveTrainingSeparatesTwoLabels) {
+  ImageEncoder encoder = ImageEncoder::Create(Tiny(), 4);
+  std::vector<cv::Mat> crops;
+  std::vector<int> labels;
+  for (int i = 0; i < 12; ++i) {
+    for (int label = 0; label < 2; ++label) {
+      crops.push_back(encoder.CropForInput(Scene(label == 1, i)));
+      labels.push_back(label);
+    }
+  }
+  EncoderTrainingSettings settings;
+  settings.steps = 25;
+  settings.views_per_label = 6;
+  const auto losses = TrainEncoderContrastive(encoder, crops, labels, settings);
+  ASSERT_EQ(losses.size(), 25u);
+  EXPECT_LT(losses.back(), losses.front());
+  const auto f = EncodeCrops(encoder, crops);
+  double same = 0, other = 0;
+  int n_same = 0, n_other = 0;
+  for (size_t i = 0; i < f.size(); ++i) {
+    for (size_t j = i + 1; j < f.size(); ++j) {
+      const double s = CosineSimilarity(f[i], f[j]);
+      if (labels[i] == labels[j])
+        same += s, ++n_same;
+      else
+        other += s, ++n_other;
+    }
+  }
+  EXPECT_GT(same / n_same, other / n_other + 0.05);
+}
+
+TEST(ImageEncoder, RejectsBadInput) {
+  ImageEncoder encoder = ImageEncoder::Create(Tiny(), 5);
+  EXPECT_THROW(encoder.Encode(cv::Mat(100, 100, CV_8UC1)), Error);
+  EXPECT_THROW(encoder.Encode(cv::Mat()), Error);
+  EncoderConfig bad = Tiny();
+  bad.depth = 50;
+  EXPECT_THROW(ImageEncoder::Create(bad, 0), Error);
+  EXPECT_THROW(ImageEncoder::Load(TempFile("absent.pt")), Error);
+}
+
+}  // namespace
+}  // namespace eta
