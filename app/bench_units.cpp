@@ -41,19 +41,6 @@ std::vector<uint64_t> ParseSeeds(const std::string& text, const std::string& fla
   return seeds;
 }
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> items;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
-    if (!item.empty()) items.push_back(item);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return items;
-}
-
 std::vector<std::string> ParseSettingList(const std::string& text) {
   if (text == "both") return {"cross-domain", "same-domain"};
   auto settings = SplitList(text);

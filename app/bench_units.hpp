@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/args.hpp"
+#include "app/run_options.hpp"  // SplitList
 #include "engine/experiment/experiment.hpp"
 
 namespace eta::app {
@@ -33,8 +34,6 @@ std::vector<std::string> ParseSettingList(const std::string& text);
 // The methods of the main tables, in the paper's column order.
 const std::vector<std::string>& TableMethods();
 
-// "a,b,c" -> {"a", "b", "c"} (empty items dropped).
-std::vector<std::string> SplitList(const std::string& text);
 
 // "I/N" with 0 <= I < N. Throws Error(kInvalid).
 struct Shard {

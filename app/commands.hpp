@@ -35,5 +35,8 @@ int RunBenchGnet(Args& args);
 int RunBenchTable(Args& args);
 int RunBenchMerge(Args& args);
 int RunSweep(Args& args);
+int RunRun(Args& args);
+int RunBenchAdapt(Args& args);
+int RunTrainEncoder(Args& args);
 
 }  // namespace eta::app
