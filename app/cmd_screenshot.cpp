@@ -1,8 +1,10 @@
-// eta screenshot: one view of the default tabletop rendered headless (EGL, no display) to a PNG.
+// eta screenshot: one view of the default tabletop rendered headless (EGL, no display) to a PNG;
+// with --ui, the whole workbench GUI (optionally showing a recorded session's step).
 #include <cstdio>
 
 #include "app/commands.hpp"
 #include "app/scene_options.hpp"
+#include "app/workbench_options.hpp"
 #include "engine/core/error.hpp"
 #include "engine/explore/viewpoints.hpp"
 #include "sim/gl/context.hpp"
@@ -13,6 +15,14 @@ namespace eta::app {
 
 int RunScreenshot(Args& args) {
   const std::string out = args.Require("--out");
+  if (args.Flag("--ui")) {
+    const auto catalogue = LoadCatalogue(args);
+    const ui::WorkbenchOptions options = ReadWorkbenchOptions(args, catalogue);
+    args.Finish();
+    ui::RenderWorkbenchScreenshot(catalogue, options, out);
+    std::printf("wrote %s (workbench, %dx%d)\n", out.c_str(), options.width, options.height);
+    return 0;
+  }
   const std::string what = args.ValueOr("--what", "rgb");
   const int view = args.Int("--view", 0);
   const auto catalogue = LoadCatalogue(args);

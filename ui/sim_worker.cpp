@@ -1,29 +1,44 @@
 #include "ui/sim_worker.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
-#include "engine/core/error.hpp"
-#include "sim/gl/context.hpp"
 #include "engine/assess/reachability.hpp"
+#include "engine/core/error.hpp"
 #include "engine/perception/instance_segmenter.hpp"
+#include "sim/gl/context.hpp"
 #include "sim/render/visualize.hpp"
 
 namespace eta::ui {
+namespace {
+
+constexpr size_t kMaxLogLines = 200;
+
+void Log(WorkbenchSnapshot& state, std::string line) {
+  state.step_log.push_back(std::move(line));
+  if (state.step_log.size() > kMaxLogLines) {
+    state.step_log.erase(state.step_log.begin(),
+                         state.step_log.begin() + (state.step_log.size() - kMaxLogLines));
+  }
+}
+
+double Seconds(std::chrono::steady_clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+}  // namespace
 
 SimWorker::SimWorker(sim::ObjectCatalogue catalogue, const sim::ScenarioSettings& initial,
-                     std::filesystem::path weights, LoopSettings loop_settings)
-    : catalogue_(std::move(catalogue)),
-      weights_(std::move(weights)),
-      loop_settings_(std::move(loop_settings)) {
+                     WorkerOptions options)
+    : catalogue_(std::move(catalogue)), options_(std::move(options)) {
   latest_ = std::make_shared<WorkbenchSnapshot>();
-  WorkerCommand load;
-  load.kind = WorkerCommand::Kind::kLoadScenario;
+  WorkerCommand load = WorkerCommand::Of(WorkerCommand::Kind::kLoadScenario);
   load.scenario = initial;
   queue_.push_back(load);
-  WorkerCommand move;
-  move.kind = WorkerCommand::Kind::kMoveToView;
-  move.view = 0;
-  queue_.push_back(move);
+  queue_.push_back(WorkerCommand::Of(WorkerCommand::Kind::kMoveToView));
   thread_ = std::thread([this] { Run(); });
 }
 
@@ -31,7 +46,8 @@ SimWorker::~SimWorker() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     queue_.clear();
-    queue_.push_back(WorkerCommand{WorkerCommand::Kind::kQuit, {}, 0});
+    running_ = false;
+    queue_.push_back(WorkerCommand::Of(WorkerCommand::Kind::kQuit));
   }
   changed_.notify_all();
   if (thread_.joinable()) thread_.join();
@@ -40,6 +56,8 @@ SimWorker::~SimWorker() {
 void SimWorker::Post(const WorkerCommand& command) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    // Pause takes effect before anything else queued, so a run stops at the next step boundary.
+    if (command.kind == WorkerCommand::Kind::kPause) running_ = false;
     queue_.push_back(command);
   }
   changed_.notify_all();
@@ -58,13 +76,14 @@ bool SimWorker::WaitForVersion(uint64_t version, double timeout_s) const {
 
 bool SimWorker::Busy() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return applying_ || !queue_.empty();
+  return applying_ || running_ || !queue_.empty();
 }
 
 void SimWorker::Publish(const WorkbenchSnapshot& state) {
   auto copy = std::make_shared<WorkbenchSnapshot>(state);
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    copy->running = running_;
     copy->version = ++version_;
     latest_ = std::move(copy);
   }
@@ -81,26 +100,52 @@ void SimWorker::Run() {
     state.status = "no OpenGL context for the camera: " + state.error;
     Publish(state);
   }
+  auto run_started = std::chrono::steady_clock::now();
+  int run_steps = 0;
   while (true) {
     WorkerCommand command;
+    bool run_step = false;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      changed_.wait(lock, [&] { return !queue_.empty(); });
-      command = queue_.front();
-      queue_.pop_front();
+      changed_.wait(lock, [&] { return !queue_.empty() || running_; });
+      if (!queue_.empty()) {
+        command = queue_.front();
+        queue_.pop_front();
+      } else {
+        run_step = true;  // a run in progress, nothing else asked for
+      }
       applying_ = true;
     }
-    if (command.kind == WorkerCommand::Kind::kQuit) break;
+    if (!run_step && command.kind == WorkerCommand::Kind::kQuit) break;
     if (context) {
       try {
         state.error.clear();
-        Apply(command, state);
+        if (run_step) {
+          ApplyStep(state);
+          ++run_steps;
+          state.steps_per_second = run_steps / std::max(1e-6, Seconds(std::chrono::steady_clock::now() - run_started));
+          if (state.episode_done) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            running_ = false;
+          }
+        } else if (command.kind == WorkerCommand::Kind::kRun) {
+          if (!loop_) Fail(ErrorKind::kRuntime, "workbench", "the loop is unavailable: " + state.loop_unavailable_reason);
+          std::lock_guard<std::mutex> lock(mutex_);
+          running_ = !loop_->done();
+          run_started = std::chrono::steady_clock::now();
+          run_steps = 0;
+        } else {
+          Apply(command, state);
+        }
       } catch (const std::exception& e) {
         // Bad input (a broken mesh, an unreachable view) is reported, never fatal.
         state.error = e.what();
         state.status = "error: " + state.error;
+        std::lock_guard<std::mutex> lock(mutex_);
+        running_ = false;
       }
     }
+    if (scenario_) state.drawables = scenario_->Drawables();
     {
       std::lock_guard<std::mutex> lock(mutex_);
       applying_ = false;
@@ -108,18 +153,32 @@ void SimWorker::Run() {
     Publish(state);
   }
   // Camera renderers die with the scenario, while the context is still current.
+  loop_.reset();
   scenario_.reset();
 }
 
 void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
   switch (command.kind) {
     case WorkerCommand::Kind::kLoadScenario: {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        running_ = false;
+      }
+      loop_.reset();
       scenario_.reset();
       scenario_ = std::make_unique<sim::Scenario>(catalogue_, meshes_, command.scenario);
-      state = WorkbenchSnapshot{};
+      // What survives a new object: the sequence's results, the log, the session.
+      WorkbenchSnapshot next;
+      next.objects = std::move(state.objects);
+      next.step_log = std::move(state.step_log);
+      next.session_dir = state.session_dir;
+      next.annotation_metric = state.annotation_metric;
+      next.steps_per_second = state.steps_per_second;
+      state = std::move(next);
       state.scenario = command.scenario;
+      state.settings = options_.loop_settings;
       state.category = scenario_->object().category;
-      state.viewpoints = MakeViewpoints(ViewpointSettings{}, scenario_->ObjectCentre());
+      state.viewpoints = MakeViewpoints(options_.loop_settings.viewpoints, scenario_->ObjectCentre());
       for (const auto& v : state.viewpoints) {
         state.reachable.push_back(scenario_->robot().CameraPoseReachable(v.pose));
       }
@@ -128,6 +187,7 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       state.status = "loaded " + command.scenario.object + " (" + state.category + "), " +
                      std::string(sim::ToString(command.scenario.domain)) + " domain, seed " +
                      std::to_string(command.scenario.seed);
+      Log(state, state.status);
       break;
     }
     case WorkerCommand::Kind::kMoveToView: {
@@ -137,14 +197,19 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       }
       const MotionResult moved =
           scenario_->robot().MoveCameraTo(state.viewpoints[command.view].pose);
-      if (!moved.ok) Fail(ErrorKind::kInvalid, "viewpoint " + std::to_string(command.view), moved.message);
+      if (!moved.ok) {
+        Fail(ErrorKind::kInvalid, "viewpoint " + std::to_string(command.view), moved.message);
+      }
       const Frame frame = scenario_->robot().camera().Capture();
       state.current_view = command.view;
+      state.view_pose = frame.pose;
       state.rgb = frame.rgb;
       state.depth = frame.depth;
       state.depth_rgb = sim::ColouriseDepth(frame.depth);
       state.mask_rgb =
           sim::MaskToRgb(frame.instance_ids == static_cast<int>(scenario_->object_id()));
+      state.has_decision = false;
+      state.session_step = -1;
       state.status = "view t" + std::to_string(command.view + 1) + " (o" +
                      std::to_string(state.viewpoints[command.view].group + 1) + ")";
       break;
@@ -152,41 +217,93 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
     case WorkerCommand::Kind::kStep:
       ApplyStep(state);
       break;
-    case WorkerCommand::Kind::kRunEpisode:
-      while (loop_ && !loop_->done()) ApplyStep(state);
+    case WorkerCommand::Kind::kSetSettings: {
+      command.settings.assess.Validate();
+      command.settings.viewpoints.Validate();
+      options_.loop_settings = command.settings;
+      LoopSettings applied = command.settings;
+      applied.seed = state.scenario.seed;
+      if (scenario_) applied.assess.embodied.gripper_max_opening_m = scenario_->robot().max_opening_m();
+      if (loop_) loop_->set_settings(applied);
+      state.settings = applied;
+      state.status = "settings applied (strategy and viewpoints from the next object)";
       break;
+    }
+    case WorkerCommand::Kind::kSaveAnnotation:
+      SaveAnnotation(command.annotation, state);
+      break;
+    case WorkerCommand::Kind::kRun:
+    case WorkerCommand::Kind::kPause:
     case WorkerCommand::Kind::kQuit:
       break;
   }
-  if (scenario_) state.drawables = scenario_->Drawables();
 }
 
 void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
   loop_.reset();
   state.loop_available = false;
-  if (weights_.empty() || !std::filesystem::exists(weights_)) {
+  if (options_.weights.empty() || !std::filesystem::exists(options_.weights)) {
     state.loop_unavailable_reason =
-        weights_.empty() ? "no GG-CNN weights given (start with --weights FILE)"
-                         : "weights not found: " + weights_.string();
+        options_.weights.empty() ? "no GG-CNN weights given (start with --weights FILE)"
+                                 : "weights not found: " + options_.weights.string();
     return;
   }
-  if (!detector_) detector_ = std::make_unique<GraspDetector>(GraspDetector::Load(weights_));
-  segmenter_ = std::make_unique<InstanceMaskSegmenter>(static_cast<int32_t>(scenario_->object_id()));
-  LoopSettings settings = loop_settings_;
+  if (!detector_) {
+    detector_ = std::make_unique<GraspDetector>(GraspDetector::Load(options_.weights));
+  }
+  segmenter_ =
+      std::make_unique<InstanceMaskSegmenter>(static_cast<int32_t>(scenario_->object_id()));
+  LoopSettings settings = options_.loop_settings;
   settings.seed = state.scenario.seed;
   settings.assess.embodied.gripper_max_opening_m = scenario_->robot().max_opening_m();
-  loop_ = std::make_unique<ExplorationLoop>(scenario_->robot(), *detector_, *segmenter_,
-                                            std::make_shared<IkReachability>(scenario_->robot().arm()),
-                                            settings);
+  loop_ = std::make_unique<ExplorationLoop>(
+      scenario_->robot(), *detector_, *segmenter_,
+      std::make_shared<IkReachability>(scenario_->robot().arm()), settings);
   loop_->BeginObject(scenario_->object().name, scenario_->object().category,
                      scenario_->ObjectCentre());
+  state.settings = settings;
   state.loop_available = true;
   state.episode_done = false;
   state.order = loop_->order();
   state.visited.clear();
-  state.step_log.clear();
+  state.step_scores.clear();
   state.has_decision = false;
-  state.epsilon = settings.assess.quality.epsilon;
+  state.chosen_grasp.reset();
+}
+
+void SimWorker::Record(const StepRecord& step, WorkbenchSnapshot& state) {
+  state.session_step = -1;
+  if (options_.record_session.empty() || step.frame.rgb.empty()) return;
+  if (!session_) {
+    SessionInfo info;
+    info.settings = ToJson(state.settings);
+    info.seed = state.scenario.seed;
+    info.name = "workbench";
+    info.models = {{"gnet", options_.weights.filename().string()}};
+    session_.emplace(std::filesystem::exists(options_.record_session / "manifest.json")
+                         ? SessionWriter::Resume(options_.record_session)
+                         : SessionWriter::Create(options_.record_session, info));
+    state.session_dir = session_->dir();
+  }
+  StepData data;
+  data.rgb = step.frame.rgb;
+  data.depth = step.frame.depth;
+  data.mask = step.mask;
+  nlohmann::json meta = ToJson(step);
+  if (meta.contains("decision")) {
+    data.candidates = meta["decision"]["candidates"];
+    meta["decision"].erase("candidates");
+  }
+  meta["object"] = state.scenario.object;
+  meta["episode"] = static_cast<int>(state.objects.size());
+  data.meta = meta;
+  data.summary = {{"kind", meta["kind"]},
+                  {"object", state.scenario.object},
+                  {"viewpoint", step.viewpoint},
+                  {"decision", meta.contains("decision") ? meta["decision"]["action"] : nlohmann::json("")},
+                  {"best_score", meta.contains("decision") ? meta["decision"]["best_score"] : nlohmann::json(nullptr)},
+                  {"message", step.message}};
+  state.session_step = session_->AppendStep(data);
 }
 
 void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
@@ -194,11 +311,14 @@ void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
     Fail(ErrorKind::kRuntime, "workbench",
          "the loop is unavailable: " + state.loop_unavailable_reason);
   }
-  if (loop_->done()) Fail(ErrorKind::kRuntime, "workbench", "episode finished; load the scenario again");
+  if (loop_->done()) {
+    Fail(ErrorKind::kRuntime, "workbench", "episode finished; reset or take the next object");
+  }
   const StepRecord step = loop_->Step();
-  state.step_log.push_back("step " + std::to_string(step.index) + ": " + step.message);
+  Log(state, "step " + std::to_string(step.index) + ": " + step.message);
   if (step.kind == StepKind::kView && step.reachable) {
     state.current_view = step.viewpoint;
+    state.view_pose = step.frame.pose;
     state.visited.push_back(step.viewpoint);
     state.rgb = step.frame.rgb;
     state.depth = step.frame.depth;
@@ -206,18 +326,119 @@ void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
     state.mask_rgb = sim::MaskToRgb(step.mask);
     state.decision = step.decision;
     state.has_decision = true;
+    StepScore score;
+    score.step = step.index;
+    score.viewpoint = step.viewpoint;
+    score.group = step.group;
+    score.best_score = step.decision.best_score;
+    score.grasp = step.decision.action == ViewAction::kGrasp;
+    state.step_scores.push_back(score);
+    const CandidateRecord* best = step.decision.best_candidate();
+    if (score.grasp && best != nullptr && best->camera_grasp) {
+      // The decided grasp in the world, drawn in the 3D view before it is executed.
+      const auto& pose = step.frame.pose.camera_to_world;
+      WorldGrasp g;
+      g.centre = pose * best->camera_grasp->centre;
+      g.approach = pose.linear() * best->camera_grasp->approach;
+      g.closing_axis = pose.linear() * best->camera_grasp->closing_axis;
+      g.opening_m = best->camera_grasp->metric_width;
+      state.chosen_grasp = g;
+    }
+  } else if (step.kind == StepKind::kView) {
+    state.visited.push_back(step.viewpoint);
   }
+  if (step.grasp) state.chosen_grasp = *step.grasp;
+  Record(step, state);
   state.summary = loop_->summary();
   state.episode_done = loop_->done();
   state.status = step.message;
   if (state.episode_done) {
+    ObjectResult result;
+    result.object = state.summary.object;
+    result.category = state.summary.category;
+    result.views_visited = state.summary.views_visited;
+    result.ee = state.summary.ee();
+    result.decided_grasp = state.summary.decided_grasp;
+    result.grasp_success = state.summary.grasp_success;
+    state.objects.push_back(result);
+    if (session_) {
+      session_objects_.push_back(ToJson(state.summary));
+      session_->SetObjects(session_objects_);
+    }
     char text[200];
-    std::snprintf(text, sizeof(text), "episode done: SG = %d, EE = %.3f, grasp %s", state.summary.views_visited,
-                  state.summary.ee(),
-                  state.summary.grasp_attempted ? (state.summary.grasp_success ? "succeeded" : "failed")
-                                                : "not attempted");
-    state.step_log.push_back(text);
+    std::snprintf(text, sizeof(text), "episode done: SG = %d, EE = %.3f, grasp %s",
+                  state.summary.views_visited, state.summary.ee(),
+                  state.summary.grasp_attempted
+                      ? (state.summary.grasp_success ? "succeeded" : "failed")
+                      : "not attempted");
+    Log(state, text);
     state.status = text;
+  }
+}
+
+void SimWorker::SaveAnnotation(const AnnotationRequest& request, WorkbenchSnapshot& state) {
+  if (request.session.empty() || request.step < 0) {
+    Fail(ErrorKind::kInvalid, "annotation", "the view is not a recorded session step");
+  }
+  const auto write = [&](SessionWriter& writer) {
+    writer.AddAnnotation(request.step, request.annotator, request.rectangles);
+    writer.SetVotes(request.step, request.votes);
+  };
+  std::error_code ignored;
+  if (session_ && std::filesystem::equivalent(session_->dir(), request.session, ignored)) {
+    write(*session_);
+  } else {
+    SessionWriter writer = SessionWriter::Resume(request.session);
+    write(writer);
+  }
+  // The metric straight away: this step's candidates against the merged ground truth, and the
+  // session's decisions over every annotated step.
+  const SessionReader reader = SessionReader::Open(request.session);
+  AnnotationMetric metric;
+  metric.session = request.session;
+  metric.step = request.step;
+  const auto truth = reader.MergedGroundTruth(request.step);
+  metric.truth_rectangles = static_cast<int>(truth.size());
+  for (const ImageGrasp& g : request.candidates) metric.candidate_match.push_back(MatchGrasp(g, truth));
+  metric.chosen = request.chosen;
+  EvaluateSessionDecisions(reader, metric);
+  char text[200];
+  std::snprintf(text, sizeof(text),
+                "saved %zu rectangle(s) of %s for step %d; rectangle metric: %d of %d annotated "
+                "decisions correct",
+                request.rectangles.size(), request.annotator.c_str(), request.step,
+                metric.session_correct, metric.session_annotated_steps);
+  metric.message = text;
+  state.annotation_metric = metric;
+  state.status = text;
+  Log(state, text);
+}
+
+void EvaluateSessionDecisions(const SessionReader& reader, AnnotationMetric& metric) {
+  metric.session_annotated_steps = 0;
+  metric.session_correct = 0;
+  for (int step : reader.AnnotatedSteps()) {
+    if (!reader.HasStep(step)) continue;
+    const std::filesystem::path dir =
+        reader.steps()[static_cast<size_t>(std::lower_bound(reader.steps().begin(), reader.steps().end(), step,
+                                                            [](const StepEntry& e, int i) { return e.index < i; }) -
+                                           reader.steps().begin())]
+            .dir;
+    nlohmann::json meta, candidates;
+    std::ifstream(dir / "step.json") >> meta;
+    std::ifstream(dir / "candidates.json") >> candidates;
+    const auto& decision = meta["meta"].value("decision", nlohmann::json::object());
+    const int best = decision.value("best", -1);
+    if (best < 0 || best >= static_cast<int>(candidates.size())) continue;
+    const auto& g = candidates[static_cast<size_t>(best)]["grasp"];
+    ImageGrasp grasp;
+    grasp.x = g.value("x", 0.0);
+    grasp.y = g.value("y", 0.0);
+    grasp.width = g.value("width", 0.0);
+    grasp.angle = g.value("angle", 0.0);
+    grasp.jaw = g.value("jaw", 0.0);
+    ++metric.session_annotated_steps;
+    if (MatchGrasp(grasp, reader.MergedGroundTruth(step)).correct) ++metric.session_correct;
   }
 }
 

@@ -1,66 +1,151 @@
 #pragma once
 // The worker thread behind the GUI. It owns the simulated scenario, the robot and its own EGL
 // context for camera rendering; the UI thread only posts commands and reads the latest published
-// snapshot (a copy, swapped under one mutex), so nothing in the UI waits for physics or rendering.
+// snapshot (a copy, swapped under one mutex), so nothing in the UI waits for physics, rendering,
+// inference or session writes.
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "engine/eval/rectangle_metric.hpp"
 #include "engine/explore/viewpoints.hpp"
 #include "engine/loop/exploration_loop.hpp"
+#include "engine/session/session.hpp"
 #include "sim/assets/catalogue.hpp"
 #include "sim/scenario/scenario.hpp"
 
 namespace eta::ui {
 
+// One view step of the current episode, for the S-per-step plot.
+struct StepScore {
+  int step = 0;
+  int viewpoint = -1;
+  int group = -1;
+  double best_score = std::numeric_limits<double>::quiet_NaN();  // NaN: no kept candidate
+  bool grasp = false;                                             // the view decided "grasp"
+};
+
+// One finished object of the sequence (EE / accuracy plots). Adaptation losses and retrieval
+// similarity are filled by the adaptation and knowledge modules once they run in the loop; the
+// workbench shows them only when a module has filled them.
+struct ObjectResult {
+  std::string object;
+  std::string category;
+  int views_visited = 0;
+  double ee = 0.0;
+  bool decided_grasp = false;
+  bool grasp_success = false;
+  std::vector<double> adaptation_losses;
+  double retrieval_similarity = std::numeric_limits<double>::quiet_NaN();
+};
+
+// What the rectangle metric says about a step once ground truth exists for it.
+struct AnnotationMetric {
+  std::filesystem::path session;
+  int step = -1;
+  int truth_rectangles = 0;                 // merged ground truth (>= 2 accepting votes)
+  std::vector<GraspMatch> candidate_match;  // per candidate of the step, in candidate order
+  int chosen = -1;                          // the step's best candidate, -1 when none
+  // Over every annotated step of the session with a best candidate.
+  int session_annotated_steps = 0;
+  int session_correct = 0;
+  std::string message;
+};
+
 struct WorkbenchSnapshot {
   uint64_t version = 0;
   std::vector<sim::Drawable> drawables;  // scene + robot; meshes are shared and immutable
   std::vector<Viewpoint> viewpoints;
-  std::vector<bool> reachable;           // per viewpoint
+  std::vector<bool> reachable;  // per viewpoint
   int current_view = -1;
   Intrinsics intrinsics;
-  cv::Mat rgb;         // CV_8UC3 of the current view
-  cv::Mat depth;       // CV_32F metres
-  cv::Mat depth_rgb;   // colour-mapped with scale bar
-  cv::Mat mask_rgb;    // exact instance mask of the object
+  CameraPose view_pose;  // of the current view
+  cv::Mat rgb;           // CV_8UC3 of the current view
+  cv::Mat depth;         // CV_32F metres
+  cv::Mat depth_rgb;     // colour-mapped with scale bar
+  cv::Mat mask_rgb;      // the mask the loop used (or the exact instance mask)
   sim::ScenarioSettings scenario;
   std::string category;
+  std::string backend = "simulated (Bullet)";
   // The exploration loop (when weights are loaded): the last view step's assessment, the visiting
   // order, which viewpoints were visited, and the episode so far.
   bool loop_available = false;
   std::string loop_unavailable_reason;
+  LoopSettings settings;
+  bool running = false;
+  double steps_per_second = 0.0;  // measured over the last run
   bool episode_done = false;
   std::vector<int> order;
   std::vector<int> visited;
   ViewDecision decision;  // candidates with criteria, terms and S; hull and centroid
   bool has_decision = false;
+  std::optional<WorldGrasp> chosen_grasp;  // the grasp decided (and executed) this episode
+  std::vector<StepScore> step_scores;
+  std::vector<ObjectResult> objects;  // finished episodes, in order
   std::vector<std::string> step_log;
   EpisodeSummary summary;
-  double epsilon = 4.0;
+  // The live session every step is recorded into (empty: not recording) and the current view's
+  // step index there (-1: the view is not a recorded step).
+  std::filesystem::path session_dir;
+  int session_step = -1;
+  std::optional<AnnotationMetric> annotation_metric;
   std::string status;  // one line for the status bar
   std::string error;   // last error, if any (bad input never crashes the worker)
 };
 
+// Rectangles of one annotator for one session step, plus the votes of the step.
+struct AnnotationRequest {
+  std::filesystem::path session;
+  int step = -1;
+  std::string annotator;
+  std::vector<GraspRectangle> rectangles;
+  std::vector<RectangleVotes> votes;  // replaces the step's votes
+  std::vector<ImageGrasp> candidates;  // the step's candidates, for the metric
+  int chosen = -1;
+};
+
 struct WorkerCommand {
-  enum class Kind { kLoadScenario, kMoveToView, kStep, kRunEpisode, kQuit };
+  enum class Kind {
+    kLoadScenario,
+    kMoveToView,
+    kStep,
+    kRun,    // step until the episode ends or kPause arrives
+    kPause,
+    kSetSettings,
+    kSaveAnnotation,
+    kQuit
+  };
   Kind kind = Kind::kQuit;
   sim::ScenarioSettings scenario;  // kLoadScenario
   int view = 0;                    // kMoveToView
+  LoopSettings settings;           // kSetSettings
+  AnnotationRequest annotation;    // kSaveAnnotation
+
+  static WorkerCommand Of(Kind kind) {
+    WorkerCommand c;
+    c.kind = kind;
+    return c;
+  }
+};
+
+struct WorkerOptions {
+  std::filesystem::path weights;  // GG-CNN weights; empty or missing: the loop is unavailable
+  LoopSettings loop_settings;
+  std::filesystem::path record_session;  // empty: steps are not recorded
 };
 
 class SimWorker {
  public:
-  // `weights`: GG-CNN weights for the loop; empty or missing: the loop is unavailable (the
-  // snapshot says why) and the workbench still shows the scene and views.
   SimWorker(sim::ObjectCatalogue catalogue, const sim::ScenarioSettings& initial,
-            std::filesystem::path weights = {}, LoopSettings loop_settings = {});
+            WorkerOptions options);
   ~SimWorker();
   SimWorker(const SimWorker&) = delete;
   SimWorker& operator=(const SimWorker&) = delete;
@@ -70,7 +155,7 @@ class SimWorker {
   const sim::ObjectCatalogue& catalogue() const { return catalogue_; }
   // Blocks until a snapshot with version >= `version` exists or `timeout_s` passes.
   bool WaitForVersion(uint64_t version, double timeout_s) const;
-  // True while commands are queued or one is being applied.
+  // True while commands are queued, one is being applied or a run is in progress.
   bool Busy() const;
 
  private:
@@ -80,23 +165,31 @@ class SimWorker {
 
   void BeginEpisode(WorkbenchSnapshot& state);
   void ApplyStep(WorkbenchSnapshot& state);
+  void Record(const StepRecord& step, WorkbenchSnapshot& state);
+  void SaveAnnotation(const AnnotationRequest& request, WorkbenchSnapshot& state);
 
   const sim::ObjectCatalogue catalogue_;
-  const std::filesystem::path weights_;
-  LoopSettings loop_settings_;
+  WorkerOptions options_;
   sim::MeshLibrary meshes_;
   std::unique_ptr<sim::Scenario> scenario_;
   std::unique_ptr<GraspDetector> detector_;
   std::unique_ptr<Segmenter> segmenter_;
   std::unique_ptr<ExplorationLoop> loop_;
+  std::optional<SessionWriter> session_;
+  nlohmann::json session_objects_ = nlohmann::json::array();
 
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   std::deque<WorkerCommand> queue_;
   bool applying_ = false;
+  bool running_ = false;  // guarded by mutex_
   std::shared_ptr<const WorkbenchSnapshot> latest_;
   uint64_t version_ = 0;
   std::thread thread_;
 };
+
+// The rectangle metric of a session's decisions against its merged ground truth (>= 2 votes):
+// every annotated step with a best candidate counts; fills the session_* fields of `metric`.
+void EvaluateSessionDecisions(const SessionReader& reader, AnnotationMetric& metric);
 
 }  // namespace eta::ui

@@ -6,9 +6,11 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
+#include <imgui_internal.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <thread>
@@ -16,83 +18,291 @@
 #include "engine/core/error.hpp"
 #include "sim/gl/context.hpp"
 #include "sim/render/visualize.hpp"
+#include "ui/panels/annotation_panel.hpp"
 #include "ui/panels/camera_panel.hpp"
 #include "ui/panels/control_panel.hpp"
+#include "ui/panels/plots_panel.hpp"
 #include "ui/panels/scene_panel.hpp"
+#include "ui/panels/session_panel.hpp"
 #include "ui/sim_worker.hpp"
 
 namespace eta::ui {
 namespace {
 
-constexpr ImGuiWindowFlags kFixedWindow =
-    ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
+constexpr int kKeyF1 = 290;  // GLFW_KEY_F1: Dear ImGui 1.86 has no named F keys
+constexpr float kSplitter = 5.0f;
+constexpr float kStatusHeight = 24.0f;
+
+// Splitter positions in pixels; persisted as [EtaWorkbench][Layout] in the ini file.
+struct Layout {
+  float left = 270.0f;    // controls column
+  float right = 430.0f;   // camera column
+  float bottom = 200.0f;  // tab strip under the scene
+};
+
+void* LayoutReadOpen(ImGuiContext*, ImGuiSettingsHandler* handler, const char*) {
+  return handler->UserData;
+}
+
+void LayoutReadLine(ImGuiContext*, ImGuiSettingsHandler*, void* entry, const char* line) {
+  auto* layout = static_cast<Layout*>(entry);
+  float v = 0.0f;
+  if (std::sscanf(line, "left=%f", &v) == 1) layout->left = v;
+  if (std::sscanf(line, "right=%f", &v) == 1) layout->right = v;
+  if (std::sscanf(line, "bottom=%f", &v) == 1) layout->bottom = v;
+}
+
+void LayoutWriteAll(ImGuiContext*, ImGuiSettingsHandler* handler, ImGuiTextBuffer* out) {
+  const auto* layout = static_cast<const Layout*>(handler->UserData);
+  out->appendf("[%s][Layout]\nleft=%.0f\nright=%.0f\nbottom=%.0f\n\n", handler->TypeName,
+               layout->left, layout->right, layout->bottom);
+}
+
+// A draggable bar between two regions; returns the drag delta along its axis.
+float Splitter(const char* id, bool vertical, float length) {
+  const ImVec2 size = vertical ? ImVec2(kSplitter, length) : ImVec2(length, kSplitter);
+  ImGui::InvisibleButton(id, size);
+  const bool active = ImGui::IsItemActive();
+  if (active || ImGui::IsItemHovered()) {
+    ImGui::SetMouseCursor(vertical ? ImGuiMouseCursor_ResizeEW : ImGuiMouseCursor_ResizeNS);
+  }
+  const ImVec2 min = ImGui::GetItemRectMin(), max = ImGui::GetItemRectMax();
+  ImGui::GetWindowDrawList()->AddRectFilled(
+      min, max, active ? IM_COL32(120, 160, 220, 255) : IM_COL32(55, 58, 66, 255));
+  if (!active) return 0.0f;
+  return vertical ? ImGui::GetIO().MouseDelta.x : ImGui::GetIO().MouseDelta.y;
+}
+
+bool BeginTab(const char* label, const std::string& wanted, const char* name, bool* first) {
+  const ImGuiTabItemFlags flags =
+      *first && wanted == name ? ImGuiTabItemFlags_SetSelected : ImGuiTabItemFlags_None;
+  return ImGui::BeginTabItem(label, nullptr, flags);
+}
 
 // The panels and their layout; one instance per UI context.
 class WorkbenchUi {
  public:
-  explicit WorkbenchUi(bool show_help) : show_help_(show_help) {}
+  explicit WorkbenchUi(const WorkbenchOptions& options) : options_(options), show_help_(options.show_help) {
+    ImGuiSettingsHandler handler;
+    handler.TypeName = "EtaWorkbench";
+    handler.TypeHash = ImHashStr("EtaWorkbench");
+    handler.ReadOpenFn = LayoutReadOpen;
+    handler.ReadLineFn = LayoutReadLine;
+    handler.WriteAllFn = LayoutWriteAll;
+    handler.UserData = &layout_;
+    ImGui::GetCurrentContext()->SettingsHandlers.push_back(handler);
+    if (!options.session.empty()) {
+      session_.OpenNow(options.session, options.session_step >= 0 ? options.session_step : 0);
+    }
+  }
+
   void Frame(SimWorker& worker, float width, float height) {
     const auto snapshot = worker.Latest();
-    const float left = std::clamp(width * 0.22f, 260.0f, 360.0f);
-    const float right = std::clamp(width * 0.25f, 260.0f, 480.0f);
-    const float status_height = 26.0f;
-    const float body = height - status_height;
+    const ImGuiIO& io = ImGui::GetIO();
+    const bool keyboard_free = !io.WantTextInput;
+    const float body = height - kStatusHeight;
+    // Keep every region usable whatever the window size (640x480 up).
+    layout_.left = std::clamp(layout_.left, 200.0f, std::max(200.0f, width * 0.4f));
+    layout_.right = std::clamp(layout_.right, 240.0f, std::max(240.0f, width - layout_.left - 220.0f));
+    layout_.bottom = std::clamp(layout_.bottom, 90.0f, std::max(90.0f, body - 180.0f));
+    const float centre = width - layout_.left - layout_.right - 2 * kSplitter;
 
     ImGui::SetNextWindowPos(ImVec2(0, 0));
-    ImGui::SetNextWindowSize(ImVec2(left, body));
-    ImGui::Begin("Controls", nullptr, kFixedWindow);
-    control_.Draw(*snapshot, worker);
-    ImGui::End();
-
-    ImGui::SetNextWindowPos(ImVec2(left, 0));
-    ImGui::SetNextWindowSize(ImVec2(width - left - right, body));
+    ImGui::SetNextWindowSize(ImVec2(width, body));
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-    ImGui::Begin("Scene", nullptr, kFixedWindow | ImGuiWindowFlags_NoScrollbar);
-    const ImVec2 available = ImGui::GetContentRegionAvail();
-    scene_.Draw(*snapshot, available.x, available.y);
-    ImGui::End();
+    ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(0, 0));
+    ImGui::Begin("Workbench", nullptr,
+                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
+                     ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoSavedSettings);
+    ImGui::PopStyleVar(2);
+    ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(0, 0));
+    const Layout before = layout_;
+
+    Region("Controls", layout_.left, body, [&](float, float) {
+      control_.Draw(*snapshot, worker, keyboard_free);
+    });
+    ImGui::SameLine(0, 0);
+    layout_.left += Splitter("##split_left", true, body);
+    ImGui::SameLine(0, 0);
+
+    ImGui::BeginGroup();
+    const float scene_height = body - layout_.bottom - kSplitter;
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+    ImGui::BeginChild("Scene", ImVec2(centre, scene_height), false,
+                      ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+    scene_.Draw(*snapshot, centre, scene_height);
+    ImGui::EndChild();
     ImGui::PopStyleVar();
-
-    ImGui::SetNextWindowPos(ImVec2(width - right, 0));
-    ImGui::SetNextWindowSize(ImVec2(right, body));
-    ImGui::Begin("Camera", nullptr, kFixedWindow);
-    camera_.Draw(*snapshot, ImGui::GetContentRegionAvail().x);
+    layout_.bottom -= Splitter("##split_bottom", false, centre);
+    Region("Strip", centre, layout_.bottom, [&](float w, float h) { DrawStrip(*snapshot, w, h); });
+    ImGui::EndGroup();
+    ImGui::SameLine(0, 0);
+    layout_.right -= Splitter("##split_right", true, body);
+    ImGui::SameLine(0, 0);
+    Region("Camera", layout_.right, body, [&](float w, float h) { DrawCamera(*snapshot, worker, w, h, keyboard_free); });
+    ImGui::PopStyleVar();
     ImGui::End();
-
-    // F1 (GLFW key code 290: Dear ImGui 1.86 has no named F keys) toggles the shortcut help.
-    if (ImGui::IsKeyPressed(290)) show_help_ = !show_help_;
-    if (show_help_) {
-      ImGui::SetNextWindowPos(ImVec2(width * 0.5f, height * 0.4f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
-      ImGui::Begin("Shortcuts (F1)", &show_help_, ImGuiWindowFlags_AlwaysAutoResize);
-      ImGui::TextUnformatted("Right arrow   step the loop one viewpoint (or execute the grasp)");
-      ImGui::TextUnformatted("Space         run the episode to its end");
-      ImGui::TextUnformatted("F1            this help");
-      ImGui::TextUnformatted("3D view       left drag orbit, right or shift+left drag pan,");
-      ImGui::TextUnformatted("              scroll zoom, double-click focus on the object");
-      ImGui::TextUnformatted("Camera view   hover a candidate for its criteria, terms and S");
-      ImGui::End();
+    if (before.left != layout_.left || before.right != layout_.right || before.bottom != layout_.bottom) {
+      ImGui::MarkIniSettingsDirty();
     }
 
-    ImGui::SetNextWindowPos(ImVec2(0, body));
-    ImGui::SetNextWindowSize(ImVec2(width, status_height));
-    ImGui::Begin("Status", nullptr, kFixedWindow | ImGuiWindowFlags_NoTitleBar);
-    ImGui::Text("%s   |   %s   |   %.0f fps", snapshot->status.c_str(),
-                worker.Busy() ? "worker busy" : "worker idle", ImGui::GetIO().Framerate);
-    ImGui::End();
+    if (ImGui::IsKeyPressed(kKeyF1)) show_help_ = !show_help_;
+    if (show_help_) DrawHelp(width, height);
+    DrawStatus(*snapshot, worker, width, body);
+    first_frame_ = false;
   }
 
  private:
+  template <typename DrawFn>
+  void Region(const char* id, float w, float h, DrawFn draw) {
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 6));
+    ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(8, 4));
+    ImGui::BeginChild(id, ImVec2(w, h), false, ImGuiWindowFlags_AlwaysUseWindowPadding);
+    const ImVec2 inner = ImGui::GetContentRegionAvail();
+    draw(inner.x, inner.y);
+    ImGui::EndChild();
+    ImGui::PopStyleVar(2);
+  }
+
+  void DrawStrip(const WorkbenchSnapshot& snapshot, float w, float h) {
+    if (!ImGui::BeginTabBar("strip")) return;
+    const float inner = h - ImGui::GetFrameHeightWithSpacing();
+    if (BeginTab("Plots", options_.bottom_tab, "plots", &first_frame_)) {
+      plots_.Draw(snapshot, w, inner);
+      ImGui::EndTabItem();
+    }
+    if (BeginTab("Step log", options_.bottom_tab, "log", &first_frame_)) {
+      ImGui::BeginChild("log");
+      for (const auto& line : snapshot.step_log) ImGui::TextUnformatted(line.c_str());
+      if (snapshot.step_log.size() != log_lines_) ImGui::SetScrollHereY(1.0f);
+      log_lines_ = snapshot.step_log.size();
+      ImGui::EndChild();
+      ImGui::EndTabItem();
+    }
+    if (BeginTab("Sessions", options_.bottom_tab, "sessions", &first_frame_)) {
+      session_.Draw(snapshot.session_dir, w, inner);
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+  }
+
+  void DrawCamera(const WorkbenchSnapshot& snapshot, SimWorker& worker, float w, float h,
+                  bool keyboard_free) {
+    // The camera column shows the browsed session step when one is selected, else the live view.
+    DisplayedView live;
+    const DisplayedView* view = session_.Selected();
+    if (view != nullptr) {
+      if (ImGui::SmallButton("show live view")) session_view_off_ = true;
+      ImGui::SameLine();
+      ImGui::TextDisabled("(session step from the browser)");
+    }
+    if (view == nullptr || session_view_off_) {
+      live = LiveView(snapshot);
+      view = &live;
+      if (session_.Selected() != nullptr) {
+        if (ImGui::SmallButton("show session step")) session_view_off_ = false;
+      }
+    }
+    const AnnotationMetric* metric =
+        snapshot.annotation_metric && snapshot.annotation_metric->session == view->session &&
+                snapshot.annotation_metric->step == view->session_step
+            ? &*snapshot.annotation_metric
+            : nullptr;
+    if (!ImGui::BeginTabBar("camera")) return;
+    const float inner = h - ImGui::GetCursorPosY() - ImGui::GetFrameHeightWithSpacing();
+    if (BeginTab("Views", options_.camera_tab, "views", &first_frame_)) {
+      camera_.Draw(*view, metric, w, inner);
+      ImGui::EndTabItem();
+    }
+    if (BeginTab("Annotate", options_.camera_tab, "annotate", &first_frame_)) {
+      annotation_.Draw(*view, metric, worker, w, inner, keyboard_free);
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+  }
+
+  void DrawHelp(float width, float height) {
+    ImGui::SetNextWindowPos(ImVec2(width * 0.5f, height * 0.45f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    ImGui::SetNextWindowBgAlpha(0.94f);
+    ImGui::Begin("Shortcuts (F1)", &show_help_,
+                 ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
+    const char* lines[][2] = {
+        {"Right arrow", "step the loop: one viewpoint (or execute the decided grasp)"},
+        {"Space", "run the episode / pause it"},
+        {"R", "reset the object (reload the scenario)"},
+        {"N", "next object of the catalogue"},
+        {"F1", "this help"},
+        {"3D view", "left drag orbit, right or shift+left drag pan, scroll zoom,"},
+        {"", "double-click focus on the surface under the cursor"},
+        {"Views tab", "hover a candidate (image or table) for its criteria, terms and S;"},
+        {"", "click a column header to sort the table"},
+        {"Annotate tab", "drag along the closing axis to draw a rectangle; drag its handles"},
+        {"", "(finger ends, jaw) to edit, its inside to move; Delete removes it"},
+        {"Sessions tab", "open a session, scrub with the slider, Replay; open B to compare"},
+        {"Splitters", "drag the bars between the panels; the layout is remembered"},
+    };
+    if (ImGui::BeginTable("keys", 2)) {
+      for (const auto& line : lines) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "%s", line[0]);
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(line[1]);
+      }
+      ImGui::EndTable();
+    }
+    ImGui::End();
+  }
+
+  void DrawStatus(const WorkbenchSnapshot& snapshot, SimWorker& worker, float width, float top) {
+    ImGui::SetNextWindowPos(ImVec2(0, top));
+    ImGui::SetNextWindowSize(ImVec2(width, kStatusHeight));
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 4));
+    ImGui::Begin("Status", nullptr,
+                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
+                     ImGuiWindowFlags_NoSavedSettings);
+    ImGui::PopStyleVar();
+    char state[64];
+    if (snapshot.running) {
+      std::snprintf(state, sizeof(state), "running %.1f steps/s", snapshot.steps_per_second);
+    } else {
+      std::snprintf(state, sizeof(state), "%s", worker.Busy() ? "worker busy" : "worker idle");
+    }
+    ImGui::Text("%s  |  %s  |  %s  |  %.0f fps  |  F1 help", snapshot.status.c_str(), state,
+                snapshot.session_dir.empty() ? "not recording"
+                                             : ("recording " + snapshot.session_dir.string()).c_str(),
+                ImGui::GetIO().Framerate);
+    ImGui::End();
+  }
+
+  WorkbenchOptions options_;
+  Layout layout_;
   ControlPanel control_;
   ScenePanel scene_;
   CameraPanel camera_;
+  AnnotationPanel annotation_;
+  PlotsPanel plots_;
+  SessionPanel session_;
   bool show_help_ = false;
+  bool first_frame_ = true;
+  bool session_view_off_ = false;
+  size_t log_lines_ = 0;
 };
 
 void SetUpStyle() {
   ImGui::StyleColorsDark();
   ImGuiStyle& style = ImGui::GetStyle();
   style.WindowRounding = 0.0f;
+  style.ChildRounding = 0.0f;
   style.FrameRounding = 3.0f;
+  style.WindowBorderSize = 0.0f;
+}
+
+WorkerOptions MakeWorkerOptions(const WorkbenchOptions& options) {
+  WorkerOptions worker;
+  worker.weights = options.weights;
+  worker.record_session = options.record_session;
+  return worker;
 }
 
 }  // namespace
@@ -101,13 +311,14 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
   sim::WindowContext window(options.width, options.height, "ETA Workbench");
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
-  ImGui::GetIO().IniFilename = nullptr;  // the layout is computed from the window size
+  const std::string ini = options.layout_file.string();
+  ImGui::GetIO().IniFilename = ini.empty() ? nullptr : ini.c_str();
   SetUpStyle();
   ImGui_ImplGlfw_InitForOpenGL(window.window(), true);
   ImGui_ImplOpenGL3_Init("#version 330");
   {
-    SimWorker worker(catalogue, options.scenario, options.weights);
-    WorkbenchUi ui(options.show_help);
+    SimWorker worker(catalogue, options.scenario, MakeWorkerOptions(options));
+    WorkbenchUi ui(options);
     while (!window.ShouldClose()) {
       glfwPollEvents();
       ImGui_ImplOpenGL3_NewFrame();
@@ -127,7 +338,7 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
   }  // the worker (and the UI's GL objects) go before the context
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
-  ImGui::DestroyContext();
+  ImGui::DestroyContext();  // writes the ini (layout) file
   return 0;
 }
 
@@ -154,18 +365,18 @@ void RenderWorkbenchScreenshot(const sim::ObjectCatalogue& catalogue,
   ImGui_ImplOpenGL3_Init("#version 330");
   cv::Mat rgb;
   {
-    SimWorker worker(catalogue, options.scenario, options.weights);
+    SimWorker worker(catalogue, options.scenario, MakeWorkerOptions(options));
     for (int i = 0; i < options.screenshot_steps; ++i) {
-      worker.Post(WorkerCommand{WorkerCommand::Kind::kStep, {}, 0});
+      worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kStep));
     }
-    // The start-up commands (load, move to t1) finish before the picture is taken.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    // The start-up commands (load, move to t1) and the steps finish before the picture.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     while (worker.Busy() && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    WorkbenchUi ui(options.show_help);
+    WorkbenchUi ui(options);
     // A few frames so ImGui settles window sizes; fixed delta time keeps frames identical.
-    for (int frame = 0; frame < 3; ++frame) {
+    for (int frame = 0; frame < 4; ++frame) {
       io.DeltaTime = 1.0f / 60.0f;
       ImGui_ImplOpenGL3_NewFrame();
       ImGui::NewFrame();

@@ -1,6 +1,8 @@
 #pragma once
-// The workbench GUI: a fixed, resizable layout (Debian's Dear ImGui 1.86 has no docking) of
-// controls on the left, the 3D scene in the middle and the camera views on the right.
+// The workbench GUI. Debian's Dear ImGui 1.86 has no docking, so the layout is fixed and
+// resizable: controls on the left, the 3D scene above a tabbed strip (plots, step log, session
+// browser) in the middle, the camera views (inspect / annotate) on the right, a status bar at the
+// bottom. The three splitters can be dragged; their positions persist in the ImGui ini file.
 #include <filesystem>
 #include <string>
 
@@ -13,16 +15,27 @@ struct WorkbenchOptions {
   sim::ScenarioSettings scenario;
   std::string weights;  // GG-CNN weights for the loop (empty: the loop is unavailable)
   bool show_help = false;
-  int screenshot_steps = 0;  // loop steps to take before a --screenshot
+  int screenshot_steps = 0;  // loop steps to take before a screenshot
   int width = 1280;
   int height = 720;
+  // Where the live run's steps are recorded (empty: not recorded; then live views cannot be
+  // annotated, recorded sessions still can).
+  std::filesystem::path record_session;
+  // A session to open in the browser at start, and its step to show (-1: the first).
+  std::filesystem::path session;
+  int session_step = -1;
+  std::string camera_tab = "views";  // "views" or "annotate"
+  std::string bottom_tab = "plots";  // "plots", "log" or "sessions"
+  // The ini file the layout persists in (empty: not persisted, as for screenshots).
+  std::filesystem::path layout_file;
 };
 
 // Opens a window (needs a display) and runs until it is closed. Returns the process exit code.
 int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOptions& options);
 
 // Draws the same UI into an offscreen EGL framebuffer (no display needed) once the worker has
-// finished its start-up commands, and writes the frame as a PNG: the GUI's screenshot test path.
+// finished its start-up commands and `screenshot_steps` loop steps, and writes the frame as a PNG:
+// the GUI's screenshot regression path.
 void RenderWorkbenchScreenshot(const sim::ObjectCatalogue& catalogue,
                                const WorkbenchOptions& options, const std::string& png_path);
 

@@ -1,18 +1,32 @@
 #pragma once
-// The current camera view: RGB, colour-mapped depth and the object mask, with the depth under the
-// cursor.
+// The camera views of the displayed step (live or recorded): RGB with every candidate rectangle
+// coloured by pass/fail and labelled with S, the object's convex hull and centroid; depth
+// colour-mapped with its scale bar; the mask. Hovering a candidate (on the image or in the table)
+// shows each criterion, the two score terms and S. The candidate table sorts by any column.
+#include <string>
+
+#include "ui/displayed_view.hpp"
 #include "ui/gl_texture.hpp"
-#include "ui/sim_worker.hpp"
 
 namespace eta::ui {
 
 class CameraPanel {
  public:
-  void Draw(const WorkbenchSnapshot& snapshot, float width);
+  // `metric`: the rectangle metric of this step's candidates when ground truth exists.
+  void Draw(const DisplayedView& view, const AnnotationMetric* metric, float width, float height);
 
  private:
-  uint64_t uploaded_version_ = 0;
+  void Upload(const DisplayedView& view);
+  std::string uploaded_key_;
   GlTexture rgb_, depth_, mask_;
+  int highlighted_ = -1;  // candidate hovered in the table (drawn thicker on the image)
 };
+
+// Draws `texture` at the cursor scaled to `width`; returns the image's top-left corner and scale.
+struct ImagePlacement {
+  float x = 0, y = 0, scale = 1;
+  bool valid = false;
+};
+ImagePlacement ShowTexture(const GlTexture& texture, float width);
 
 }  // namespace eta::ui

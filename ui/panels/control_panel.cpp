@@ -3,16 +3,41 @@
 #include <imgui.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "sim/scenario/overview.hpp"
 
 namespace eta::ui {
+namespace {
 
-void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker) {
+// GLFW key codes (Dear ImGui 1.86 indexes KeysDown by the backend's codes; letters are ASCII).
+constexpr int kKeyR = 'R';
+constexpr int kKeyN = 'N';
+
+}  // namespace
+
+void ControlPanel::LoadObject(const WorkbenchSnapshot& snapshot, SimWorker& worker,
+                              int object_index) {
   const auto& entries = worker.catalogue().entries();
+  WorkerCommand load = WorkerCommand::Of(WorkerCommand::Kind::kLoadScenario);
+  load.scenario = snapshot.scenario;
+  load.scenario.object = entries[static_cast<size_t>(object_index)].name;
+  load.scenario.domain = domain_ == 0 ? sim::Domain::kSource : sim::Domain::kTarget;
+  load.scenario.seed = static_cast<uint64_t>(seed_);
+  load.scenario.gripper_max_opening_m = gripper_ == 0 ? 0.085 : 0.140;
+  worker.Post(load);
+  worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kMoveToView));
+}
+
+void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker,
+                        bool keyboard_free) {
+  const auto& entries = worker.catalogue().entries();
+  if (entries.empty()) {
+    ImGui::TextUnformatted("the object catalogue is empty");
+    return;
+  }
   if (object_index_ < 0) {
     object_index_ = 0;
     for (size_t i = 0; i < entries.size(); ++i) {
@@ -20,9 +45,29 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker) {
     }
     domain_ = snapshot.scenario.domain == sim::Domain::kSource ? 0 : 1;
     seed_ = static_cast<int>(snapshot.scenario.seed);
+    gripper_ = snapshot.scenario.gripper_max_opening_m > 0.1 ? 1 : 0;
   }
-  ImGui::TextUnformatted("Scenario");
-  const auto& current = entries[object_index_];
+  if (!settings_initialised_ && snapshot.version > 0) {
+    settings_ = snapshot.settings;
+    settings_initialised_ = true;
+  }
+
+  // Robot backend: the loop only sees the Robot interface; the real-robot backend is another
+  // issue, so the simulated one is the only one that can be active here.
+  ImGui::SetNextItemWidth(-70);
+  const char* backends[] = {"simulated (Bullet)", "ROS robot"};
+  if (ImGui::BeginCombo("backend", backends[backend_])) {
+    ImGui::Selectable(backends[0], backend_ == 0);
+    ImGui::BeginDisabled(true);
+    ImGui::Selectable("ROS robot (not in this build)", false);
+    ImGui::EndDisabled();
+    ImGui::EndCombo();
+  }
+  ImGui::TextColored(ImVec4(0.4f, 0.9f, 0.5f, 1.0f), "active: %s", snapshot.backend.c_str());
+
+  ImGui::Separator();
+  const auto& current = entries[static_cast<size_t>(object_index_)];
+  ImGui::SetNextItemWidth(-70);
   if (ImGui::BeginCombo("object", current.name.c_str())) {
     for (size_t i = 0; i < entries.size(); ++i) {
       const std::string label = entries[i].name + "  [" + entries[i].category + ", " +
@@ -33,127 +78,162 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker) {
     }
     ImGui::EndCombo();
   }
-  ImGui::RadioButton("source domain", &domain_, 0);
+  ImGui::RadioButton("source", &domain_, 0);
   ImGui::SameLine();
   ImGui::RadioButton("target domain", &domain_, 1);
+  ImGui::SetNextItemWidth(-70);
   ImGui::InputInt("seed", &seed_);
-  if (seed_ < 0) seed_ = 0;
-  if (ImGui::Button("Load scenario", ImVec2(-1, 0))) {
-    WorkerCommand load;
-    load.kind = WorkerCommand::Kind::kLoadScenario;
-    load.scenario = snapshot.scenario;
-    load.scenario.object = entries[object_index_].name;
-    load.scenario.domain = domain_ == 0 ? sim::Domain::kSource : sim::Domain::kTarget;
-    load.scenario.seed = static_cast<uint64_t>(seed_);
-    worker.Post(load);
-    worker.Post(WorkerCommand{WorkerCommand::Kind::kMoveToView, {}, 0});
-  }
+  seed_ = std::max(seed_, 0);
+  ImGui::SetNextItemWidth(-70);
+  ImGui::Combo("gripper", &gripper_, "Robotiq 2F-85\0Robotiq 2F-140\0");
+  if (ImGui::Button("Load scenario", ImVec2(-1, 0))) LoadObject(snapshot, worker, object_index_);
+
   ImGui::Separator();
-  ImGui::TextUnformatted("Viewpoints (observation groups o1..o4)");
-  int groups = 0;
-  for (const auto& v : snapshot.viewpoints) groups = std::max(groups, v.group + 1);
-  for (int g = 0; g < groups; ++g) {
-    const Eigen::Vector3f c = sim::ObservationGroupColour(g);
-    ImGui::TextColored(ImVec4(c.x(), c.y(), c.z(), 1.0f), "o%d", g + 1);
-    for (const auto& v : snapshot.viewpoints) {
-      if (v.group != g) continue;
-      ImGui::SameLine();
-      const bool current_view = v.index == snapshot.current_view;
-      const bool reachable = v.index < static_cast<int>(snapshot.reachable.size()) &&
-                             snapshot.reachable[v.index];
-      if (current_view) ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.9f, 0.9f, 0.9f, 0.5f));
-      char label[32];
-      std::snprintf(label, sizeof(label), "t%d%s", v.index + 1, reachable ? "" : " (x)");
-      if (ImGui::Button(label, ImVec2(58, 0)) && reachable) {
-        worker.Post(WorkerCommand{WorkerCommand::Kind::kMoveToView, {}, v.index});
-      }
-      if (current_view) ImGui::PopStyleColor();
-    }
-  }
-  ImGui::Separator();
-  ImGui::TextUnformatted("Exploration loop (Algorithm 1)");
   if (!snapshot.loop_available) {
-    ImGui::TextWrapped("unavailable: %s", snapshot.loop_unavailable_reason.c_str());
-  } else {
-    ImGui::BeginDisabled(snapshot.episode_done);
-    // Right arrow steps, Space runs the episode to its end (help: F1).
-    const bool step_key = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow)) &&
-                          !ImGui::GetIO().WantTextInput;
-    const bool run_key = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space)) &&
-                         !ImGui::GetIO().WantTextInput;
-    if (ImGui::Button("Step (->)", ImVec2(120, 0)) || (step_key && !snapshot.episode_done)) {
-      worker.Post(WorkerCommand{WorkerCommand::Kind::kStep, {}, 0});
+    ImGui::TextWrapped("loop unavailable: %s", snapshot.loop_unavailable_reason.c_str());
+  }
+  ImGui::BeginDisabled(!snapshot.loop_available);
+  const bool can_step = snapshot.loop_available && !snapshot.episode_done && !snapshot.running;
+  const bool step_key = keyboard_free && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow));
+  const bool run_key = keyboard_free && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space));
+  const float half = (ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) / 2;
+  ImGui::BeginDisabled(!can_step);
+  if (ImGui::Button("Step  [->]", ImVec2(half, 0)) || (step_key && can_step)) {
+    worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kStep));
+  }
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (snapshot.running) {
+    if (ImGui::Button("Pause  [Space]", ImVec2(-1, 0)) || run_key) {
+      worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kPause));
     }
-    ImGui::SameLine();
-    if (ImGui::Button("Run episode (Space)", ImVec2(-1, 0)) || (run_key && !snapshot.episode_done)) {
-      worker.Post(WorkerCommand{WorkerCommand::Kind::kRunEpisode, {}, 0});
+  } else {
+    ImGui::BeginDisabled(!can_step);
+    if (ImGui::Button("Run  [Space]", ImVec2(-1, 0)) || (run_key && can_step)) {
+      worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kRun));
     }
     ImGui::EndDisabled();
-    if (ImGui::Button("Reset object", ImVec2(-1, 0))) {
-      WorkerCommand load;
-      load.kind = WorkerCommand::Kind::kLoadScenario;
-      load.scenario = snapshot.scenario;
-      worker.Post(load);
+  }
+  ImGui::EndDisabled();
+  if (ImGui::Button("Reset object [R]", ImVec2(half, 0)) ||
+      (keyboard_free && ImGui::IsKeyPressed(kKeyR))) {
+    WorkerCommand load = WorkerCommand::Of(WorkerCommand::Kind::kLoadScenario);
+    load.scenario = snapshot.scenario;
+    worker.Post(load);
+    worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kMoveToView));
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Next object [N]", ImVec2(-1, 0)) ||
+      (keyboard_free && ImGui::IsKeyPressed(kKeyN))) {
+    object_index_ = (object_index_ + 1) % static_cast<int>(entries.size());
+    LoadObject(snapshot, worker, object_index_);
+  }
+
+  // The method's parameters: applied when an edit finishes (strategy from the next object).
+  if (ImGui::CollapsingHeader("Method parameters", ImGuiTreeNodeFlags_DefaultOpen)) {
+    bool changed = false;
+    const char* strategies[] = {"SE sequential", "RV random viewpoint", "RO random observation",
+                                "SO sequential observation", "KR knowledge retrieval"};
+    int strategy = static_cast<int>(settings_.strategy);
+    ImGui::SetNextItemWidth(-70);
+    if (ImGui::Combo("strategy", &strategy, strategies, 5)) {
+      settings_.strategy = static_cast<StartStrategy>(strategy);
+      changed = true;
     }
+    if (settings_.strategy == StartStrategy::kKnowledge && ImGui::IsItemHovered()) {
+      ImGui::SetTooltip("without a knowledge module the predicted group is 0 (= SE)");
+    }
+    const auto slider = [&](const char* label, double* value, double lo, double hi,
+                            const char* format) {
+      float v = static_cast<float>(*value);
+      ImGui::SetNextItemWidth(-70);
+      ImGui::SliderFloat(label, &v, static_cast<float>(lo), static_cast<float>(hi), format);
+      *value = v;
+      if (ImGui::IsItemDeactivatedAfterEdit()) changed = true;
+    };
+    slider("epsilon", &settings_.assess.quality.epsilon, 0.5, 12.0, "%.2f");
+    slider("lambda1", &settings_.assess.quality.lambda1, 1.0, 300.0, "%.0f");
+    slider("lambda2", &settings_.assess.quality.lambda2, 1.0, 300.0, "%.0f");
+    ImGui::SetNextItemWidth(-70);
+    ImGui::SliderInt("cands/view", &settings_.candidates_per_view, 1, 30);
+    if (ImGui::IsItemDeactivatedAfterEdit()) changed = true;
+    if (ImGui::CollapsingHeader("Robot parameters")) {
+      slider("cam min m", &settings_.assess.embodied.camera_min_range_m, 0.05, 1.0, "%.2f");
+      slider("cam max m", &settings_.assess.embodied.camera_max_range_m, 0.3, 3.0, "%.2f");
+      slider("w min frac", &settings_.assess.embodied.width_min_fraction, 0.0, 0.5, "%.2f");
+      slider("w max frac", &settings_.assess.embodied.width_max_fraction, 0.1, 1.0, "%.2f");
+      slider("tcp offset", &settings_.assess.embodied.tcp_depth_offset_m, -0.03, 0.05, "%.3f");
+      if (ImGui::Checkbox("check reachability (IK)", &settings_.assess.embodied.check_reachability)) {
+        changed = true;
+      }
+      if (ImGui::Checkbox("execute the grasp in physics", &settings_.execute_grasp)) changed = true;
+    }
+    if (changed) {
+      WorkerCommand set = WorkerCommand::Of(WorkerCommand::Kind::kSetSettings);
+      set.settings = settings_;
+      worker.Post(set);
+    }
+  }
+
+  if (ImGui::CollapsingHeader("Viewpoints", ImGuiTreeNodeFlags_DefaultOpen)) {
+    int groups = 0;
+    for (const auto& v : snapshot.viewpoints) groups = std::max(groups, v.group + 1);
+    const float button = std::max(36.0f, (ImGui::GetContentRegionAvail().x - 40) / 3 - 6);
+    for (int g = 0; g < groups; ++g) {
+      const Eigen::Vector3f c = sim::ObservationGroupColour(g);
+      ImGui::TextColored(ImVec4(c.x(), c.y(), c.z(), 1.0f), "o%d", g + 1);
+      for (const auto& v : snapshot.viewpoints) {
+        if (v.group != g) continue;
+        ImGui::SameLine();
+        const bool current_view = v.index == snapshot.current_view;
+        const bool visited = std::find(snapshot.visited.begin(), snapshot.visited.end(),
+                                       v.index) != snapshot.visited.end();
+        const bool reachable = v.index < static_cast<int>(snapshot.reachable.size()) &&
+                               snapshot.reachable[v.index];
+        int pushed = 0;
+        if (current_view) {
+          ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.85f, 0.85f, 0.85f, 0.55f));
+          ++pushed;
+        } else if (visited) {
+          ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.25f, 0.25f, 0.28f, 1.0f));
+          ++pushed;
+        }
+        char label[32];
+        std::snprintf(label, sizeof(label), "t%d%s", v.index + 1, reachable ? "" : " x");
+        if (ImGui::Button(label, ImVec2(button, 0)) && reachable && !snapshot.running) {
+          worker.Post(WorkerCommand{WorkerCommand::Kind::kMoveToView, {}, v.index, {}, {}});
+        }
+        if (ImGui::IsItemHovered()) {
+          ImGui::SetTooltip("t%d in o%d: %s%s (click: move the camera there, no loop step)",
+                            v.index + 1, v.group + 1, visited ? "visited" : "not visited",
+                            reachable ? "" : ", unreachable");
+        }
+        ImGui::PopStyleColor(pushed);
+      }
+    }
+  }
+
+  if (snapshot.loop_available) {
     std::string order;
     for (size_t i = 0; i < snapshot.order.size(); ++i) {
       const bool seen = i < snapshot.visited.size();
       order += (seen ? "[t" : " t") + std::to_string(snapshot.order[i] + 1) + (seen ? "]" : " ");
     }
-    ImGui::TextWrapped("order: %s", order.c_str());
-    ImGui::Text("epsilon %.2f   steps %d   EE %.3f", snapshot.epsilon, snapshot.summary.views_visited,
-                snapshot.summary.ee());
+    ImGui::TextWrapped("order %s: %s", std::string(ToString(snapshot.settings.strategy)).c_str(),
+                       order.c_str());
+    ImGui::Text("SG %d   EE %.3f   eps %.2f", snapshot.summary.views_visited,
+                snapshot.summary.ee(), snapshot.settings.assess.quality.epsilon);
     if (snapshot.has_decision) {
-      ImGui::Text("view decision: %s (best S %.3f)", ToString(snapshot.decision.action),
+      ImGui::Text("decision: %s (best S %.3f)", ToString(snapshot.decision.action),
                   std::isfinite(snapshot.decision.best_score) ? snapshot.decision.best_score : 0.0);
-      if (ImGui::BeginTable("candidates", 4,
-                            ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
-                                ImGuiTableFlags_Sortable,
-                            ImVec2(0, 150))) {
-        ImGui::TableSetupColumn("#");
-        ImGui::TableSetupColumn("S");
-        ImGui::TableSetupColumn("q");
-        ImGui::TableSetupColumn("result");
-        ImGui::TableHeadersRow();
-        std::vector<const CandidateRecord*> rows;
-        for (const auto& c : snapshot.decision.candidates) rows.push_back(&c);
-        if (ImGuiTableSortSpecs* sort = ImGui::TableGetSortSpecs(); sort && sort->SpecsCount > 0) {
-          const int column = sort->Specs[0].ColumnIndex;
-          const bool ascending = sort->Specs[0].SortDirection == ImGuiSortDirection_Ascending;
-          std::stable_sort(rows.begin(), rows.end(), [&](const CandidateRecord* a, const CandidateRecord* b) {
-            const auto key = [&](const CandidateRecord* c) {
-              if (column == 1) return c->score.valid ? c->score.score : -1.0;
-              if (column == 2) return c->grasp.quality;
-              return static_cast<double>(c->index);
-            };
-            return ascending ? key(a) < key(b) : key(a) > key(b);
-          });
-        }
-        for (const CandidateRecord* c : rows) {
-          ImGui::TableNextRow();
-          ImGui::TableNextColumn();
-          ImGui::Text("%d", c->index);
-          ImGui::TableNextColumn();
-          if (c->score.valid) {
-            ImGui::Text("%.2f", c->score.score);
-          } else {
-            ImGui::TextDisabled("-");
-          }
-          ImGui::TableNextColumn();
-          ImGui::Text("%.2f", c->grasp.quality);
-          ImGui::TableNextColumn();
-          ImGui::TextUnformatted(c->kept ? "kept" : c->drop_reason.c_str());
-        }
-        ImGui::EndTable();
-      }
     }
-    for (size_t i = snapshot.step_log.size() > 6 ? snapshot.step_log.size() - 6 : 0;
-         i < snapshot.step_log.size(); ++i) {
-      ImGui::TextWrapped("%s", snapshot.step_log[i].c_str());
+    if (snapshot.episode_done) {
+      ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.3f, 1.0f), "episode done: %s",
+                         snapshot.summary.grasp_attempted
+                             ? (snapshot.summary.grasp_success ? "grasp succeeded" : "grasp failed")
+                             : "no grasp");
     }
   }
-  ImGui::Separator();
-  ImGui::TextWrapped("%s", snapshot.status.c_str());
   if (!snapshot.error.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
     ImGui::TextWrapped("%s", snapshot.error.c_str());

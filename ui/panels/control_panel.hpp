@@ -1,19 +1,26 @@
 #pragma once
-// Scenario controls: object, domain and seed; the viewpoint grid (4 observation groups of 3).
-#include <string>
-
+// The control bar: robot backend, scenario, loop controls (Step, Run/Pause, Reset object, Next
+// object), the method's parameters (strategy, epsilon, lambda1, lambda2, candidates per view) and
+// the robot's (gripper, camera working range, grasp execution). Keyboard: Right step, Space
+// run/pause, R reset, N next object.
 #include "ui/sim_worker.hpp"
 
 namespace eta::ui {
 
 class ControlPanel {
  public:
-  void Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker);
+  void Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bool keyboard_free);
 
  private:
+  void LoadObject(const WorkbenchSnapshot& snapshot, SimWorker& worker, int object_index);
+
   int object_index_ = -1;
-  int domain_ = 1;  // 0 source, 1 target
+  int domain_ = 1;
   int seed_ = 0;
+  int gripper_ = 0;  // 0: Robotiq 2F-85, 1: 2F-140
+  int backend_ = 0;  // 0: simulated; the real-robot backend is not in this build
+  bool settings_initialised_ = false;
+  LoopSettings settings_;
 };
 
 }  // namespace eta::ui
