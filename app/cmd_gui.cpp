@@ -56,6 +56,7 @@ ui::WorkbenchOptions ReadWorkbenchOptions(Args& args, const sim::ObjectCatalogue
   options.session_step = args.Int("--step", -1);
   if (const auto dir = args.Value("--record")) options.record_session = *dir;
   options.camera_tab = args.ValueOr("--camera-tab", "views");
+  options.annotator = args.ValueOr("--annotator", "");
   options.bottom_tab = args.ValueOr("--tab", options.session.empty() ? "plots" : "sessions");
   options.scenario = ReadScenarioSettings(args, catalogue);
   if (std::sscanf(size.c_str(), "%dx%d", &options.width, &options.height) != 2 ||

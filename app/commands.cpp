@@ -6,7 +6,7 @@ const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
       {"gui",
        "[--weights W] [--record DIR | --no-record] [--session DIR [--step N]] [--layout FILE] "
-       "[--screenshot FILE.png [--steps N] [--help-overlay] [--camera-tab views|annotate] "
+       "[--screenshot FILE.png [--steps N] [--help-overlay] [--camera-tab views|annotate] [--annotator A] "
        "[--tab plots|log|sessions]] [--size WxH] [--object NAME] [--domain source|target]",
        "the workbench window (the default); --screenshot draws it offscreen into a PNG", RunGui},
       {"demo", "[--out DIR]", "headless: render the default scene, write images and a report",

@@ -91,6 +91,7 @@ class WorkbenchUi {
     handler.WriteAllFn = LayoutWriteAll;
     handler.UserData = &layout_;
     ImGui::GetCurrentContext()->SettingsHandlers.push_back(handler);
+    if (!options.annotator.empty()) annotation_.SetAnnotator(options.annotator);
     if (!options.session.empty()) {
       session_.OpenNow(options.session, options.session_step >= 0 ? options.session_step : 0);
     }

@@ -25,6 +25,7 @@ struct WorkbenchOptions {
   std::filesystem::path session;
   int session_step = -1;
   std::string camera_tab = "views";  // "views" or "annotate"
+  std::string annotator;             // the annotation panel's annotator (empty: "annotator1")
   std::string bottom_tab = "plots";  // "plots", "log" or "sessions"
   // The ini file the layout persists in (empty: not persisted, as for screenshots).
   std::filesystem::path layout_file;

@@ -34,6 +34,11 @@ bool Inside(const ImageGrasp& g, const Eigen::Vector2d& p) {
 
 }  // namespace
 
+void AnnotationPanel::SetAnnotator(const std::string& name) {
+  std::snprintf(annotator_.data(), annotator_.size(), "%s", name.c_str());
+  selected_ = -1;
+}
+
 void AnnotationPanel::Load(const DisplayedView& view) {
   const std::string key = view.session.string() + ":" + std::to_string(view.session_step);
   if (key == loaded_key_) return;
@@ -279,7 +284,9 @@ void AnnotationPanel::Draw(const DisplayedView& view, const AnnotationMetric* me
       ImGui::Text("accept: %s reject: %s", yes.c_str(), no.c_str());
     }
   } else {
-    ImGui::TextDisabled("drag along the closing axis to draw; click a rectangle to edit or vote");
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
+    ImGui::TextWrapped("drag along the closing axis to draw; click a rectangle to edit or vote");
+    ImGui::PopStyleColor();
   }
   if (!error_.empty()) ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "%s", error_.c_str());
   if (metric != nullptr && metric->session == view.session && metric->step == view.session_step) {

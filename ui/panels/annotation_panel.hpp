@@ -20,6 +20,7 @@ class AnnotationPanel {
  public:
   void Draw(const DisplayedView& view, const AnnotationMetric* metric, SimWorker& worker,
             float width, float height, bool keyboard_free);
+  void SetAnnotator(const std::string& name);
 
  private:
   enum class Drag { kNone, kNew, kEnd1, kEnd2, kJaw, kMove };

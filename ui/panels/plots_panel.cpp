@@ -40,7 +40,9 @@ void PlotsPanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
   if (!snapshot.step_scores.empty()) {
     std::string views;
     for (const StepScore& s : snapshot.step_scores) {
-      views += "t" + std::to_string(s.viewpoint + 1) + (s.grasp ? "* " : " ");
+      views += 't';
+      views += std::to_string(s.viewpoint + 1);
+      views += s.grasp ? "* " : " ";
     }
     ImGui::TextDisabled("%s", views.c_str());
   }
