@@ -54,6 +54,7 @@ ui::WorkbenchOptions ReadWorkbenchOptions(Args& args, const sim::ObjectCatalogue
   options.show_help = args.Flag("--help-overlay");
   if (const auto dir = args.Value("--session")) options.session = *dir;
   options.session_step = args.Int("--step", -1);
+  if (const auto dir = args.Value("--compare")) options.compare_session = *dir;
   if (const auto dir = args.Value("--record")) options.record_session = *dir;
   options.camera_tab = args.ValueOr("--camera-tab", "views");
   options.annotator = args.ValueOr("--annotator", "");
@@ -84,6 +85,7 @@ int RunGui(Args& args) {
   const auto screenshot = args.Value("--screenshot");
   const bool no_record = args.Flag("--no-record");
   const auto layout = args.Value("--layout");
+  const double measure = args.Double("--measure", 0.0);
   const auto catalogue = LoadCatalogue(args);
   ui::WorkbenchOptions options = ReadWorkbenchOptions(args, catalogue);
   args.Finish();
@@ -100,6 +102,7 @@ int RunGui(Args& args) {
   // The live run is recorded so every step can be annotated and replayed.
   if (options.record_session.empty() && !no_record) options.record_session = DefaultRecordDir();
   options.layout_file = layout ? std::filesystem::path(*layout) : DefaultLayoutFile();
+  options.measure_seconds = measure;
   if (!options.record_session.empty()) {
     std::printf("recording the live run into %s\n", options.record_session.string().c_str());
   }

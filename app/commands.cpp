@@ -13,7 +13,7 @@ const std::vector<Command>& AllCommands() {
        RunDemo},
       {"screenshot",
        "--out FILE.png [--object NAME] [--view N] [--what rgb|depth|mask|scene] | --ui --out "
-       "FILE.png [--session DIR --step N] [--steps N] [gui options]",
+       "FILE.png [--session DIR --step N] [--compare DIR] [--steps N] [gui options]",
        "render one view, or with --ui the whole workbench GUI, headless (EGL, no display) to a "
        "PNG", RunScreenshot},
       {"bench render", "[--frames N] [--json]",

@@ -1,6 +1,7 @@
 #pragma once
 // Command-line options of the workbench shared by `eta gui` and `eta screenshot --ui`:
-// --size WxH --weights FILE --steps N --help-overlay --session DIR --step N --record DIR
+// --size WxH --weights FILE --steps N --help-overlay --session DIR --step N --compare DIR
+// --record DIR
 // --camera-tab views|annotate --annotator NAME --tab plots|log|sessions, plus the scenario options.
 #include "app/args.hpp"
 #include "sim/assets/catalogue.hpp"

@@ -174,6 +174,7 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       next.session_dir = state.session_dir;
       next.annotation_metric = state.annotation_metric;
       next.steps_per_second = state.steps_per_second;
+      next.loop_steps_total = state.loop_steps_total;
       state = std::move(next);
       state.scenario = command.scenario;
       state.settings = options_.loop_settings;
@@ -315,6 +316,7 @@ void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
     Fail(ErrorKind::kRuntime, "workbench", "episode finished; reset or take the next object");
   }
   const StepRecord step = loop_->Step();
+  ++state.loop_steps_total;
   Log(state, "step " + std::to_string(step.index) + ": " + step.message);
   if (step.kind == StepKind::kView && step.reachable) {
     state.current_view = step.viewpoint;

@@ -82,6 +82,7 @@ struct WorkbenchSnapshot {
   LoopSettings settings;
   bool running = false;
   double steps_per_second = 0.0;  // measured over the last run
+  uint64_t loop_steps_total = 0;  // every loop step since the worker started
   bool episode_done = false;
   std::vector<int> order;
   std::vector<int> visited;

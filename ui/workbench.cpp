@@ -95,6 +95,7 @@ class WorkbenchUi {
     if (!options.session.empty()) {
       session_.OpenNow(options.session, options.session_step >= 0 ? options.session_step : 0);
     }
+    if (!options.compare_session.empty()) session_.OpenCompareNow(options.compare_session);
   }
 
   void Frame(SimWorker& worker, float width, float height) {
@@ -152,6 +153,7 @@ class WorkbenchUi {
     DrawStatus(*snapshot, worker, width, body);
     first_frame_ = false;
   }
+  ScenePanel& scene() { return scene_; }
 
  private:
   template <typename DrawFn>
@@ -320,13 +322,31 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
   {
     SimWorker worker(catalogue, options.scenario, MakeWorkerOptions(options));
     WorkbenchUi ui(options);
+    // The self-measurement: phases of `measure_seconds` each, after the start-up work is done.
+    enum class Phase { kStartUp, kIdle, kOrbit, kRun, kDone };
+    Phase phase = options.measure_seconds > 0 ? Phase::kStartUp : Phase::kDone;
+    const bool measuring = phase != Phase::kDone;
+    if (measuring) glfwSwapInterval(0);  // uncapped: the figure is what the UI thread can draw
+    using Clock = std::chrono::steady_clock;
+    Clock::time_point phase_start = Clock::now();
+    int frames = 0;
+    uint64_t steps_at_start = 0;
+    double idle_fps = 0, orbit_fps = 0, run_fps = 0, run_steps_per_s = 0;
+    const auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - phase_start).count(); };
     while (!window.ShouldClose()) {
-      glfwPollEvents();
+      if (!measuring && !worker.Busy() && !ImGui::IsAnyMouseDown()) {
+        // Nothing moves by itself: wait for input (or the next replay tick) instead of spinning,
+        // so the worker and the rest of the machine keep the CPU.
+        glfwWaitEventsTimeout(0.03);
+      } else {
+        glfwPollEvents();
+      }
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
       int w = 0, h = 0;
       glfwGetFramebufferSize(window.window(), &w, &h);
+      if (phase == Phase::kOrbit) ui.scene().Orbit(2.0f);
       ui.Frame(worker, static_cast<float>(w), static_cast<float>(h));
       ImGui::Render();
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -335,6 +355,64 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
       glClear(GL_COLOR_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       window.SwapBuffers();
+      if (!measuring) continue;
+      ++frames;
+      const auto snapshot = worker.Latest();
+      switch (phase) {
+        case Phase::kStartUp:
+          if (!worker.Busy() && snapshot->version > 0 && seconds() > 1.0) {
+            if (snapshot->loop_available && snapshot->visited.empty()) {
+              worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kStep));
+              worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kStep));
+              break;
+            }
+            phase = Phase::kIdle;
+            phase_start = Clock::now();
+            frames = 0;
+          }
+          break;
+        case Phase::kIdle:
+          if (seconds() >= options.measure_seconds) {
+            idle_fps = frames / seconds();
+            phase = Phase::kOrbit;
+            phase_start = Clock::now();
+            frames = 0;
+          }
+          break;
+        case Phase::kOrbit:
+          if (seconds() >= options.measure_seconds) {
+            orbit_fps = frames / seconds();
+            phase = snapshot->loop_available ? Phase::kRun : Phase::kDone;
+            phase_start = Clock::now();
+            frames = 0;
+            steps_at_start = snapshot->loop_steps_total;
+          }
+          break;
+        case Phase::kRun:
+          // Keep the loop busy: a finished episode starts over on the same object.
+          if (!snapshot->running && !worker.Busy()) {
+            if (snapshot->episode_done) {
+              WorkerCommand load = WorkerCommand::Of(WorkerCommand::Kind::kLoadScenario);
+              load.scenario = snapshot->scenario;
+              worker.Post(load);
+            }
+            worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kRun));
+          }
+          if (seconds() >= options.measure_seconds) {
+            run_fps = frames / seconds();
+            run_steps_per_s = static_cast<double>(snapshot->loop_steps_total - steps_at_start) / seconds();
+            phase = Phase::kDone;
+          }
+          break;
+        case Phase::kDone:
+          break;
+      }
+      if (phase == Phase::kDone) {
+        std::printf("workbench %dx%d: idle %.1f fps, orbiting %.1f fps, running %.1f fps with %.2f loop steps/s\n",
+                    w, h, idle_fps, orbit_fps, run_fps, run_steps_per_s);
+        std::fflush(stdout);
+        break;
+      }
     }
   }  // the worker (and the UI's GL objects) go before the context
   ImGui_ImplOpenGL3_Shutdown();

@@ -24,11 +24,15 @@ struct WorkbenchOptions {
   // A session to open in the browser at start, and its step to show (-1: the first).
   std::filesystem::path session;
   int session_step = -1;
+  std::filesystem::path compare_session;  // a second session to compare with (browser's B)
   std::string camera_tab = "views";  // "views" or "annotate"
   std::string annotator;             // the annotation panel's annotator (empty: "annotator1")
   std::string bottom_tab = "plots";  // "plots", "log" or "sessions"
   // The ini file the layout persists in (empty: not persisted, as for screenshots).
   std::filesystem::path layout_file;
+  // > 0: the window measures itself for this many seconds per phase (idle with the overlays of two
+  // loop steps, orbiting the 3D view every frame, running the loop), prints the figures and exits.
+  double measure_seconds = 0.0;
 };
 
 // Opens a window (needs a display) and runs until it is closed. Returns the process exit code.

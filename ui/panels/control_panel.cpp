@@ -38,7 +38,12 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker,
     ImGui::TextUnformatted("the object catalogue is empty");
     return;
   }
+  if (snapshot.category.empty() && object_index_ < 0) {
+    ImGui::TextDisabled("loading the scenario ...");
+    return;
+  }
   if (object_index_ < 0) {
+    // From the first loaded scenario (the worker's initial one).
     object_index_ = 0;
     for (size_t i = 0; i < entries.size(); ++i) {
       if (entries[i].name == snapshot.scenario.object) object_index_ = static_cast<int>(i);
@@ -47,7 +52,7 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker,
     seed_ = static_cast<int>(snapshot.scenario.seed);
     gripper_ = snapshot.scenario.gripper_max_opening_m > 0.1 ? 1 : 0;
   }
-  if (!settings_initialised_ && snapshot.version > 0) {
+  if (!settings_initialised_) {
     settings_ = snapshot.settings;
     settings_initialised_ = true;
   }

@@ -16,6 +16,8 @@ namespace eta::ui {
 class ScenePanel {
  public:
   void Draw(const WorkbenchSnapshot& snapshot, float width, float height);
+  // Turns the view as a left drag of `dx` pixels would (the frame-rate measurement's worst case).
+  void Orbit(float dx) { camera_.Orbit(dx, 0.0f); }
 
  private:
   std::unique_ptr<sim::SceneRenderer> renderer_;  // created lazily in the UI context

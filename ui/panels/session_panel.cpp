@@ -16,12 +16,13 @@ namespace {
 std::string SummaryText(const nlohmann::json& s) {
   if (!s.is_object()) return "";
   std::string text = s.value("object", "");
+  // Sessions of `eta explore` carry the loop's own one-line message instead of the decision.
+  if (!s.contains("decision")) return text + (text.empty() ? "" : " ") + s.value("message", "");
   if (s.contains("viewpoint") && s.at("viewpoint").is_number_integer()) {
     text += " t" + std::to_string(s.at("viewpoint").get<int>() + 1);
   }
   const std::string kind = s.value("kind", "");
   if (kind == "grasp") return text + " grasp";
-  if (!s.contains("decision")) return text + " " + s.value("message", "");
   const std::string decision = s.contains("decision") && s.at("decision").is_string()
                                    ? s.at("decision").get<std::string>()
                                    : "";
@@ -95,6 +96,11 @@ void SessionPanel::OpenNow(const std::filesystem::path& dir, int step) {
   show_in_camera_ = true;
 }
 
+void SessionPanel::OpenCompareNow(const std::filesystem::path& dir) {
+  b_.emplace(SessionReader::Open(dir));
+  std::snprintf(path_b_.data(), path_b_.size(), "%s", dir.string().c_str());
+}
+
 void SessionPanel::Reload() {
   if (a_) {
     const int index = a_->steps().empty() ? -1 : a_->steps()[position_].index;
@@ -146,8 +152,11 @@ void SessionPanel::Draw(const std::filesystem::path& live_session, float width, 
   if (path_a_[0] == '\0' && !live_session.empty()) {
     std::snprintf(path_a_.data(), path_a_.size(), "%s", live_session.string().c_str());
   }
-  const float button = 70;
-  ImGui::SetNextItemWidth(width - 2 * button - 40);
+  // Left: session A (open, scrub, replay) and B's path; right: A against B, step by step.
+  const float left = b_ ? width * 0.5f : width;
+  ImGui::BeginChild("session_a", ImVec2(left, height), false);
+  const float button = 62;
+  ImGui::SetNextItemWidth(std::max(80.0f, left - 2 * button - 24));
   ImGui::InputText("##a", path_a_.data(), path_a_.size());
   ImGui::SameLine();
   if (ImGui::Button("Open A", ImVec2(button, 0))) Open(0, path_a_.data());
@@ -157,55 +166,59 @@ void SessionPanel::Draw(const std::filesystem::path& live_session, float width, 
   if (!a_) {
     ImGui::TextDisabled("open a session directory (the live run records into %s)",
                         live_session.empty() ? "nowhere" : live_session.string().c_str());
-    return;
-  }
-  const int count = static_cast<int>(a_->steps().size());
-  ObjectsLine("A", *a_);
-  if (count == 0) return;
-  ImGui::Checkbox("show in camera panel", &show_in_camera_);
-  ImGui::SameLine();
-  if (ImGui::Button(playing_ ? "Pause replay" : "Replay", ImVec2(100, 0))) {
-    playing_ = !playing_;
-    if (playing_ && position_ >= count - 1) position_ = 0;
-    next_advance_s_ = Now() + 1.0 / rate_;
-  }
-  ImGui::SameLine();
-  ImGui::SetNextItemWidth(110);
-  ImGui::SliderFloat("steps/s", &rate_, 0.5f, 20.0f, "%.1f");
-  int position = position_;
-  ImGui::SetNextItemWidth(width - 20);
-  const StepEntry& entry = a_->steps()[static_cast<size_t>(position_)];
-  char label[160];
-  std::snprintf(label, sizeof(label), "step %d: %s", entry.index, SummaryText(entry.summary).c_str());
-  if (ImGui::SliderInt("##step", &position, 0, count - 1, label)) {
-    position_ = position;
-    playing_ = false;
-    RequestStep(position_);
-  }
-  if (playing_ && Now() >= next_advance_s_) {
-    if (position_ + 1 < count) {
-      ++position_;
-      RequestStep(position_);
-      next_advance_s_ = Now() + 1.0 / rate_;
-    } else {
-      playing_ = false;
+  } else {
+    const int count = static_cast<int>(a_->steps().size());
+    ObjectsLine("A", *a_);
+    if (count > 0) {
+      ImGui::Checkbox("in camera panel", &show_in_camera_);
+      ImGui::SameLine();
+      if (ImGui::Button(playing_ ? "Pause" : "Replay", ImVec2(70, 0))) {
+        playing_ = !playing_;
+        if (playing_ && position_ >= count - 1) position_ = 0;
+        next_advance_s_ = Now() + 1.0 / rate_;
+      }
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(90);
+      ImGui::SliderFloat("steps/s", &rate_, 0.5f, 20.0f, "%.1f");
+      int position = position_;
+      ImGui::SetNextItemWidth(-1);
+      const StepEntry& entry = a_->steps()[static_cast<size_t>(position_)];
+      char label[200];
+      std::snprintf(label, sizeof(label), "step %d: %s", entry.index,
+                    SummaryText(entry.summary).c_str());
+      if (ImGui::SliderInt("##step", &position, 0, count - 1, label)) {
+        position_ = position;
+        playing_ = false;
+        RequestStep(position_);
+      }
+      if (playing_ && Now() >= next_advance_s_) {
+        if (position_ + 1 < count) {
+          ++position_;
+          RequestStep(position_);
+          next_advance_s_ = Now() + 1.0 / rate_;
+        } else {
+          playing_ = false;
+        }
+      }
     }
+    ImGui::SetNextItemWidth(std::max(80.0f, left - button - 16));
+    ImGui::InputText("##b", path_b_.data(), path_b_.size());
+    ImGui::SameLine();
+    if (ImGui::Button("Open B", ImVec2(button, 0))) Open(1, path_b_.data());
+    if (b_) ObjectsLine("B", *b_);
   }
-  ImGui::Separator();
-  ImGui::SetNextItemWidth(width - 2 * button - 40);
-  ImGui::InputText("##b", path_b_.data(), path_b_.size());
-  ImGui::SameLine();
-  if (ImGui::Button("Open B", ImVec2(button, 0))) Open(1, path_b_.data());
-  DrawCompare(ImGui::GetContentRegionAvail().y);
-  (void)height;
+  ImGui::EndChild();
+  if (a_ && b_) {
+    ImGui::SameLine();
+    ImGui::BeginChild("compare", ImVec2(0, height), false);
+    DrawCompare(height);
+    ImGui::EndChild();
+  } else if (a_) {
+    ImGui::TextDisabled("open a second session (B) to compare its decisions with A");
+  }
 }
 
 void SessionPanel::DrawCompare(float height) {
-  if (!b_) {
-    ImGui::TextDisabled("open a second session (B) to compare its decisions with A");
-    return;
-  }
-  ObjectsLine("B", *b_);
   const auto& a = a_->steps();
   const auto& b = b_->steps();
   const size_t rows = std::max(a.size(), b.size());
@@ -218,7 +231,7 @@ void SessionPanel::DrawCompare(float height) {
   ImGui::Text("%d of %zu steps decided differently", differing, rows);
   if (ImGui::BeginTable("compare", 3,
                         ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
-                        ImVec2(0, std::max(60.0f, height - 4)))) {
+                        ImVec2(0, std::max(60.0f, height - ImGui::GetTextLineHeightWithSpacing() - 4)))) {
     ImGui::TableSetupScrollFreeze(0, 1);
     ImGui::TableSetupColumn("#", ImGuiTableColumnFlags_WidthFixed, 30);
     ImGui::TableSetupColumn("A");

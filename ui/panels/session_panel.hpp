@@ -16,6 +16,8 @@ class SessionPanel {
  public:
   // Opens `dir` and decodes `step` before returning (the headless screenshot path).
   void OpenNow(const std::filesystem::path& dir, int step);
+  // Opens `dir` as the session B to compare with (throws on a bad session).
+  void OpenCompareNow(const std::filesystem::path& dir);
   // `live_session`: the worker's recording, offered as the default path.
   void Draw(const std::filesystem::path& live_session, float width, float height);
   // The step to show in the camera panel, or null for the live view.
