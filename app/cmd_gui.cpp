@@ -1,10 +1,10 @@
 // eta (no command) / eta gui: the workbench window; with --screenshot, the same UI drawn offscreen
 // (EGL, no display) into a PNG.
+#include <unistd.h>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
-#include <unistd.h>
 
 #include "app/commands.hpp"
 #include "app/scene_options.hpp"
@@ -70,10 +70,13 @@ ui::WorkbenchOptions ReadWorkbenchOptions(Args& args, const sim::ObjectCatalogue
     Fail(ErrorKind::kInvalid, "--steps", "expected 0..100");
   }
   if (options.camera_tab != "views" && options.camera_tab != "annotate") {
-    Fail(ErrorKind::kInvalid, "--camera-tab", "expected views or annotate, got '" + options.camera_tab + "'");
+    Fail(ErrorKind::kInvalid, "--camera-tab",
+         "expected views or annotate, got '" + options.camera_tab + "'");
   }
-  if (options.bottom_tab != "plots" && options.bottom_tab != "log" && options.bottom_tab != "sessions") {
-    Fail(ErrorKind::kInvalid, "--tab", "expected plots, log or sessions, got '" + options.bottom_tab + "'");
+  if (options.bottom_tab != "plots" && options.bottom_tab != "log" &&
+      options.bottom_tab != "sessions") {
+    Fail(ErrorKind::kInvalid, "--tab",
+         "expected plots, log or sessions, got '" + options.bottom_tab + "'");
   }
   if (options.session_step >= 0 && options.session.empty()) {
     Fail(ErrorKind::kInvalid, "--step", "needs --session DIR");

@@ -36,8 +36,8 @@ int RunScreenshot(Args& args) {
   sim::Scenario scenario(catalogue, meshes, settings);
   const auto viewpoints = MakeViewpoints(ViewpointSettings{}, scenario.ObjectCentre());
   if (view < 0 || view >= static_cast<int>(viewpoints.size())) {
-    Fail(ErrorKind::kInvalid, "--view", "expected 0.." + std::to_string(viewpoints.size() - 1) +
-                                            ", got " + std::to_string(view));
+    Fail(ErrorKind::kInvalid, "--view",
+         "expected 0.." + std::to_string(viewpoints.size() - 1) + ", got " + std::to_string(view));
   }
   if (what == "scene") {
     sim::WritePng(out, sim::RenderOverview(scenario, viewpoints, view));
@@ -53,7 +53,8 @@ int RunScreenshot(Args& args) {
   } else if (what == "depth") {
     sim::WritePng(out, sim::ColouriseDepth(frame.depth));
   } else {
-    sim::WritePng(out, sim::MaskToRgb(frame.instance_ids == static_cast<int>(scenario.object_id())));
+    sim::WritePng(out,
+                  sim::MaskToRgb(frame.instance_ids == static_cast<int>(scenario.object_id())));
   }
   std::printf("wrote %s (%s, view %d, %s, %s domain)\n", out.c_str(), what.c_str(), view,
               settings.object.c_str(), std::string(sim::ToString(settings.domain)).c_str());

@@ -6,16 +6,17 @@ const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
       {"gui",
        "[--weights W] [--record DIR | --no-record] [--session DIR [--step N]] [--layout FILE] "
-       "[--screenshot FILE.png [--steps N] [--help-overlay] [--camera-tab views|annotate] [--annotator A] "
-       "[--tab plots|log|sessions]] [--size WxH] [--object NAME] [--domain source|target]",
+       "[--measure SECONDS] [--screenshot FILE.png [--steps N] [--help-overlay] "
+       "[--camera-tab views|annotate] [--annotator A] [--tab plots|log|sessions]] [--size WxH] "
+       "[--object NAME] [--domain source|target]",
        "the workbench window (the default); --screenshot draws it offscreen into a PNG", RunGui},
       {"demo", "[--out DIR]", "headless: render the default scene, write images and a report",
        RunDemo},
       {"screenshot",
        "--out FILE.png [--object NAME] [--view N] [--what rgb|depth|mask|scene] | --ui --out "
        "FILE.png [--session DIR --step N] [--compare DIR] [--steps N] [gui options]",
-       "render one view, or with --ui the whole workbench GUI, headless (EGL, no display) to a "
-       "PNG", RunScreenshot},
+       "render one view, or with --ui the whole workbench GUI, headless (EGL, no display) to a PNG",
+       RunScreenshot},
       {"bench render", "[--frames N] [--json]",
        "frames per second of the RGB + depth + mask pass with readback at 640x480",
        RunBenchRender},

@@ -17,8 +17,9 @@ double Number(const nlohmann::json& j, const char* key) {
 Criterion CriterionFromJson(const nlohmann::json& j) {
   Criterion c;
   const std::string verdict = j.value("verdict", "fail");
-  c.verdict = verdict == "pass" ? Verdict::kPass : verdict == "skipped" ? Verdict::kSkipped
-                                                                         : Verdict::kFail;
+  c.verdict = verdict == "pass"      ? Verdict::kPass
+              : verdict == "skipped" ? Verdict::kSkipped
+                                     : Verdict::kFail;
   c.value = Number(j, "value");
   c.detail = j.value("detail", "");
   return c;
@@ -53,8 +54,8 @@ ViewDecision DecisionFromJson(const nlohmann::json& candidates, const nlohmann::
                               const std::string& where) {
   ViewDecision d;
   try {
-    d.action = decision.value("action", "explore") == "grasp" ? ViewAction::kGrasp
-                                                               : ViewAction::kExplore;
+    d.action =
+        decision.value("action", "explore") == "grasp" ? ViewAction::kGrasp : ViewAction::kExplore;
     d.best = decision.value("best", -1);
     d.best_score = Number(decision, "best_score");
     d.epsilon = decision.value("epsilon", 4.0);

@@ -32,3 +32,19 @@ void GlTexture::Upload(const cv::Mat& rgb) {
 }
 
 }  // namespace eta::ui
+
+namespace eta::ui {
+namespace {
+
+void DisableBlend(const ImDrawList*, const ImDrawCmd*) { glDisable(GL_BLEND); }
+
+}  // namespace
+
+void OpaqueImage(unsigned texture, const ImVec2& size, const ImVec2& uv0, const ImVec2& uv1) {
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  draw->AddCallback(DisableBlend, nullptr);
+  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture)), size, uv0, uv1);
+  draw->AddCallback(ImDrawCallback_ResetRenderState, nullptr);  // the backend re-enables blending
+}
+
+}  // namespace eta::ui

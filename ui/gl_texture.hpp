@@ -25,3 +25,14 @@ class GlTexture {
 };
 
 }  // namespace eta::ui
+
+#include <imgui.h>
+
+namespace eta::ui {
+
+// ImGui::Image drawn without blending (camera pictures and the 3D view are opaque): under Mesa's
+// software rasteriser every blended pixel also costs a framebuffer read.
+void OpaqueImage(unsigned texture, const ImVec2& size, const ImVec2& uv0 = ImVec2(0, 0),
+                 const ImVec2& uv1 = ImVec2(1, 1));
+
+}  // namespace eta::ui

@@ -19,7 +19,9 @@ void OrbitCamera::Pan(float dx, float dy, float view_height) {
   target_ += (-dx * right - dy * down) * metres_per_pixel;
 }
 
-void OrbitCamera::Zoom(float steps) { distance_ = std::clamp(distance_ * std::pow(0.9, steps), 0.15, 6.0); }
+void OrbitCamera::Zoom(float steps) {
+  distance_ = std::clamp(distance_ * std::pow(0.9, steps), 0.15, 6.0);
+}
 
 CameraPose OrbitCamera::Pose() const {
   const Eigen::Vector3d offset(std::cos(elevation_rad_) * std::cos(azimuth_rad_),

@@ -123,13 +123,16 @@ void SimWorker::Run() {
         if (run_step) {
           ApplyStep(state);
           ++run_steps;
-          state.steps_per_second = run_steps / std::max(1e-6, Seconds(std::chrono::steady_clock::now() - run_started));
+          state.steps_per_second =
+              run_steps / std::max(1e-6, Seconds(std::chrono::steady_clock::now() - run_started));
           if (state.episode_done) {
             std::lock_guard<std::mutex> lock(mutex_);
             running_ = false;
           }
         } else if (command.kind == WorkerCommand::Kind::kRun) {
-          if (!loop_) Fail(ErrorKind::kRuntime, "workbench", "the loop is unavailable: " + state.loop_unavailable_reason);
+          if (!loop_)
+            Fail(ErrorKind::kRuntime, "workbench",
+                 "the loop is unavailable: " + state.loop_unavailable_reason);
           std::lock_guard<std::mutex> lock(mutex_);
           running_ = !loop_->done();
           run_started = std::chrono::steady_clock::now();
@@ -179,7 +182,8 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       state.scenario = command.scenario;
       state.settings = options_.loop_settings;
       state.category = scenario_->object().category;
-      state.viewpoints = MakeViewpoints(options_.loop_settings.viewpoints, scenario_->ObjectCentre());
+      state.viewpoints =
+          MakeViewpoints(options_.loop_settings.viewpoints, scenario_->ObjectCentre());
       for (const auto& v : state.viewpoints) {
         state.reachable.push_back(scenario_->robot().CameraPoseReachable(v.pose));
       }
@@ -224,7 +228,8 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       options_.loop_settings = command.settings;
       LoopSettings applied = command.settings;
       applied.seed = state.scenario.seed;
-      if (scenario_) applied.assess.embodied.gripper_max_opening_m = scenario_->robot().max_opening_m();
+      if (scenario_)
+        applied.assess.embodied.gripper_max_opening_m = scenario_->robot().max_opening_m();
       if (loop_) loop_->set_settings(applied);
       state.settings = applied;
       state.status = "settings applied (strategy and viewpoints from the next object)";
@@ -244,9 +249,9 @@ void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
   loop_.reset();
   state.loop_available = false;
   if (options_.weights.empty() || !std::filesystem::exists(options_.weights)) {
-    state.loop_unavailable_reason =
-        options_.weights.empty() ? "no GG-CNN weights given (start with --weights FILE)"
-                                 : "weights not found: " + options_.weights.string();
+    state.loop_unavailable_reason = options_.weights.empty()
+                                        ? "no GG-CNN weights given (start with --weights FILE)"
+                                        : "weights not found: " + options_.weights.string();
     return;
   }
   if (!detector_) {
@@ -298,12 +303,14 @@ void SimWorker::Record(const StepRecord& step, WorkbenchSnapshot& state) {
   meta["object"] = state.scenario.object;
   meta["episode"] = static_cast<int>(state.objects.size());
   data.meta = meta;
-  data.summary = {{"kind", meta["kind"]},
-                  {"object", state.scenario.object},
-                  {"viewpoint", step.viewpoint},
-                  {"decision", meta.contains("decision") ? meta["decision"]["action"] : nlohmann::json("")},
-                  {"best_score", meta.contains("decision") ? meta["decision"]["best_score"] : nlohmann::json(nullptr)},
-                  {"message", step.message}};
+  data.summary = {
+      {"kind", meta["kind"]},
+      {"object", state.scenario.object},
+      {"viewpoint", step.viewpoint},
+      {"decision", meta.contains("decision") ? meta["decision"]["action"] : nlohmann::json("")},
+      {"best_score",
+       meta.contains("decision") ? meta["decision"]["best_score"] : nlohmann::json(nullptr)},
+      {"message", step.message}};
   state.session_step = session_->AppendStep(data);
 }
 
@@ -401,7 +408,8 @@ void SimWorker::SaveAnnotation(const AnnotationRequest& request, WorkbenchSnapsh
   metric.step = request.step;
   const auto truth = reader.MergedGroundTruth(request.step);
   metric.truth_rectangles = static_cast<int>(truth.size());
-  for (const ImageGrasp& g : request.candidates) metric.candidate_match.push_back(MatchGrasp(g, truth));
+  for (const ImageGrasp& g : request.candidates)
+    metric.candidate_match.push_back(MatchGrasp(g, truth));
   metric.chosen = request.chosen;
   EvaluateSessionDecisions(reader, metric);
   char text[200];
@@ -422,9 +430,11 @@ void EvaluateSessionDecisions(const SessionReader& reader, AnnotationMetric& met
   for (int step : reader.AnnotatedSteps()) {
     if (!reader.HasStep(step)) continue;
     const std::filesystem::path dir =
-        reader.steps()[static_cast<size_t>(std::lower_bound(reader.steps().begin(), reader.steps().end(), step,
-                                                            [](const StepEntry& e, int i) { return e.index < i; }) -
-                                           reader.steps().begin())]
+        reader
+            .steps()[static_cast<size_t>(
+                std::lower_bound(reader.steps().begin(), reader.steps().end(), step,
+                                 [](const StepEntry& e, int i) { return e.index < i; }) -
+                reader.steps().begin())]
             .dir;
     nlohmann::json meta, candidates;
     std::ifstream(dir / "step.json") >> meta;

@@ -30,7 +30,7 @@ struct StepScore {
   int viewpoint = -1;
   int group = -1;
   double best_score = std::numeric_limits<double>::quiet_NaN();  // NaN: no kept candidate
-  bool grasp = false;                                             // the view decided "grasp"
+  bool grasp = false;                                            // the view decided "grasp"
 };
 
 // One finished object of the sequence (EE / accuracy plots). Adaptation losses and retrieval
@@ -108,7 +108,7 @@ struct AnnotationRequest {
   int step = -1;
   std::string annotator;
   std::vector<GraspRectangle> rectangles;
-  std::vector<RectangleVotes> votes;  // replaces the step's votes
+  std::vector<RectangleVotes> votes;   // replaces the step's votes
   std::vector<ImageGrasp> candidates;  // the step's candidates, for the metric
   int chosen = -1;
 };
@@ -118,7 +118,7 @@ struct WorkerCommand {
     kLoadScenario,
     kMoveToView,
     kStep,
-    kRun,    // step until the episode ends or kPause arrives
+    kRun,  // step until the episode ends or kPause arrives
     kPause,
     kSetSettings,
     kSaveAnnotation,

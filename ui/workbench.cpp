@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <thread>
@@ -82,7 +83,8 @@ bool BeginTab(const char* label, const std::string& wanted, const char* name, bo
 // The panels and their layout; one instance per UI context.
 class WorkbenchUi {
  public:
-  explicit WorkbenchUi(const WorkbenchOptions& options) : options_(options), show_help_(options.show_help) {
+  explicit WorkbenchUi(const WorkbenchOptions& options)
+      : options_(options), show_help_(options.show_help) {
     ImGuiSettingsHandler handler;
     handler.TypeName = "EtaWorkbench";
     handler.TypeHash = ImHashStr("EtaWorkbench");
@@ -105,7 +107,8 @@ class WorkbenchUi {
     const float body = height - kStatusHeight;
     // Keep every region usable whatever the window size (640x480 up).
     layout_.left = std::clamp(layout_.left, 200.0f, std::max(200.0f, width * 0.4f));
-    layout_.right = std::clamp(layout_.right, 240.0f, std::max(240.0f, width - layout_.left - 220.0f));
+    layout_.right =
+        std::clamp(layout_.right, 240.0f, std::max(240.0f, width - layout_.left - 220.0f));
     layout_.bottom = std::clamp(layout_.bottom, 90.0f, std::max(90.0f, body - 180.0f));
     const float centre = width - layout_.left - layout_.right - 2 * kSplitter;
 
@@ -115,14 +118,15 @@ class WorkbenchUi {
     ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(0, 0));
     ImGui::Begin("Workbench", nullptr,
                  ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
-                     ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoSavedSettings);
+                     ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoSavedSettings |
+                     ImGuiWindowFlags_NoBackground);  // the clear colour is the background:
+                                                      // one full-screen blend less (llvmpipe)
     ImGui::PopStyleVar(2);
     ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(0, 0));
     const Layout before = layout_;
 
-    Region("Controls", layout_.left, body, [&](float, float) {
-      control_.Draw(*snapshot, worker, keyboard_free);
-    });
+    Region("Controls", layout_.left, body,
+           [&](float, float) { control_.Draw(*snapshot, worker, keyboard_free); });
     ImGui::SameLine(0, 0);
     layout_.left += Splitter("##split_left", true, body);
     ImGui::SameLine(0, 0);
@@ -141,10 +145,12 @@ class WorkbenchUi {
     ImGui::SameLine(0, 0);
     layout_.right -= Splitter("##split_right", true, body);
     ImGui::SameLine(0, 0);
-    Region("Camera", layout_.right, body, [&](float w, float h) { DrawCamera(*snapshot, worker, w, h, keyboard_free); });
+    Region("Camera", layout_.right, body,
+           [&](float w, float h) { DrawCamera(*snapshot, worker, w, h, keyboard_free); });
     ImGui::PopStyleVar();
     ImGui::End();
-    if (before.left != layout_.left || before.right != layout_.right || before.bottom != layout_.bottom) {
+    if (before.left != layout_.left || before.right != layout_.right ||
+        before.bottom != layout_.bottom) {
       ImGui::MarkIniSettingsDirty();
     }
 
@@ -206,11 +212,11 @@ class WorkbenchUi {
         if (ImGui::SmallButton("show session step")) session_view_off_ = false;
       }
     }
-    const AnnotationMetric* metric =
-        snapshot.annotation_metric && snapshot.annotation_metric->session == view->session &&
-                snapshot.annotation_metric->step == view->session_step
-            ? &*snapshot.annotation_metric
-            : nullptr;
+    const AnnotationMetric* metric = snapshot.annotation_metric &&
+                                             snapshot.annotation_metric->session == view->session &&
+                                             snapshot.annotation_metric->step == view->session_step
+                                         ? &*snapshot.annotation_metric
+                                         : nullptr;
     if (!ImGui::BeginTabBar("camera")) return;
     const float inner = h - ImGui::GetCursorPosY() - ImGui::GetFrameHeightWithSpacing();
     if (BeginTab("Views", options_.camera_tab, "views", &first_frame_)) {
@@ -225,7 +231,8 @@ class WorkbenchUi {
   }
 
   void DrawHelp(float width, float height) {
-    ImGui::SetNextWindowPos(ImVec2(width * 0.5f, height * 0.45f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    ImGui::SetNextWindowPos(ImVec2(width * 0.5f, height * 0.45f), ImGuiCond_Always,
+                            ImVec2(0.5f, 0.5f));
     ImGui::SetNextWindowBgAlpha(0.94f);
     ImGui::Begin("Shortcuts (F1)", &show_help_,
                  ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
@@ -261,9 +268,9 @@ class WorkbenchUi {
     ImGui::SetNextWindowPos(ImVec2(0, top));
     ImGui::SetNextWindowSize(ImVec2(width, kStatusHeight));
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 4));
-    ImGui::Begin("Status", nullptr,
-                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
-                     ImGuiWindowFlags_NoSavedSettings);
+    ImGui::Begin(
+        "Status", nullptr,
+        ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings);
     ImGui::PopStyleVar();
     char state[64];
     if (snapshot.running) {
@@ -272,8 +279,9 @@ class WorkbenchUi {
       std::snprintf(state, sizeof(state), "%s", worker.Busy() ? "worker busy" : "worker idle");
     }
     ImGui::Text("%s  |  %s  |  %s  |  %.0f fps  |  F1 help", snapshot.status.c_str(), state,
-                snapshot.session_dir.empty() ? "not recording"
-                                             : ("recording " + snapshot.session_dir.string()).c_str(),
+                snapshot.session_dir.empty()
+                    ? "not recording"
+                    : ("recording " + snapshot.session_dir.string()).c_str(),
                 ImGui::GetIO().Framerate);
     ImGui::End();
   }
@@ -299,6 +307,11 @@ void SetUpStyle() {
   style.ChildRounding = 0.0f;
   style.FrameRounding = 3.0f;
   style.WindowBorderSize = 0.0f;
+}
+
+void ClearToWindowBackground() {
+  const ImVec4 c = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+  glClearColor(c.x, c.y, c.z, 1.0f);
 }
 
 WorkerOptions MakeWorkerOptions(const WorkbenchOptions& options) {
@@ -332,7 +345,17 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
     int frames = 0;
     uint64_t steps_at_start = 0;
     double idle_fps = 0, orbit_fps = 0, run_fps = 0, run_steps_per_s = 0;
-    const auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - phase_start).count(); };
+    // CPU time of the whole process (UI thread, llvmpipe's threads, the worker) per phase: on this
+    // shared machine wall-clock rates depend on the load; CPU per frame / step does much less.
+    const auto process_cpu_s = [] {
+      timespec t{};
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+      return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+    };
+    double cpu_start = 0, idle_cpu_ms = 0, orbit_cpu_ms = 0, run_cpu_ms_per_step = 0;
+    const auto seconds = [&] {
+      return std::chrono::duration<double>(Clock::now() - phase_start).count();
+    };
     while (!window.ShouldClose()) {
       if (!measuring && !worker.Busy() && !ImGui::IsAnyMouseDown()) {
         // Nothing moves by itself: wait for input (or the next replay tick) instead of spinning,
@@ -351,7 +374,7 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
       ImGui::Render();
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
       glViewport(0, 0, w, h);
-      glClearColor(0.1f, 0.1f, 0.1f, 1.0f);
+      ClearToWindowBackground();
       glClear(GL_COLOR_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       window.SwapBuffers();
@@ -368,22 +391,27 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
             }
             phase = Phase::kIdle;
             phase_start = Clock::now();
+            cpu_start = process_cpu_s();
             frames = 0;
           }
           break;
         case Phase::kIdle:
           if (seconds() >= options.measure_seconds) {
             idle_fps = frames / seconds();
+            idle_cpu_ms = 1e3 * (process_cpu_s() - cpu_start) / frames;
             phase = Phase::kOrbit;
             phase_start = Clock::now();
+            cpu_start = process_cpu_s();
             frames = 0;
           }
           break;
         case Phase::kOrbit:
           if (seconds() >= options.measure_seconds) {
             orbit_fps = frames / seconds();
+            orbit_cpu_ms = 1e3 * (process_cpu_s() - cpu_start) / frames;
             phase = snapshot->loop_available ? Phase::kRun : Phase::kDone;
             phase_start = Clock::now();
+            cpu_start = process_cpu_s();
             frames = 0;
             steps_at_start = snapshot->loop_steps_total;
           }
@@ -400,7 +428,9 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
           }
           if (seconds() >= options.measure_seconds) {
             run_fps = frames / seconds();
-            run_steps_per_s = static_cast<double>(snapshot->loop_steps_total - steps_at_start) / seconds();
+            const double steps = static_cast<double>(snapshot->loop_steps_total - steps_at_start);
+            run_steps_per_s = steps / seconds();
+            run_cpu_ms_per_step = steps > 0 ? 1e3 * (process_cpu_s() - cpu_start) / steps : 0.0;
             phase = Phase::kDone;
           }
           break;
@@ -408,8 +438,12 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
           break;
       }
       if (phase == Phase::kDone) {
-        std::printf("workbench %dx%d: idle %.1f fps, orbiting %.1f fps, running %.1f fps with %.2f loop steps/s\n",
-                    w, h, idle_fps, orbit_fps, run_fps, run_steps_per_s);
+        std::printf(
+            "workbench %dx%d: idle %.1f fps (%.1f ms process CPU per frame), orbiting %.1f fps "
+            "(%.1f ms), running %.1f fps with %.2f loop steps/s (%.0f ms process CPU per step, "
+            "UI frames included)\n",
+            w, h, idle_fps, idle_cpu_ms, orbit_fps, orbit_cpu_ms, run_fps, run_steps_per_s,
+            run_cpu_ms_per_step);
         std::fflush(stdout);
         break;
       }
@@ -463,7 +497,7 @@ void RenderWorkbenchScreenshot(const sim::ObjectCatalogue& catalogue,
       ImGui::Render();
       glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
       glViewport(0, 0, w, h);
-      glClearColor(0.1f, 0.1f, 0.1f, 1.0f);
+      ClearToWindowBackground();
       glClear(GL_COLOR_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     }

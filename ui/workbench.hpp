@@ -25,9 +25,9 @@ struct WorkbenchOptions {
   std::filesystem::path session;
   int session_step = -1;
   std::filesystem::path compare_session;  // a second session to compare with (browser's B)
-  std::string camera_tab = "views";  // "views" or "annotate"
-  std::string annotator;             // the annotation panel's annotator (empty: "annotator1")
-  std::string bottom_tab = "plots";  // "plots", "log" or "sessions"
+  std::string camera_tab = "views";       // "views" or "annotate"
+  std::string annotator;                  // the annotation panel's annotator (empty: "annotator1")
+  std::string bottom_tab = "plots";       // "plots", "log" or "sessions"
   // The ini file the layout persists in (empty: not persisted, as for screenshots).
   std::filesystem::path layout_file;
   // > 0: the window measures itself for this many seconds per phase (idle with the overlays of two

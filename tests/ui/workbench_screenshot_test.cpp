@@ -66,7 +66,8 @@ void ExpectMatchesGolden(const cv::Mat& bgr, const std::string& name) {
   cv::Mat half, rgb;
   cv::resize(bgr, half, cv::Size(bgr.cols / 2, bgr.rows / 2), 0, 0, cv::INTER_AREA);
   cv::cvtColor(half, rgb, cv::COLOR_BGR2RGB);
-  const auto result = testing::CompareWithGolden(rgb, ETA_GOLDEN_DIR "/" + name + ".png", kTolerance);
+  const auto result =
+      testing::CompareWithGolden(rgb, ETA_GOLDEN_DIR "/" + name + ".png", kTolerance);
   EXPECT_TRUE(result.matched) << result.message;
 }
 
@@ -122,7 +123,10 @@ RecordedSession RecordSession(const std::string& name) {
     double t = 0.0;
     while (t < 200.0) {
       const Eigen::Vector2d p = c + sign * t * across_dir;
-      if (cv::pointPolygonTest(hull.polygon, cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())), false) < 0) break;
+      if (cv::pointPolygonTest(hull.polygon,
+                               cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())),
+                               false) < 0)
+        break;
       t += 0.5;
     }
     return t;
@@ -159,7 +163,9 @@ RecordedSession RecordSession(const std::string& name) {
   step.candidates = decision["candidates"];
   decision.erase("candidates");
   step.meta = {{"object", "knife"}, {"viewpoint", 0}, {"kind", "view"}, {"decision", decision}};
-  step.summary = {{"kind", "view"}, {"object", "knife"}, {"viewpoint", 0},
+  step.summary = {{"kind", "view"},
+                  {"object", "knife"},
+                  {"viewpoint", 0},
                   {"decision", ToString(recorded.decision.action)}};
   writer.AppendStep(step);
   return recorded;
@@ -172,8 +178,8 @@ TEST(WorkbenchScreenshot, SceneViewState) {
   const cv::Mat image = Shoot(options, "scene");
   ASSERT_EQ(image.cols, 1280);
   ASSERT_EQ(image.rows, 720);
-  EXPECT_GT(DistinctColours(image(kScene)), 40);         // table, arm, frusta (empty: 1-3)
-  EXPECT_GT(DistinctColours(image(kCameraImage)), 30);   // the view at t1 (empty: 1-3)
+  EXPECT_GT(DistinctColours(image(kScene)), 40);        // table, arm, frusta (empty: 1-3)
+  EXPECT_GT(DistinctColours(image(kCameraImage)), 30);  // the view at t1 (empty: 1-3)
   // Frusta in the observation groups' saturated colours.
   EXPECT_GT(CountHsv(image(kScene), {0, 120, 120}, {180, 255, 255}), 100);
   ExpectMatchesGolden(image, "scene_view");

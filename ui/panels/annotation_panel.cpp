@@ -29,7 +29,8 @@ void SetEnds(ImageGrasp& g, const Eigen::Vector2d& end1, const Eigen::Vector2d& 
 
 bool Inside(const ImageGrasp& g, const Eigen::Vector2d& p) {
   const Eigen::Vector2d r = p - g.centre();
-  return std::abs(r.dot(Direction(g))) <= g.width / 2 && std::abs(r.dot(Across(g))) <= g.JawSize() / 2;
+  return std::abs(r.dot(Direction(g))) <= g.width / 2 &&
+         std::abs(r.dot(Across(g))) <= g.JawSize() / 2;
 }
 
 }  // namespace
@@ -154,9 +155,12 @@ void AnnotationPanel::Draw(const DisplayedView& view, const AnnotationMetric* me
     drag_anchor_ = mouse;
     if (selected_ >= 0) {
       const ImageGrasp& g = set[static_cast<size_t>(selected_)];
-      if ((End1(g) - mouse).norm() < handle_px) drag_ = Drag::kEnd1;
-      else if ((End2(g) - mouse).norm() < handle_px) drag_ = Drag::kEnd2;
-      else if ((JawHandle(g) - mouse).norm() < handle_px) drag_ = Drag::kJaw;
+      if ((End1(g) - mouse).norm() < handle_px)
+        drag_ = Drag::kEnd1;
+      else if ((End2(g) - mouse).norm() < handle_px)
+        drag_ = Drag::kEnd2;
+      else if ((JawHandle(g) - mouse).norm() < handle_px)
+        drag_ = Drag::kJaw;
     }
     if (drag_ == Drag::kNew) {
       for (int i = static_cast<int>(set.size()) - 1; i >= 0; --i) {
@@ -183,7 +187,8 @@ void AnnotationPanel::Draw(const DisplayedView& view, const AnnotationMetric* me
       ImageGrasp& g = set[static_cast<size_t>(selected_)];
       if (drag_ == Drag::kEnd1) SetEnds(g, mouse, End2(g));
       if (drag_ == Drag::kEnd2) SetEnds(g, End1(g), mouse);
-      if (drag_ == Drag::kJaw) g.jaw = std::max(2.0, 2.0 * std::abs((mouse - g.centre()).dot(Across(g))));
+      if (drag_ == Drag::kJaw)
+        g.jaw = std::max(2.0, 2.0 * std::abs((mouse - g.centre()).dot(Across(g))));
       if (drag_ == Drag::kMove) {
         g.x = mouse.x() - drag_anchor_.x();
         g.y = mouse.y() - drag_anchor_.y();
@@ -214,8 +219,9 @@ void AnnotationPanel::Draw(const DisplayedView& view, const AnnotationMetric* me
       ImVec2 p[4];
       for (int k = 0; k < 4; ++k) p[k] = to_screen(r.corners[k]);
       const bool selected = mine && static_cast<int>(i) == selected_;
-      const ImU32 colour = !mine ? IM_COL32(170, 120, 255, 170)
-                                 : selected ? IM_COL32(255, 255, 255, 255) : IM_COL32(80, 200, 255, 255);
+      const ImU32 colour = !mine      ? IM_COL32(170, 120, 255, 170)
+                           : selected ? IM_COL32(255, 255, 255, 255)
+                                      : IM_COL32(80, 200, 255, 255);
       // Opening edges (0-1, 2-3) thin, jaw edges (1-2, 3-0) thick: where the fingers sit.
       draw->AddLine(p[0], p[1], colour, 1.5f);
       draw->AddLine(p[2], p[3], colour, 1.5f);
@@ -225,9 +231,11 @@ void AnnotationPanel::Draw(const DisplayedView& view, const AnnotationMetric* me
       std::snprintf(label, sizeof(label), "%s#%zu", mine ? "" : (name + " ").c_str(), i);
       draw->AddText(ImVec2(p[0].x + 2, p[0].y - 14), colour, label);
       if (selected) {
-        for (const Eigen::Vector2d& h : {End1(rectangles[i]), End2(rectangles[i]), JawHandle(rectangles[i])}) {
+        for (const Eigen::Vector2d& h :
+             {End1(rectangles[i]), End2(rectangles[i]), JawHandle(rectangles[i])}) {
           const ImVec2 s = to_screen(h);
-          draw->AddRectFilled(ImVec2(s.x - 4, s.y - 4), ImVec2(s.x + 4, s.y + 4), IM_COL32(255, 255, 255, 255));
+          draw->AddRectFilled(ImVec2(s.x - 4, s.y - 4), ImVec2(s.x + 4, s.y + 4),
+                              IM_COL32(255, 255, 255, 255));
           draw->AddRect(ImVec2(s.x - 4, s.y - 4), ImVec2(s.x + 4, s.y + 4), IM_COL32(0, 0, 0, 255));
         }
       }

@@ -36,7 +36,8 @@ void CandidateTooltip(const CandidateRecord& c, const GraspMatch* match) {
   }
   ImGui::Text("%s", c.kept ? "kept" : ("dropped: " + c.drop_reason).c_str());
   if (match != nullptr) {
-    ImGui::Text("ground truth: %s (IoU %.2f)", match->correct ? "correct" : "wrong", match->best_iou);
+    ImGui::Text("ground truth: %s (IoU %.2f)", match->correct ? "correct" : "wrong",
+                match->best_iou);
   }
   ImGui::EndTooltip();
 }
@@ -111,8 +112,7 @@ ImagePlacement ShowTexture(const GlTexture& texture, float width) {
   placement.x = origin.x;
   placement.y = origin.y;
   placement.valid = true;
-  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture.id())),
-               ImVec2(width, texture.height() * placement.scale));
+  OpaqueImage(texture.id(), ImVec2(width, texture.height() * placement.scale));
   return placement;
 }
 
@@ -136,8 +136,9 @@ void CameraPanel::Draw(const DisplayedView& view, const AnnotationMetric* metric
     ImGui::SameLine();
     ImGui::TextDisabled("(?)");
     if (ImGui::IsItemHovered()) {
-      ImGui::SetTooltip("rectangles: green kept, red dropped, yellow best (label index:S);\n"
-                        "dark edges are the jaws; blue: the object's convex hull, + its centroid");
+      ImGui::SetTooltip(
+          "rectangles: green kept, red dropped, yellow best (label index:S);\n"
+          "dark edges are the jaws; blue: the object's convex hull, + its centroid");
     }
   }
   const float image_width = std::min(width, (height * 0.45f) * 4.0f / 3.0f);
@@ -190,24 +191,30 @@ void CameraPanel::Draw(const DisplayedView& view, const AnnotationMetric* metric
       const auto key = [&](int i) -> double {
         const CandidateRecord& c = candidates[static_cast<size_t>(i)];
         switch (column) {
-          case 1: return c.score.valid ? c.score.score : -1.0;
-          case 2: return c.grasp.quality;
-          case 3: return c.grasp.width;
-          case 4: return c.kept ? 1.0 : 0.0;
-          case 5: return with_truth ? metric->candidate_match[static_cast<size_t>(i)].best_iou : 0.0;
-          default: return c.index;
+          case 1:
+            return c.score.valid ? c.score.score : -1.0;
+          case 2:
+            return c.grasp.quality;
+          case 3:
+            return c.grasp.width;
+          case 4:
+            return c.kept ? 1.0 : 0.0;
+          case 5:
+            return with_truth ? metric->candidate_match[static_cast<size_t>(i)].best_iou : 0.0;
+          default:
+            return c.index;
         }
       };
-      std::stable_sort(rows.begin(), rows.end(), [&](int a, int b) {
-        return ascending ? key(a) < key(b) : key(a) > key(b);
-      });
+      std::stable_sort(rows.begin(), rows.end(),
+                       [&](int a, int b) { return ascending ? key(a) < key(b) : key(a) > key(b); });
     }
     for (int i : rows) {
       const CandidateRecord& c = candidates[static_cast<size_t>(i)];
       const bool best = i == view.decision.best;
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
-      ImGui::PushStyleColor(ImGuiCol_Text, ImGui::ColorConvertU32ToFloat4(CandidateColour(c, best)));
+      ImGui::PushStyleColor(ImGuiCol_Text,
+                            ImGui::ColorConvertU32ToFloat4(CandidateColour(c, best)));
       ImGui::Text("%d", c.index);
       ImGui::PopStyleColor();
       const bool row_hovered = ImGui::IsItemHovered();
@@ -230,7 +237,8 @@ void CameraPanel::Draw(const DisplayedView& view, const AnnotationMetric* metric
       }
       if (row_hovered || ImGui::IsItemHovered()) {
         highlighted_ = i;
-        CandidateTooltip(c, with_truth ? &metric->candidate_match[static_cast<size_t>(i)] : nullptr);
+        CandidateTooltip(c,
+                         with_truth ? &metric->candidate_match[static_cast<size_t>(i)] : nullptr);
       }
     }
     ImGui::EndTable();

@@ -31,8 +31,7 @@ void ControlPanel::LoadObject(const WorkbenchSnapshot& snapshot, SimWorker& work
   worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kMoveToView));
 }
 
-void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker,
-                        bool keyboard_free) {
+void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bool keyboard_free) {
   const auto& entries = worker.catalogue().entries();
   if (entries.empty()) {
     ImGui::TextUnformatted("the object catalogue is empty");
@@ -99,7 +98,8 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker,
   }
   ImGui::BeginDisabled(!snapshot.loop_available);
   const bool can_step = snapshot.loop_available && !snapshot.episode_done && !snapshot.running;
-  const bool step_key = keyboard_free && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow));
+  const bool step_key =
+      keyboard_free && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow));
   const bool run_key = keyboard_free && ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space));
   const float half = (ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) / 2;
   ImGui::BeginDisabled(!can_step);
@@ -168,7 +168,8 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker,
       slider("w min frac", &settings_.assess.embodied.width_min_fraction, 0.0, 0.5, "%.2f");
       slider("w max frac", &settings_.assess.embodied.width_max_fraction, 0.1, 1.0, "%.2f");
       slider("tcp offset", &settings_.assess.embodied.tcp_depth_offset_m, -0.03, 0.05, "%.3f");
-      if (ImGui::Checkbox("check reachability (IK)", &settings_.assess.embodied.check_reachability)) {
+      if (ImGui::Checkbox("check reachability (IK)",
+                          &settings_.assess.embodied.check_reachability)) {
         changed = true;
       }
       if (ImGui::Checkbox("execute the grasp in physics", &settings_.execute_grasp)) changed = true;
@@ -191,10 +192,10 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker,
         if (v.group != g) continue;
         ImGui::SameLine();
         const bool current_view = v.index == snapshot.current_view;
-        const bool visited = std::find(snapshot.visited.begin(), snapshot.visited.end(),
-                                       v.index) != snapshot.visited.end();
-        const bool reachable = v.index < static_cast<int>(snapshot.reachable.size()) &&
-                               snapshot.reachable[v.index];
+        const bool visited = std::find(snapshot.visited.begin(), snapshot.visited.end(), v.index) !=
+                             snapshot.visited.end();
+        const bool reachable =
+            v.index < static_cast<int>(snapshot.reachable.size()) && snapshot.reachable[v.index];
         int pushed = 0;
         if (current_view) {
           ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.85f, 0.85f, 0.85f, 0.55f));
@@ -226,8 +227,8 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker,
     }
     ImGui::TextWrapped("order %s: %s", std::string(ToString(snapshot.settings.strategy)).c_str(),
                        order.c_str());
-    ImGui::Text("SG %d   EE %.3f   eps %.2f", snapshot.summary.views_visited,
-                snapshot.summary.ee(), snapshot.settings.assess.quality.epsilon);
+    ImGui::Text("SG %d   EE %.3f   eps %.2f", snapshot.summary.views_visited, snapshot.summary.ee(),
+                snapshot.settings.assess.quality.epsilon);
     if (snapshot.has_decision) {
       ImGui::Text("decision: %s (best S %.3f)", ToString(snapshot.decision.action),
                   std::isfinite(snapshot.decision.best_score) ? snapshot.decision.best_score : 0.0);

@@ -7,6 +7,7 @@
 
 #include "sim/render/visualize.hpp"
 #include "sim/scenario/overview.hpp"
+#include "ui/gl_texture.hpp"
 
 namespace eta::ui {
 namespace {
@@ -27,10 +28,14 @@ FrustumState StateOf(const WorkbenchSnapshot& s, int view) {
 Eigen::Vector3f StateColour(FrustumState state, int group) {
   const Eigen::Vector3f c = sim::ObservationGroupColour(group);
   switch (state) {
-    case FrustumState::kCurrent: return {1.0f, 1.0f, 1.0f};
-    case FrustumState::kVisited: return 0.35f * c + Eigen::Vector3f(0.12f, 0.12f, 0.12f);
-    case FrustumState::kUnreachable: return {0.4f, 0.4f, 0.4f};
-    case FrustumState::kPlanned: break;
+    case FrustumState::kCurrent:
+      return {1.0f, 1.0f, 1.0f};
+    case FrustumState::kVisited:
+      return 0.35f * c + Eigen::Vector3f(0.12f, 0.12f, 0.12f);
+    case FrustumState::kUnreachable:
+      return {0.4f, 0.4f, 0.4f};
+    case FrustumState::kPlanned:
+      break;
   }
   return c;
 }
@@ -49,10 +54,10 @@ std::vector<sim::LineBatch> GraspLines(const WorldGrasp& g, const Eigen::Vector3
   const float half = static_cast<float>(std::max(0.01, g.opening_m / 2.0));
   const Eigen::Vector3f left = c - half * axis, right = c + half * axis;
   const Eigen::Vector3f back = -0.05f * approach;
-  b.points = {left, right,                                   // closing axis
-              left, left + back, right, right + back,        // the two fingers
-              c + back, c + back * 2.6f,                     // approach
-              left + back, right + back};                    // the gripper's palm
+  b.points = {left,        right,                                 // closing axis
+              left,        left + back,     right, right + back,  // the two fingers
+              c + back,    c + back * 2.6f,                       // approach
+              left + back, right + back};                         // the gripper's palm
   return {b};
 }
 
@@ -77,10 +82,10 @@ void ScenePanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
                                       StateColour(state, v.group)));
   }
   if (snapshot.chosen_grasp) {
-    const Eigen::Vector3f colour = !snapshot.summary.grasp_attempted
-                                       ? Eigen::Vector3f(1.0f, 0.86f, 0.16f)
-                                       : snapshot.summary.grasp_success ? Eigen::Vector3f(0.3f, 1.0f, 0.4f)
-                                                                        : Eigen::Vector3f(1.0f, 0.3f, 0.25f);
+    const Eigen::Vector3f colour =
+        !snapshot.summary.grasp_attempted ? Eigen::Vector3f(1.0f, 0.86f, 0.16f)
+        : snapshot.summary.grasp_success  ? Eigen::Vector3f(0.3f, 1.0f, 0.4f)
+                                          : Eigen::Vector3f(1.0f, 0.3f, 0.25f);
     for (auto& b : GraspLines(*snapshot.chosen_grasp, colour)) lines.push_back(std::move(b));
   }
   char key[160];
@@ -94,8 +99,8 @@ void ScenePanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
   }
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   // GL textures start at the bottom row: flip the v coordinates.
-  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture_)),
-               ImVec2(static_cast<float>(w), static_cast<float>(h)), ImVec2(0, 1), ImVec2(1, 0));
+  OpaqueImage(texture_, ImVec2(static_cast<float>(w), static_cast<float>(h)), ImVec2(0, 1),
+              ImVec2(1, 0));
   const bool hovered = ImGui::IsItemHovered();
   ImDrawList* draw = ImGui::GetWindowDrawList();
   // Viewpoint labels at the camera centres, in the frustum's state colour.

@@ -86,8 +86,8 @@ void SessionPanel::OpenNow(const std::filesystem::path& dir, int step) {
   a_.emplace(SessionReader::Open(dir));
   std::snprintf(path_a_.data(), path_a_.size(), "%s", dir.string().c_str());
   const auto& steps = a_->steps();
-  const auto it = std::find_if(steps.begin(), steps.end(),
-                               [&](const StepEntry& e) { return e.index == step; });
+  const auto it =
+      std::find_if(steps.begin(), steps.end(), [&](const StepEntry& e) { return e.index == step; });
   if (it == steps.end()) {
     Fail(ErrorKind::kNotFound, dir.string(), "the session has no step " + std::to_string(step));
   }
@@ -127,7 +127,8 @@ void SessionPanel::RequestStep(int position) {
   pending_position_ = position;
   const SessionReader reader = *a_;
   const int step = a_->steps()[static_cast<size_t>(position)].index;
-  pending_ = std::async(std::launch::async, [reader, step] { return LoadSessionView(reader, step); });
+  pending_ =
+      std::async(std::launch::async, [reader, step] { return LoadSessionView(reader, step); });
 }
 
 void SessionPanel::PollLoad() {
@@ -229,9 +230,9 @@ void SessionPanel::DrawCompare(float height) {
     differing += ka != kb ? 1 : 0;
   }
   ImGui::Text("%d of %zu steps decided differently", differing, rows);
-  if (ImGui::BeginTable("compare", 3,
-                        ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
-                        ImVec2(0, std::max(60.0f, height - ImGui::GetTextLineHeightWithSpacing() - 4)))) {
+  if (ImGui::BeginTable(
+          "compare", 3, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY,
+          ImVec2(0, std::max(60.0f, height - ImGui::GetTextLineHeightWithSpacing() - 4)))) {
     ImGui::TableSetupScrollFreeze(0, 1);
     ImGui::TableSetupColumn("#", ImGuiTableColumnFlags_WidthFixed, 30);
     ImGui::TableSetupColumn("A");
