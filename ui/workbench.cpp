@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <thread>
+#include <vector>
 
 #include "engine/core/error.hpp"
 #include "sim/gl/context.hpp"
@@ -309,6 +310,22 @@ void SetUpStyle() {
   style.WindowBorderSize = 0.0f;
 }
 
+// Dear ImGui 1.86 samples key state once per frame, so a press and release that land between two
+// frames (a quick tap while the worker is busy, synthetic input) would be lost. The window's key
+// callback records presses; the next frame sees each recorded key down for that one frame.
+struct KeyTaps {
+  GLFWkeyfun chained = nullptr;  // the ImGui backend's callback
+  std::vector<int> pressed;
+};
+
+void RecordKeyTap(GLFWwindow* window, int key, int scancode, int action, int mods) {
+  auto* taps = static_cast<KeyTaps*>(glfwGetWindowUserPointer(window));
+  if (taps != nullptr) {
+    if (action == GLFW_PRESS && key >= 0 && key < 512) taps->pressed.push_back(key);
+    if (taps->chained != nullptr) taps->chained(window, key, scancode, action, mods);
+  }
+}
+
 void ClearToWindowBackground() {
   const ImVec4 c = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
   glClearColor(c.x, c.y, c.z, 1.0f);
@@ -332,6 +349,9 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
   SetUpStyle();
   ImGui_ImplGlfw_InitForOpenGL(window.window(), true);
   ImGui_ImplOpenGL3_Init("#version 330");
+  KeyTaps taps;
+  glfwSetWindowUserPointer(window.window(), &taps);
+  taps.chained = glfwSetKeyCallback(window.window(), RecordKeyTap);
   {
     SimWorker worker(catalogue, options.scenario, MakeWorkerOptions(options));
     WorkbenchUi ui(options);
@@ -366,7 +386,12 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
       }
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
+      ImGuiIO& io = ImGui::GetIO();
+      for (int key : taps.pressed) io.KeysDown[key] = true;
       ImGui::NewFrame();
+      for (int key : taps.pressed)
+        io.KeysDown[key] = glfwGetKey(window.window(), key) == GLFW_PRESS;
+      taps.pressed.clear();
       int w = 0, h = 0;
       glfwGetFramebufferSize(window.window(), &w, &h);
       if (phase == Phase::kOrbit) ui.scene().Orbit(2.0f);
@@ -449,6 +474,8 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
       }
     }
   }  // the worker (and the UI's GL objects) go before the context
+  glfwSetKeyCallback(window.window(), taps.chained);
+  glfwSetWindowUserPointer(window.window(), nullptr);
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();  // writes the ini (layout) file
