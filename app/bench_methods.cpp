@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numeric>
 #include <random>
 #include <system_error>
@@ -16,18 +17,15 @@
 #include "engine/explore/viewpoints.hpp"
 #include "engine/gnet/processing.hpp"
 #include "engine/gnet/trainer.hpp"
+#include "app/run_options.hpp"
+#include "engine/explore/start_strategy.hpp"
+#include "sim/scenario/continual_runner.hpp"
 #include "sim/truth/antipodal.hpp"
 #include "sim/truth/dataset_generator.hpp"
 #include "sim/truth/scenario_truth.hpp"
 
 namespace eta::app {
 namespace fs = std::filesystem;
-
-uint64_t ObjectScenarioSeed(uint64_t unit_seed, size_t object_index, int visit) {
-  // Distinct placements per object, seed and visit; the same for every method of a seed.
-  return unit_seed * 100003ULL + static_cast<uint64_t>(object_index) * 101ULL +
-         static_cast<uint64_t>(visit - 1) * 7919ULL;
-}
 
 std::vector<std::string> TargetSequence(const sim::ObjectCatalogue& catalogue, int count) {
   std::vector<std::string> names;
@@ -160,6 +158,51 @@ GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit
   info.training_data = info.training_data + " + finetune on " + data.string();
   tuned.network().Save(weights);
   return tuned;
+}
+
+std::vector<ObjectOutcome> EtaOutcomes(const BenchEnvironment& env, const std::string& setting,
+                                       uint64_t seed, const std::vector<std::string>& objects,
+                                       const std::string& views, const std::string& strategy,
+                                       double epsilon) {
+  sim::ContinualSettings settings;
+  settings.domain = sim::Domain::kTarget;
+  settings.seed = seed;
+  settings.loop = env.loop;
+  if (epsilon >= 0) settings.loop.assess.quality.epsilon = epsilon;
+  settings.use_knowledge = strategy.empty() || strategy == "KR";
+  if (!settings.use_knowledge) settings.loop.strategy = ParseStartStrategy(strategy);
+  settings.adapt.views = ParseAdaptViews(views);
+  settings.adapt.seed = seed;
+  settings.gripper_max_opening_m = env.loop.assess.embodied.gripper_max_opening_m;
+  sim::ContinualRunner runner(*env.catalogue, *env.meshes,
+                              GraspDetector::Load(PretrainedWeights(env, setting)),
+                              LoadEncoderFor(settings, env.encoder_weights), settings);
+  ProgressBar bar("  eta " + views + (strategy.empty() ? "" : " " + strategy),
+                  static_cast<int>(objects.size()), env.progress);
+  std::vector<ObjectOutcome> outcomes;
+  std::map<std::string, int> visits;
+  runner.Run(objects, [&](const sim::ObjectResult& r) {
+    ObjectOutcome o;
+    o.object = r.object;
+    o.category = r.category;
+    o.visit = ++visits[r.object];
+    o.rect_correct = r.rect_correct;
+    o.success = r.summary.grasp_success;
+    o.decided = r.summary.decided_grasp;
+    o.steps = r.summary.views_visited;
+    o.ee = r.summary.ee();
+    if (r.retrieval.queried) {
+      o.retrieval = r.retrieval.matched ? "matched" : "new";
+      o.similarity = r.retrieval.similarity;
+      o.predicted_group = r.retrieval.predicted_group;
+    }
+    o.adapt_loss_before = r.adapt.loss_before;
+    o.adapt_loss_after = r.adapt.loss_after;
+    o.adapt_rolled_back = r.adapt.rolled_back;
+    outcomes.push_back(o);
+    bar.Update(static_cast<int>(outcomes.size()), r.object);
+  });
+  return outcomes;
 }
 
 }  // namespace eta::app

@@ -1,7 +1,7 @@
 #pragma once
 // How each row of the paper's tables is measured in the simulator (SPEC section 8). Every method
 // sees the same object sequence with the same placements for a seed: object i of a unit with seed
-// s is placed with scenario seed ObjectScenarioSeed(s, i, visit). Ground truth (antipodal grasps
+// s is placed with scenario seed sim::ObjectSeed(s, i) (the continual runner's). Ground truth (antipodal grasps
 // checked in physics) is computed for the evaluation only; only the Finetune (GT) row trains on
 // ground truth, and it does so on other placements (another seed) of the target environment.
 #include <cstdint>
@@ -27,10 +27,10 @@ struct BenchEnvironment {
   int finetune_views_per_object = 4;          // Finetune (GT): annotated views per target object
   int finetune_steps = 200;                   // Finetune (GT): Adam steps, batch 8
   double finetune_learning_rate = 1e-4;
+  std::filesystem::path encoder_weights;  // ETA's knowledge module (ResNet encoder)
   bool progress = true;
 };
 
-uint64_t ObjectScenarioSeed(uint64_t unit_seed, size_t object_index, int visit);
 
 // The first N target objects in catalogue order (the paper's 27 by default); Error(kInvalid) when
 // the catalogue holds fewer.
@@ -49,5 +49,13 @@ ObjectOutcome FirstViewOutcome(const BenchEnvironment& env, const std::string& o
 // objects at placements no test uses), cached under out/cache. Returns the fine-tuned detector.
 GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit& unit,
                                     const GraspDetector& detector);
+
+// ETA (SPEC sections 3-7) continual over `objects` with sim::ContinualRunner: knowledge retrieval
+// (KR start) unless `strategy` names another start, exploration, execution, adaptation (single-
+// or multi-view) and pool/OPNet updates after each object. `epsilon` < 0 keeps the default.
+std::vector<ObjectOutcome> EtaOutcomes(const BenchEnvironment& env, const std::string& setting,
+                                       uint64_t seed, const std::vector<std::string>& objects,
+                                       const std::string& views, const std::string& strategy,
+                                       double epsilon);
 
 }  // namespace eta::app

@@ -55,7 +55,8 @@ std::vector<std::string> ParseSettingList(const std::string& text) {
 }
 
 const std::vector<std::string>& TableMethods() {
-  static const std::vector<std::string> methods = {"baseline", "finetune-gt"};
+  static const std::vector<std::string> methods = {"baseline", "finetune-gt", "eta-single",
+                                                  "eta-multi"};
   return methods;
 }
 
@@ -80,6 +81,32 @@ std::vector<BenchUnit> ExpandUnits(const UnitRequest& request) {
     }
   }
   return units;
+}
+
+UnitRequest AblationRequest(const std::string& kind, const std::optional<std::string>& settings,
+                            const std::vector<uint64_t>& seeds, int objects,
+                            const std::optional<std::string>& values) {
+  UnitRequest request;
+  request.kind = kind;
+  request.seeds = seeds;
+  request.objects = objects;
+  if (kind == "strategies") {
+    request.settings = ParseSettingList(settings.value_or("cross-domain"));
+    request.methods = {"eta-multi"};
+    request.values = {"SE", "RV", "RO", "SO", "KR"};
+  } else if (kind == "epsilon") {
+    request.settings = ParseSettingList(settings.value_or("both"));
+    request.methods = {"eta-multi"};
+    request.values = {"3", "4", "5"};
+  } else if (kind == "revisit") {
+    request.settings = ParseSettingList(settings.value_or("both"));
+    request.methods = {"eta-single", "eta-multi"};
+  } else {
+    Fail(ErrorKind::kInvalid, "--kind",
+         "expected strategies, epsilon or revisit; got '" + kind + "'");
+  }
+  if (values) request.values = SplitList(*values);
+  return request;
 }
 
 Shard ParseShard(const std::string& text) {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,13 @@ struct UnitRequest {
   int objects = 27;
 };
 std::vector<BenchUnit> ExpandUnits(const UnitRequest& request);
+
+// The units of `eta bench ablation --kind K`: strategies (eta-multi x SE,RV,RO,SO,KR; default
+// cross-domain), epsilon (eta-multi x 3,4,5; both settings), revisit (eta-single and eta-multi,
+// each object twice; both settings). `settings` / `values` override the defaults.
+UnitRequest AblationRequest(const std::string& kind, const std::optional<std::string>& settings,
+                            const std::vector<uint64_t>& seeds, int objects,
+                            const std::optional<std::string>& values);
 
 // "cross-domain", "same-domain", "both" or a comma list; Error(kInvalid) otherwise.
 std::vector<std::string> ParseSettingList(const std::string& text);

@@ -14,6 +14,7 @@
 #include "engine/core/error.hpp"
 #include "engine/core/paths.hpp"
 #include "sim/gl/context.hpp"
+#include "sim/scenario/continual_runner.hpp"
 
 namespace eta::app {
 namespace {
@@ -38,6 +39,7 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
       args.ValueOr("--weights", DefaultModelPath("ggcnn_source.pt").string());
   options.env.same_domain_weights =
       args.ValueOr("--same-domain-weights", DefaultModelPath("ggcnn_target_env.pt").string());
+  options.env.encoder_weights = args.ValueOr("--encoder", DefaultModelPath(kDefaultEncoderFile).string());
   options.env.finetune_steps = args.Int("--finetune-steps", options.env.finetune_steps);
   options.env.finetune_views_per_object =
       args.Int("--finetune-views", options.env.finetune_views_per_object);
@@ -50,20 +52,27 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
 UnitResult RunUnit(const BenchEnvironment& env, const BenchUnit& unit, int number, int total) {
   const auto start = std::chrono::steady_clock::now();
   const auto objects = TargetSequence(*env.catalogue, unit.objects);
-  GraspDetector pretrained = GraspDetector::Load(PretrainedWeights(env, unit.setting));
   std::fprintf(stderr, "unit %d/%d %s\n", number, total, unit.id().c_str());
   UnitResult result;
   result.unit = unit;
   if (unit.method == "baseline" || unit.method == "finetune-gt") {
+    GraspDetector pretrained = GraspDetector::Load(PretrainedWeights(env, unit.setting));
     GraspDetector detector = unit.method == "baseline"
                                  ? std::move(pretrained)
                                  : FinetuneOnGroundTruth(env, unit, pretrained);
     ProgressBar bar("  " + unit.method, static_cast<int>(objects.size()), env.progress);
     for (size_t i = 0; i < objects.size(); ++i) {
       result.objects.push_back(
-          FirstViewOutcome(env, objects[i], ObjectScenarioSeed(unit.seed, i, 1), detector));
+          FirstViewOutcome(env, objects[i], sim::ObjectSeed(unit.seed, static_cast<int>(i)), detector));
       bar.Update(static_cast<int>(i + 1), objects[i]);
     }
+  } else if (unit.method == "eta-single" || unit.method == "eta-multi") {
+    const std::string views = unit.method == "eta-single" ? "single" : "multi";
+    std::vector<std::string> sequence = objects;
+    if (unit.kind == "revisit") sequence.insert(sequence.end(), objects.begin(), objects.end());
+    const std::string strategy = unit.kind == "strategies" ? unit.value : "";
+    const double epsilon = unit.kind == "epsilon" ? std::stod(unit.value) : -1.0;
+    result.objects = EtaOutcomes(env, unit.setting, unit.seed, sequence, views, strategy, epsilon);
   } else {
     Fail(ErrorKind::kInvalid, unit.method, "unknown method");
   }
@@ -108,6 +117,26 @@ int RunBenchTable(Args& args) {
   request.seeds = seeds;
   request.methods = methods;
   request.objects = objects;
+  const auto units = ExpandUnits(request);
+  auto context = sim::CreateHeadlessContext();
+  auto results = RunUnits(units, options.shard, options.env.out,
+                          [&](const BenchUnit& unit, int number, int total) {
+                            return RunUnit(options.env, unit, number, total);
+                          });
+  return Finish(results, options);
+}
+
+int RunBenchAblation(Args& args) {
+  const auto catalogue = LoadCatalogue(args);
+  sim::MeshLibrary meshes;
+  RunOptions options = ReadRunOptions(args, catalogue, meshes);
+  const std::string kind = args.ValueOr("--kind", "");
+  const auto settings = args.Value("--setting");
+  const int objects = args.Int("--objects", 27);
+  const auto seeds = ParseSeeds(args.ValueOr("--seed", "0"), "--seed");
+  const auto values = args.Value("--values");
+  const UnitRequest request = AblationRequest(kind, settings, seeds, objects, values);
+  args.Finish();
   const auto units = ExpandUnits(request);
   auto context = sim::CreateHeadlessContext();
   auto results = RunUnits(units, options.shard, options.env.out,

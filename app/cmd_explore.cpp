@@ -42,17 +42,15 @@ int RunExplore(Args& args) {
   const bool json = args.Flag("--json");
   const bool no_execute = args.Flag("--no-execute");
   const auto session_dir = args.Value("--session");
-<<<<<<< HEAD
   const RobotBackendOptions robot_options = ReadRobotBackendOptions(args);
-=======
   const bool adapt = args.Flag("--adapt");
   AdaptSettings adapt_settings;
   adapt_settings.views = ParseAdaptViews(args.ValueOr("--views", "multi"));
   adapt_settings.learning_rate = args.Double("--lr", adapt_settings.learning_rate);
   adapt_settings.steps = args.Int("--adapt-steps", adapt_settings.steps);
-  adapt_settings.trainable = ParseTrainableSet(args.ValueOr("--trainable", "all"));
+  adapt_settings.trainable =
+      ParseTrainableSet(args.ValueOr("--trainable", ToString(adapt_settings.trainable)));
   adapt_settings.seed = scenario_settings.seed;
->>>>>>> knowledge
   args.Finish();
   settings.execute_grasp = !no_execute;
   settings.assess.Validate();

@@ -203,33 +203,35 @@ int RunSweep(Args& args) {
   const auto out = args.Value("--out");
   if (!out) Fail(ErrorKind::kInvalid, "--out", "the output folder is required (--out DIR)");
   plan.out = fs::absolute(*out);
-  plan.request.seeds = ParseSeeds(args.ValueOr("--seeds", "0"), "--seeds");
-  plan.request.settings = ParseSettingList(args.ValueOr("--settings", "cross-domain"));
-  plan.request.methods = SplitList(args.ValueOr("--methods", ""));
-  if (plan.request.methods.empty()) plan.request.methods = TableMethods();
-  plan.request.objects = args.Int("--objects", 27);
+  const auto seeds_list = ParseSeeds(args.ValueOr("--seeds", "0"), "--seeds");
+  const auto settings_flag = args.Value("--settings");
+  const int objects = args.Int("--objects", 27);
+  const auto ablation = args.Value("--ablation");
   auto join = [](const std::vector<std::string>& items) {
     std::string text;
-    for (const auto& i : items) text += (text.empty() ? "" : ",") + i;
+    for (const auto& i : items) text.append(text.empty() ? "" : ",").append(i);
     return text;
   };
   std::string seeds;
-  for (const uint64_t s : plan.request.seeds)
-    seeds.append(seeds.empty() ? "" : ",").append(std::to_string(s));
-  plan.bench_args = {SelfExecutable().string(),
-                     "bench",
-                     "table",
-                     "--out",
-                     plan.out.string(),
-                     "--setting",
-                     join(plan.request.settings),
-                     "--seed",
-                     seeds,
-                     "--methods",
-                     join(plan.request.methods),
-                     "--objects",
-                     std::to_string(plan.request.objects),
-                     "--no-progress"};
+  for (const uint64_t s : seeds_list) seeds.append(seeds.empty() ? "" : ",").append(std::to_string(s));
+  if (ablation) {
+    plan.request = AblationRequest(*ablation, settings_flag, seeds_list, objects, std::nullopt);
+    plan.bench_args = {SelfExecutable().string(), "bench", "ablation", "--kind", *ablation};
+  } else {
+    plan.request.seeds = seeds_list;
+    plan.request.settings = ParseSettingList(settings_flag.value_or("cross-domain"));
+    plan.request.methods = SplitList(args.ValueOr("--methods", ""));
+    if (plan.request.methods.empty()) plan.request.methods = TableMethods();
+    plan.request.objects = objects;
+    plan.bench_args = {SelfExecutable().string(), "bench", "table", "--methods",
+                       join(plan.request.methods)};
+  }
+  for (const auto& word :
+       std::vector<std::string>{"--out", plan.out.string(), "--setting", join(plan.request.settings),
+                                "--seed", seeds, "--objects", std::to_string(objects),
+                                "--no-progress"}) {
+    plan.bench_args.push_back(word);
+  }
   // Flags passed through to every unit unchanged.
   for (const char* flag :
        {"--weights", "--same-domain-weights", "--finetune-steps", "--finetune-views"}) {

@@ -60,11 +60,18 @@ const std::vector<Command>& AllCommands() {
        "[--same-domain-weights W] [--json]",
        "the paper's main tables in simulation: accuracy, delta over the baseline, grasp success",
        RunBenchTable},
+      {"bench ablation",
+       "--kind strategies|epsilon|revisit --out DIR [--setting cross-domain|same-domain|both] "
+       "[--objects 27] [--seed S|0-9] [--values a,b] [--shard I/N] [--json]",
+       "the paper's ablations: start strategy (accuracy, EE), threshold epsilon, first vs second "
+       "visit",
+       RunBenchAblation},
       {"bench merge", "DIR [--json]",
        "combine the unit results of a sharded benchmark into its tables, CSV and plots",
        RunBenchMerge},
       {"sweep",
-       "--out DIR [--seeds 0-9] [--settings cross-domain,same-domain] [--methods ...] "
+       "--out DIR [--seeds 0-9] [--settings cross-domain,same-domain] [--methods ... | "
+       "--ablation strategies|epsilon|revisit] "
        "[--objects N] (--slurm [--partition P] [--time T] [--max-parallel K] [--dry-run] | "
        "--local-jobs J)",
        "seeds x settings x methods as a Slurm job array plus a merge job, or as local processes; "

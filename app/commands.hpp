@@ -34,6 +34,7 @@ int RunEval(Args& args);
 int RunBenchGnet(Args& args);
 int RunBenchTable(Args& args);
 int RunBenchMerge(Args& args);
+int RunBenchAblation(Args& args);
 int RunSweep(Args& args);
 int RunRun(Args& args);
 int RunBenchAdapt(Args& args);

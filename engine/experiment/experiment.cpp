@@ -292,6 +292,16 @@ std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
     row.success_std = StdDev(success);
     row.ee_mean = Mean(ee);
     row.ee_std = StdDev(ee);
+    std::map<std::string, std::vector<double>> object_correct, object_ee;
+    for (const UnitResult* m : members) {
+      for (const auto& o : m->objects) {
+        if (o.visit != 1) continue;
+        object_correct[o.object].push_back(o.rect_correct ? 1.0 : 0.0);
+        object_ee[o.object].push_back(o.ee);
+      }
+    }
+    for (const auto& [object, values] : object_correct) row.object_accuracy[object] = Mean(values);
+    for (const auto& [object, values] : object_ee) row.object_ee[object] = Mean(values);
     row.first_visit_accuracy = Mean(first);
     row.second_visit_accuracy = Mean(second);
     rows.push_back(row);
@@ -400,19 +410,30 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
           (paper ? Percent(*paper) : std::string("—")) + " | " + std::to_string(r.objects) + " x " +
           std::to_string(r.seeds) + " |\n";
   }
-  // Strategy ablation.
+  // Strategy ablation: all objects, and the paper's four (accuracy / EE), when in the run.
   header = false;
+  const std::vector<std::string> named = {"adhesive_tape", "fuji_apple", "comb", "knife"};
   for (const auto& r : rows) {
     if (r.kind != "strategies") continue;
     if (!header) {
-      md += std::string(md.empty() ? "" : "\n") +
-            "| setting | strategy | accuracy | EE | grasp success |\n|---|---|---|---|---|\n";
+      md.append(md.empty() ? "" : "\n")
+          .append("| setting | strategy | accuracy | EE | grasp success |");
+      for (const auto& n : named) md.append(" ").append(n).append(" acc / EE |");
+      md += "\n|---|---|---|---|---|---|---|---|---|\n";
       header = true;
     }
     md += "| " + r.setting + " | " + r.value + " | " +
           MeanStd(r.accuracy_mean, r.accuracy_std, r.seeds, true) + " | " +
           MeanStd(r.ee_mean, r.ee_std, r.seeds, false) + " | " +
-          MeanStd(r.success_mean, r.success_std, r.seeds, true) + " |\n";
+          MeanStd(r.success_mean, r.success_std, r.seeds, true) + " |";
+    for (const auto& n : named) {
+      const auto acc = r.object_accuracy.find(n);
+      const auto ee = r.object_ee.find(n);
+      md += acc == r.object_accuracy.end()
+                ? std::string(" — |")
+                : " " + Percent(acc->second) + " / " + Fixed(ee->second, 3) + " |";
+    }
+    md += "\n";
   }
   // Epsilon ablation, with the average over settings as in the paper.
   header = false;

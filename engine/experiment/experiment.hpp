@@ -6,6 +6,7 @@
 // sharded over processes or cluster nodes merges into exactly the same outputs as a local run.
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -82,6 +83,8 @@ struct SummaryRow {
   double success_mean = 0, success_std = 0;
   double ee_mean = 0, ee_std = 0;
   double first_visit_accuracy = 0, second_visit_accuracy = 0;  // revisit only
+  // Per object (first visits), means over seeds: the strategy ablation reports the paper's four.
+  std::map<std::string, double> object_accuracy, object_ee;
 };
 
 // Rows in a fixed order: kind, setting, then method/value in the order first seen in `units`.
