@@ -46,7 +46,7 @@ int RunExplore(Args& args) {
   adapt_settings.views = ParseAdaptViews(args.ValueOr("--views", "multi"));
   adapt_settings.learning_rate = args.Double("--lr", adapt_settings.learning_rate);
   adapt_settings.steps = args.Int("--adapt-steps", adapt_settings.steps);
-  adapt_settings.trainable = ParseTrainableSet(args.ValueOr("--trainable", "all"));
+  adapt_settings.trainable = ParseTrainableSet(args.ValueOr("--trainable", "heads"));
   adapt_settings.seed = scenario_settings.seed;
   args.Finish();
   settings.execute_grasp = !no_execute;

@@ -41,7 +41,7 @@ ContinualOptions ReadContinualOptions(Args& args) {
   s.adapt.views = ParseAdaptViews(args.ValueOr("--views", "multi"));
   s.adapt.learning_rate = args.Double("--lr", s.adapt.learning_rate);
   s.adapt.steps = args.Int("--adapt-steps", s.adapt.steps);
-  s.adapt.trainable = ParseTrainableSet(args.ValueOr("--trainable", "all"));
+  s.adapt.trainable = ParseTrainableSet(args.ValueOr("--trainable", "heads"));
   s.adapt.rollback = !args.Flag("--no-rollback");
   s.novelty_threshold = args.Double("--novelty", s.novelty_threshold);
   s.evaluate = !args.Flag("--no-eval");

@@ -26,8 +26,8 @@ const std::vector<Command>& AllCommands() {
        RunSessionExportCornell},
       {"explore",
        "--object NAME [--strategy SE|RV|RO|SO|knowledge] [--epsilon 4] [--seed S] [--weights W] "
-       "[--session DIR] [--json] [--adapt [--views single|multi] [--lr 0.0005] [--adapt-steps 10] "
-       "[--trainable all|decoder|heads]]",
+       "[--session DIR] [--json] [--adapt [--views single|multi] [--lr 0.001] [--adapt-steps 10] "
+       "[--trainable heads|decoder|all]]",
        "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
       {"bench explore", "[--episodes N] [--object NAME] [--weights W] [--json]",
        "median exploration-step latency by stage (render, detect, segment, hull + score)",
@@ -49,8 +49,8 @@ const std::vector<Command>& AllCommands() {
        "medians of the GNet forward pass, the whole predict call and one batch-8 training step",
        RunBenchGnet},
       {"run", "--objects a,b,c [--seed S] [--session DIR] [--json] [--domain source|target] [--epsilon 4] "
-       "[--no-knowledge] [--strategy SE|RV|RO|SO] [--no-adapt] [--views single|multi] [--lr 0.0005] "
-       "[--adapt-steps 10] [--trainable all|decoder|heads] [--no-rollback] [--novelty 0.95] "
+       "[--no-knowledge] [--strategy SE|RV|RO|SO] [--no-adapt] [--views single|multi] [--lr 0.001] "
+       "[--adapt-steps 10] [--trainable heads|decoder|all] [--no-rollback] [--novelty 0.95] "
        "[--no-eval] [--weights W] [--encoder E]",
        "a sequence of objects continually: retrieval, exploration, grasp, adaptation, knowledge "
        "update; one line per object",

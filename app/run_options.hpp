@@ -17,8 +17,8 @@ inline constexpr const char* kDefaultEncoderFile = "encoder_resnet18_w16.pt";
 
 inline constexpr const char* kContinualFlagsUsage =
     "[--domain source|target] [--seed S] [--epsilon 4] [--no-knowledge] [--strategy SE|RV|RO|SO] "
-    "[--no-adapt] [--views single|multi] [--lr 0.0005] [--adapt-steps 10] "
-    "[--trainable all|decoder|heads] [--no-rollback] [--novelty 0.95] [--no-eval] [--weights W] "
+    "[--no-adapt] [--views single|multi] [--lr 0.001] [--adapt-steps 10] "
+    "[--trainable heads|decoder|all] [--no-rollback] [--novelty 0.95] [--no-eval] [--weights W] "
     "[--encoder E]";
 
 struct ContinualOptions {

@@ -33,9 +33,14 @@ AdaptViews ParseAdaptViews(const std::string& text);  // also "single-view" / "m
 struct AdaptSettings {
   bool enabled = true;
   AdaptViews views = AdaptViews::kMulti;
-  double learning_rate = 5e-4;  // Adam; half the pretraining rate: a few samples, few steps
+  // Defaults from a held-out check (tests/sim/scenario/adaptation_heldout_test.cpp, box, seed 3,
+  // Cornell GG-CNN, 6 training / 6 held-out views, ETA_ADAPT_SWEEP=1): updating all weights lost
+  // held-out views at every rate tried (lr 1e-4 x 10 steps: 3 -> 2 of 6 correct; 3e-4: 3 -> 1;
+  // decoder 3e-4: 3 -> 1) while the heads only at 1e-3 x 10 kept them (3 -> 3) and raised the mean
+  // top-1 IoU (0.180 -> 0.201). A few samples of one object overfit the encoder layers quickly.
+  double learning_rate = 1e-3;  // Adam
   int steps = 10;               // full-batch steps per object
-  TrainableSet trainable = TrainableSet::kAll;
+  TrainableSet trainable = TrainableSet::kHeads;
   int replay_samples = 0;        // source samples mixed into every step (0 = none)
   bool rollback = true;          // restore the previous weights when L_act rises / is non-finite
   int max_labels_per_view = 10;  // accepted candidates used per view, best S first

@@ -97,6 +97,7 @@ TEST(AdaptGnet, LowersLactOnItsPseudoLabels) {
   AdaptSettings settings;
   settings.steps = 8;
   settings.learning_rate = 1e-3;
+  settings.trainable = TrainableSet::kAll;
   const AdaptReport report = AdaptGnet(network, BlockSamples(), {}, settings);
   ASSERT_TRUE(report.attempted);
   EXPECT_FALSE(report.rolled_back) << report.note;

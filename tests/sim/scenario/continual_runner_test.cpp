@@ -76,7 +76,7 @@ TEST(ContinualRunner, CarriesKnowledgeAndAdaptationAcrossObjects) {
   EXPECT_EQ(runner.pool().size(), added);
   EXPECT_EQ(results[0].retrieval.entry, -1);  // empty pool: new object
   const StateDict final_state = runner.detector().network().ExportStateDict();
-  EXPECT_EQ(final_state.Find("conv1.weight")->values != initial.Find("conv1.weight")->values,
+  EXPECT_EQ(final_state.Find("pos_output.weight")->values != initial.Find("pos_output.weight")->values,
             changed);
 }
 
@@ -91,8 +91,8 @@ TEST(ContinualRunner, BaselineLeavesGnetUntouched) {
   EXPECT_FALSE(r.retrieval.queried);
   EXPECT_FALSE(r.adapt.attempted);
   EXPECT_EQ(runner.pool().size(), 0u);
-  EXPECT_EQ(runner.detector().network().ExportStateDict().Find("conv1.weight")->values,
-            initial.Find("conv1.weight")->values);
+  EXPECT_EQ(runner.detector().network().ExportStateDict().Find("pos_output.weight")->values,
+            initial.Find("pos_output.weight")->values);
 }
 
 TEST(ContinualRunner, SameSeedSameResults) {
