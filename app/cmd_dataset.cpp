@@ -16,6 +16,7 @@ int RunDatasetGenerate(Args& args) {
   sim::DatasetSettings settings;
   settings.domain = sim::ParseDomain(args.ValueOr("--domain", "source"));
   settings.count = args.Int("--count", 100);
+  settings.views_per_scene = args.Int("--views-per-scene", 1);
   const int seed = args.Int("--seed", 0);
   const std::string out = args.Require("--out");
   if (const auto list = args.Value("--objects")) {
@@ -31,19 +32,21 @@ int RunDatasetGenerate(Args& args) {
   auto context = sim::CreateHeadlessContext();
   sim::MeshLibrary meshes;
   const auto start = std::chrono::steady_clock::now();
-  const auto report = sim::GenerateDataset(
-      catalogue, meshes, settings, out, [&](int done, int total) {
+  const auto report =
+      sim::GenerateDataset(catalogue, meshes, settings, out, [&](int done, int total) {
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double eta_s = elapsed / done * (total - done);
-        std::fprintf(stderr, "\r[%-30s] %d/%d  %.0f s left ", std::string(30 * done / total, '#').c_str(),
-                     done, total, eta_s);
+        std::fprintf(stderr, "\r[%-30s] %d/%d  %.0f s left ",
+                     std::string(30 * done / total, '#').c_str(), done, total, eta_s);
       });
   std::fprintf(stderr, "\n");
-  std::printf("wrote %d samples to %s (%d skipped: no grasp held), %.1f rectangles per sample, "
-              "%zu objects, %s domain, seed %d\n",
-              report.written, out.c_str(), report.skipped, report.mean_rectangles,
-              report.objects.size(), std::string(sim::ToString(settings.domain)).c_str(), seed);
+  std::printf(
+      "wrote %d samples to %s from %d scenes x %d views (%d scenes skipped: no grasp held), "
+      "%.1f rectangles per sample, %zu objects, %s domain, seed %d\n",
+      report.written, out.c_str(), settings.count, settings.views_per_scene, report.skipped,
+      report.mean_rectangles, report.objects.size(),
+      std::string(sim::ToString(settings.domain)).c_str(), seed);
   return 0;
 }
 

@@ -21,10 +21,14 @@ int RunTrain(Args& args) {
   settings.train_fraction = args.Double("--split", 0.9);
   settings.augment = !args.Flag("--no-augment");
   const int seed = args.Int("--seed", 0);
+  // One intra-op thread by default: the per-sample preparation between steps leaves OpenMP's
+  // second thread spinning, and on a shared 2-core machine that made an epoch 2.4x slower.
+  const int threads = args.Int("--threads", 1);
   const bool json = args.Flag("--json");
   args.Finish();
   if (seed < 0) Fail(ErrorKind::kInvalid, "--seed", "must be >= 0");
   settings.seed = static_cast<uint64_t>(seed);
+  SetTorchThreads(threads);
 
   const GraspDataset dataset = GraspDataset::Open(dataset_dir);
   std::fprintf(stderr, "%s: %zu samples (%s layout), %s, %d input channel(s), seed %d\n",

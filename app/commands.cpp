@@ -31,18 +31,24 @@ const std::vector<Command>& AllCommands() {
       {"bench explore", "[--episodes N] [--object NAME] [--weights W] [--json]",
        "median exploration-step latency by stage (render, detect, segment, hull + score)",
        RunBenchExplore},
-      {"dataset generate", "--out DIR [--domain source|target] [--count N] [--seed S] [--objects a,b]",
+      {"dataset generate",
+       "--out DIR [--domain source|target] [--count SCENES] [--views-per-scene 1] [--seed S] "
+       "[--objects a,b]",
        "render a Cornell-layout dataset with physics-checked antipodal ground truth",
        RunDatasetGenerate},
       {"predict", "--weights W --depth D.tiff [--rgb R.png] [--crop-origin X,Y] [--top N] [--json]",
        "GNet grasps for one depth image (GG-CNN pipeline), best first", RunPredict},
       {"train",
        "--dataset DIR --out W [--arch ggcnn|ggcnn2] [--epochs N] [--rgb] [--batch 8] "
-       "[--batches-per-epoch N] [--lr 0.001] [--split 0.9] [--seed S] [--no-augment] [--json]",
+       "[--batches-per-epoch N] [--lr 0.001] [--split 0.9] [--seed S] [--no-augment] [--threads 1] "
+       "[--json]",
        "pretrain GNet on a Cornell- or Jacquard-layout folder (saves the best validation epoch)",
        RunTrain},
-      {"eval", "--dataset DIR --weights W [--from 0] [--to 1] [--top N] [--json]",
-       "IoU accuracy of GNet weights on a Cornell- or Jacquard-layout folder", RunEval},
+      {"eval",
+       "--dataset DIR (--weights W | --oracle rectangles|targets) [--from 0] [--to 1] [--top N] "
+       "[--threads 1] [--json]",
+       "IoU accuracy of GNet weights (or of the ground truth itself) on a Cornell/Jacquard folder",
+       RunEval},
       {"bench gnet",
        "[--iterations N] [--threads N] [--arch ggcnn|ggcnn2] [--weights W] [--depth D.tiff] [--json]",
        "medians of the GNet forward pass, the whole predict call and one batch-8 training step",

@@ -143,11 +143,71 @@ EvaluationReport EvaluateGnet(GraspNetwork& network, const GraspDataset& dataset
     const GraspMaps maps = PostProcessMaps(network.Forward(prepared.input));
     SampleEvaluation evaluation;
     evaluation.name = sample.name;
+    double max_quality = 0.0;
+    cv::minMaxLoc(maps.quality, nullptr, &max_quality);
+    evaluation.max_quality = max_quality;
     evaluation.grasps = DetectGrasps(maps, top_n, cv::Point(0, 0), peaks);
     for (const ImageGrasp& g : evaluation.grasps) {
       const GraspMatch match = MatchGrasp(g, prepared.rectangles);
       evaluation.correct = evaluation.correct || match.correct;
       evaluation.best_iou = std::max(evaluation.best_iou, match.best_iou);
+    }
+    report.correct += evaluation.correct ? 1 : 0;
+    report.total += 1;
+    report.samples.push_back(std::move(evaluation));
+    if (on_sample) on_sample(i - begin + 1, end - begin);
+  }
+  report.accuracy = report.total > 0 ? static_cast<double>(report.correct) / report.total : 0.0;
+  return report;
+}
+
+const char* ToString(OracleSource source) {
+  return source == OracleSource::kRectangles ? "rectangles" : "targets";
+}
+
+OracleSource ParseOracleSource(const std::string& name) {
+  if (name == "rectangles") return OracleSource::kRectangles;
+  if (name == "targets") return OracleSource::kTargetMaps;
+  Fail(ErrorKind::kInvalid, "oracle", "expected rectangles or targets, got '" + name + "'");
+}
+
+EvaluationReport EvaluateOracle(const GraspDataset& dataset, size_t begin, size_t end,
+                                OracleSource source, int top_n, const PeakSettings& peaks,
+                                const std::function<void(size_t, size_t)>& on_sample) {
+  if (begin > end || end > dataset.size()) {
+    Fail(ErrorKind::kInvalid, dataset.folder().string(), "evaluation range out of bounds");
+  }
+  EvaluationReport report;
+  for (size_t i = begin; i < end; ++i) {
+    const DatasetSample sample = dataset.Load(i, false);
+    const GnetSample prepared = MakeGnetSample(sample, dataset.layout(), 1, Augmentation{});
+    SampleEvaluation evaluation;
+    evaluation.name = sample.name;
+    if (source == OracleSource::kRectangles) {
+      // Correct only when every rectangle, as a predicted grasp, matches.
+      evaluation.correct = !prepared.rectangles.empty();
+      evaluation.best_iou = prepared.rectangles.empty() ? 0.0 : 1.0;
+      for (const GraspRectangle& r : prepared.rectangles) {
+        ImageGrasp g = FromRectangle(r);
+        g.jaw = g.width / 2.0;
+        const GraspMatch match = MatchGrasp(g, prepared.rectangles);
+        evaluation.correct = evaluation.correct && match.correct;
+        evaluation.best_iou = std::min(evaluation.best_iou, match.best_iou);
+        evaluation.grasps.push_back(g);
+      }
+      evaluation.max_quality = 1.0;
+    } else {
+      const TargetMaps& t = prepared.targets;
+      const GraspMaps maps = PostProcessMaps({t.quality, t.cos2, t.sin2, t.width});
+      double max_quality = 0.0;
+      cv::minMaxLoc(maps.quality, nullptr, &max_quality);
+      evaluation.max_quality = max_quality;
+      evaluation.grasps = DetectGrasps(maps, top_n, cv::Point(0, 0), peaks);
+      for (const ImageGrasp& g : evaluation.grasps) {
+        const GraspMatch match = MatchGrasp(g, prepared.rectangles);
+        evaluation.correct = evaluation.correct || match.correct;
+        evaluation.best_iou = std::max(evaluation.best_iou, match.best_iou);
+      }
     }
     report.correct += evaluation.correct ? 1 : 0;
     report.total += 1;

@@ -56,6 +56,7 @@ struct SampleEvaluation {
   std::string name;
   bool correct = false;
   double best_iou = 0.0;
+  double max_quality = 0.0;  // highest post-processed quality in the window (peaks need > 0.2)
   std::vector<ImageGrasp> grasps;  // in the 300x300 sample window's pixels
 };
 
@@ -71,5 +72,23 @@ struct EvaluationReport {
 EvaluationReport EvaluateGnet(GraspNetwork& network, const GraspDataset& dataset, size_t begin,
                               size_t end, int top_n = 1, const PeakSettings& peaks = {},
                               const std::function<void(size_t done, size_t total)>& on_sample = {});
+
+// Sanity checks of the labels, conventions and metric without a network (`eta eval --oracle`):
+// each must score 100 % on any well-formed dataset.
+enum class OracleSource {
+  // Every ground-truth rectangle of the un-augmented window, turned into the grasp a perfect
+  // network would report (centre, angle, length, jaw = length / 2), must match the ground truth.
+  kRectangles,
+  // The target maps training draws, fed through the network's post-processing and peak detection
+  // as if they were its output: the top grasps must match the ground truth.
+  kTargetMaps,
+};
+const char* ToString(OracleSource source);
+OracleSource ParseOracleSource(const std::string& name);  // "rectangles" | "targets"
+
+EvaluationReport EvaluateOracle(
+    const GraspDataset& dataset, size_t begin, size_t end, OracleSource source, int top_n = 1,
+    const PeakSettings& peaks = {},
+    const std::function<void(size_t done, size_t total)>& on_sample = {});
 
 }  // namespace eta

@@ -20,7 +20,8 @@ DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& mes
   DatasetReport report;
   report.objects = settings.objects;
   if (report.objects.empty()) {
-    const ObjectSet set = settings.domain == Domain::kSource ? ObjectSet::kSource : ObjectSet::kTarget;
+    const ObjectSet set =
+        settings.domain == Domain::kSource ? ObjectSet::kSource : ObjectSet::kTarget;
     for (const auto& e : catalogue.InSet(set)) report.objects.push_back(e.name);
   }
   if (report.objects.empty()) Fail(ErrorKind::kInvalid, "dataset", "no objects in the chosen set");
@@ -28,6 +29,8 @@ DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& mes
   std::filesystem::create_directories(out);
   std::mt19937_64 rng(settings.seed * 0x9E3779B97F4A7C15ull + 101);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  if (settings.views_per_scene < 1)
+    Fail(ErrorKind::kInvalid, "dataset", "views per scene must be >= 1");
   int total_rectangles = 0;
   for (int i = 0; i < settings.count; ++i) {
     ScenarioSettings scenario_settings;
@@ -37,23 +40,28 @@ DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& mes
     scenario_settings.position_jitter_m = 0.03;
     Scenario scenario(catalogue, meshes, scenario_settings);
     const Eigen::Vector3d centre = scenario.ObjectCentre();
-    CameraPose camera;
-    if (settings.domain == Domain::kSource) {
-      // Cornell-like: roughly top-down from 0.45-0.6 m, a few degrees of tilt, any image rotation.
-      const double height = 0.45 + 0.15 * unit(rng);
-      const double tilt = 0.12 * unit(rng), tilt_dir = 2 * std::numbers::pi * unit(rng);
-      const double roll = 2 * std::numbers::pi * unit(rng);
-      const Eigen::Vector3d eye = centre + height * Eigen::Vector3d(std::sin(tilt) * std::cos(tilt_dir),
-                                                                    std::sin(tilt) * std::sin(tilt_dir),
-                                                                    std::cos(tilt));
-      camera = CameraPose::LookAt(eye, centre, Eigen::Vector3d(std::cos(roll), std::sin(roll), 0));
-    } else {
-      const auto viewpoints = MakeViewpoints(ViewpointSettings{}, centre);
-      camera = viewpoints[static_cast<size_t>(unit(rng) * viewpoints.size()) % viewpoints.size()].pose;
+    // Camera poses first (with one view per scene this draws exactly what earlier versions drew).
+    std::vector<CameraPose> cameras;
+    for (int v = 0; v < settings.views_per_scene; ++v) {
+      if (settings.domain == Domain::kSource) {
+        // Cornell-like: roughly top-down from 0.45-0.6 m, a few degrees of tilt, any image
+        // rotation.
+        const double height = 0.45 + 0.15 * unit(rng);
+        const double tilt = 0.12 * unit(rng), tilt_dir = 2 * std::numbers::pi * unit(rng);
+        const double roll = 2 * std::numbers::pi * unit(rng);
+        const Eigen::Vector3d eye =
+            centre + height * Eigen::Vector3d(std::sin(tilt) * std::cos(tilt_dir),
+                                              std::sin(tilt) * std::sin(tilt_dir), std::cos(tilt));
+        cameras.push_back(
+            CameraPose::LookAt(eye, centre, Eigen::Vector3d(std::cos(roll), std::sin(roll), 0)));
+      } else {
+        const auto viewpoints = MakeViewpoints(ViewpointSettings{}, centre);
+        cameras.push_back(
+            viewpoints[static_cast<size_t>(unit(rng) * viewpoints.size()) % viewpoints.size()]
+                .pose);
+      }
     }
     scenario.robot().Home();
-    static_cast<SimCamera&>(scenario.robot().camera()).set_pose(camera);
-    const Frame frame = scenario.robot().camera().Capture();
     const auto& object = scenario.scene().object(scenario.object_id());
     AntipodalSettings antipodal;
     antipodal.seed = scenario_settings.seed;
@@ -61,23 +69,30 @@ DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& mes
     const Eigen::Isometry3d pose = scenario.scene().ObjectPose(scenario.object_id());
     const auto candidates = SampleAntipodalGrasps(*object.spec.mesh, pose, antipodal);
     SimRobotSettings robot;
+    // The grasps are checked once per scene (world frame) and projected into every view.
     const auto held = CheckGraspsInPhysics(candidates, object.spec, pose, scenario.scene().table(),
                                            robot, settings.max_checked, settings.max_kept);
-    const auto rectangles = ProjectTruthGrasps(held, frame.intrinsics, frame.pose);
-    if (rectangles.empty()) {
-      ++report.skipped;
-    } else {
+    bool wrote_any = false;
+    for (const CameraPose& camera : cameras) {
+      if (held.empty()) break;
+      static_cast<SimCamera&>(scenario.robot().camera()).set_pose(camera);
+      const Frame frame = scenario.robot().camera().Capture();
+      const auto rectangles = ProjectTruthGrasps(held, frame.intrinsics, frame.pose);
+      if (rectangles.empty()) continue;
       char stem[32];
       std::snprintf(stem, sizeof(stem), "pcd%04d", report.written);
       WriteRgbImage(out / (std::string(stem) + "r.png"), frame.rgb);
       WriteDepthTiff(out / (std::string(stem) + "d.tiff"), frame.depth);
       WriteCornellRectangles(out / (std::string(stem) + "cpos.txt"), rectangles);
       ++report.written;
+      wrote_any = true;
       total_rectangles += static_cast<int>(rectangles.size());
     }
+    if (!wrote_any) ++report.skipped;
     if (progress) progress(i + 1, settings.count);
   }
-  report.mean_rectangles = report.written > 0 ? static_cast<double>(total_rectangles) / report.written : 0.0;
+  report.mean_rectangles =
+      report.written > 0 ? static_cast<double>(total_rectangles) / report.written : 0.0;
   return report;
 }
 

@@ -17,7 +17,8 @@ namespace eta::sim {
 
 struct DatasetSettings {
   Domain domain = Domain::kSource;
-  int count = 100;
+  int count = 100;          // scenes; each gives up to views_per_scene samples
+  int views_per_scene = 1;  // camera poses per scene, sharing its physics-checked grasps
   uint64_t seed = 0;
   std::vector<std::string> objects;  // empty: every object of the domain's set
   int max_checked = 12;              // physics checks per sample
@@ -26,7 +27,7 @@ struct DatasetSettings {
 
 struct DatasetReport {
   int written = 0;
-  int skipped = 0;  // samples whose object had no grasp that held
+  int skipped = 0;  // scenes whose object had no grasp that held (or none visible in a view)
   double mean_rectangles = 0.0;
   std::vector<std::string> objects;
 };

@@ -63,5 +63,32 @@ TEST(Training, RunsSeededEpochsWithValidation) {
                     {"out of bounds"});
 }
 
+// The labels, the window / crop coordinates, the angle and length conventions, the post-processing
+// and the metric must agree: the ground truth itself scores 100 %, both as rectangles turned into
+// grasps and as target maps run through the peak detector (a break in any of them shows here).
+TEST(Training, GroundTruthOracleScoresEverySample) {
+  test::TempDir dir("gnet_oracle");
+  WriteSyntheticCornell(dir.path(), 6);
+  const GraspDataset dataset = GraspDataset::Open(dir.path());
+  for (const OracleSource source : {OracleSource::kRectangles, OracleSource::kTargetMaps}) {
+    const EvaluationReport report = EvaluateOracle(dataset, 0, dataset.size(), source);
+    EXPECT_EQ(report.total, 6) << ToString(source);
+    EXPECT_EQ(report.correct, 6) << ToString(source);
+    for (const auto& s : report.samples) {
+      ASSERT_FALSE(s.grasps.empty()) << s.name;
+      EXPECT_GT(s.max_quality, 0.9) << s.name;
+      EXPECT_GT(s.best_iou, 0.5) << s.name;
+    }
+  }
+  // A stricter peak threshold than any target reaches leaves no grasps: the check can fail.
+  PeakSettings impossible;
+  impossible.threshold_abs = 1.5;
+  EXPECT_EQ(
+      EvaluateOracle(dataset, 0, dataset.size(), OracleSource::kTargetMaps, 1, impossible).correct,
+      0);
+  EXPECT_EQ(ParseOracleSource("targets"), OracleSource::kTargetMaps);
+  test::ExpectError([] { ParseOracleSource("network"); }, ErrorKind::kInvalid, {"network"});
+}
+
 }  // namespace
 }  // namespace eta
