@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <nlohmann/json.hpp>
 
@@ -16,18 +17,33 @@
 namespace eta::app {
 namespace {
 
-double MedianMs(int iterations, int warmup, const std::function<void()>& run) {
+double ProcessCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+// Medians of wall time and of the CPU time the process used (all threads): on a shared machine
+// the wall time also counts the time other programs held the cores.
+struct Timing {
+  double wall_ms = 0.0, cpu_ms = 0.0;
+};
+
+Timing Median(int iterations, int warmup, const std::function<void()>& run) {
   for (int i = 0; i < warmup; ++i) run();
-  std::vector<double> times;
+  std::vector<double> wall, cpu;
   for (int i = 0; i < iterations; ++i) {
+    const double cpu_start = ProcessCpuMs();
     const auto start = std::chrono::steady_clock::now();
     run();
-    times.push_back(
+    wall.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
             .count());
+    cpu.push_back(ProcessCpuMs() - cpu_start);
   }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
 }
 
 // A table at 0.75 m with a box on it, 640x480, and a few missing readings (as a real sensor has).
@@ -68,11 +84,11 @@ int RunBenchGnet(Args& args) {
       PrepareGnetInput(frame, CentredCropOrigin(frame.size()), cv::Mat(), 1);
 
   GraspNetwork& network = detector.network();
-  const double forward_ms = MedianMs(iterations, 3, [&] { network.Forward(input); });
-  const double reference_ms =
-      MedianMs(std::max(3, iterations / 10), 1, [&] { network.ForwardReference(input); });
-  const double predict_ms =
-      MedianMs(iterations, 3, [&] { detector.Predict(frame, std::nullopt, cv::Mat(), 5); });
+  const Timing forward = Median(iterations, 3, [&] { network.Forward(input); });
+  const Timing reference =
+      Median(std::max(3, iterations / 10), 1, [&] { network.ForwardReference(input); });
+  const Timing predict =
+      Median(iterations, 3, [&] { detector.Predict(frame, std::nullopt, cv::Mat(), 5); });
 
   // One training step: batch 8, Adam, Smooth L1, on a copy so the benchmarked weights stay put.
   GraspNetwork trained = network.Clone();
@@ -84,7 +100,7 @@ int RunBenchGnet(Args& args) {
   std::vector<const TrainingSample*> batch;
   for (const auto& s : samples) batch.push_back(&s);
   GnetTrainer trainer(trained, TrainerSettings{});
-  const double train_step_ms = MedianMs(train_iterations, 2, [&] { trainer.Step(batch); });
+  const Timing train_step = Median(train_iterations, 2, [&] { trainer.Step(batch); });
 
   if (json) {
     const nlohmann::json out = {
@@ -92,10 +108,14 @@ int RunBenchGnet(Args& args) {
         {"weights", weights.value_or("random init")},
         {"iterations", iterations},
         {"threads", TorchThreads()},
-        {"forward_ms", forward_ms},
-        {"forward_reference_ms", reference_ms},
-        {"predict_ms", predict_ms},
-        {"train_step_ms", train_step_ms},
+        {"forward_ms", forward.wall_ms},
+        {"forward_reference_ms", reference.wall_ms},
+        {"predict_ms", predict.wall_ms},
+        {"train_step_ms", train_step.wall_ms},
+        {"forward_cpu_ms", forward.cpu_ms},
+        {"forward_reference_cpu_ms", reference.cpu_ms},
+        {"predict_cpu_ms", predict.cpu_ms},
+        {"train_step_cpu_ms", train_step.cpu_ms},
         {"train_batch", 8},
     };
     std::printf("%s\n", out.dump(2).c_str());
@@ -103,10 +123,11 @@ int RunBenchGnet(Args& args) {
   }
   std::printf("%s (%s), %d thread(s), medians of %d runs\n", ToString(network.info().architecture),
               weights.value_or("random init").c_str(), TorchThreads(), iterations);
-  std::printf("  forward 1x1x300x300     %8.2f ms  (stock layers: %.2f ms)\n", forward_ms,
-              reference_ms);
-  std::printf("  predict (640x480 frame) %8.2f ms\n", predict_ms);
-  std::printf("  train step (batch 8)    %8.2f ms\n", train_step_ms);
+  std::printf("                          wall ms   cpu ms (all threads)\n");
+  std::printf("  forward 1x1x300x300     %8.2f %8.2f  (stock layers: %.2f / %.2f)\n",
+              forward.wall_ms, forward.cpu_ms, reference.wall_ms, reference.cpu_ms);
+  std::printf("  predict (640x480 frame) %8.2f %8.2f\n", predict.wall_ms, predict.cpu_ms);
+  std::printf("  train step (batch 8)    %8.2f %8.2f\n", train_step.wall_ms, train_step.cpu_ms);
   return 0;
 }
 

@@ -17,6 +17,9 @@ int RunEval(Args& args) {
   const std::optional<std::string> oracle = args.Value("--oracle");
   const double from = args.Double("--from", 0.0);
   const double to = args.Double("--to", 1.0);
+  // Sample indices (sorted order) instead of fractions: --begin A --end B evaluates [A, B).
+  const int first = args.Int("--begin", -1);
+  const int last = args.Int("--end", -1);
   const int top = args.Int("--top", 1);
   const int threads = args.Int("--threads", 1);
   const bool json = args.Flag("--json");
@@ -30,8 +33,11 @@ int RunEval(Args& args) {
   }
   if (top < 1) Fail(ErrorKind::kInvalid, "--top", "must be >= 1");
   const GraspDataset dataset = GraspDataset::Open(dataset_dir);
-  const size_t begin = static_cast<size_t>(std::floor(from * dataset.size()));
-  const size_t end = static_cast<size_t>(std::floor(to * dataset.size()));
+  size_t begin = static_cast<size_t>(std::floor(from * dataset.size()));
+  size_t end = static_cast<size_t>(std::floor(to * dataset.size()));
+  if (first >= 0) begin = static_cast<size_t>(first);
+  if (last >= 0) end = std::min(dataset.size(), static_cast<size_t>(last));
+  if (begin >= end) Fail(ErrorKind::kInvalid, "--begin/--end", "empty sample range");
   auto progress = [&](size_t done, size_t total) {
     if (!json && (done % 10 == 0 || done == total)) std::fprintf(stderr, "\r%zu/%zu", done, total);
   };

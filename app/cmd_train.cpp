@@ -24,13 +24,19 @@ int RunTrain(Args& args) {
   // One intra-op thread by default: the per-sample preparation between steps leaves OpenMP's
   // second thread spinning, and on a shared 2-core machine that made an epoch 2.4x slower.
   const int threads = args.Int("--threads", 1);
+  // The first N samples only (sorted order), e.g. of a folder that is still being generated.
+  const int limit = args.Int("--limit", 0);
   const bool json = args.Flag("--json");
+  if (const auto init = args.Value("--init")) settings.initial_weights = *init;
   args.Finish();
   if (seed < 0) Fail(ErrorKind::kInvalid, "--seed", "must be >= 0");
   settings.seed = static_cast<uint64_t>(seed);
+  settings.checkpoint_path = out;  // rewritten at every new best epoch
   SetTorchThreads(threads);
 
-  const GraspDataset dataset = GraspDataset::Open(dataset_dir);
+  if (limit < 0) Fail(ErrorKind::kInvalid, "--limit", "must be >= 0 (0 = every sample)");
+  GraspDataset dataset = GraspDataset::Open(dataset_dir);
+  if (limit > 0) dataset = dataset.Subset(0, static_cast<size_t>(limit));
   std::fprintf(stderr, "%s: %zu samples (%s layout), %s, %d input channel(s), seed %d\n",
                dataset_dir.c_str(), dataset.size(), ToString(dataset.layout()),
                ToString(settings.architecture), settings.input_channels, seed);
@@ -50,7 +56,7 @@ int RunTrain(Args& args) {
         r.validation_total, r.seconds, "");
   };
   PretrainResult result = PretrainGnet(dataset, settings, on_batch, on_epoch);
-  result.network.Save(out);
+  result.network.Save(out);  // already there from the last best epoch; written again to be sure
   std::fprintf(stderr, "saved epoch %d (best validation) to %s\n", result.best_epoch, out.c_str());
   if (json) {
     nlohmann::json epochs = nlohmann::json::array();

@@ -40,12 +40,14 @@ const std::vector<Command>& AllCommands() {
        "GNet grasps for one depth image (GG-CNN pipeline), best first", RunPredict},
       {"train",
        "--dataset DIR --out W [--arch ggcnn|ggcnn2] [--epochs N] [--rgb] [--batch 8] "
-       "[--batches-per-epoch N] [--lr 0.001] [--split 0.9] [--seed S] [--no-augment] [--threads 1] "
+       "[--batches-per-epoch N] [--lr 0.001] [--split 0.9] [--seed S] [--no-augment] [--limit N] "
+       "[--init W] [--threads 1] "
        "[--json]",
        "pretrain GNet on a Cornell- or Jacquard-layout folder (saves the best validation epoch)",
        RunTrain},
       {"eval",
-       "--dataset DIR (--weights W | --oracle rectangles|targets) [--from 0] [--to 1] [--top N] "
+       "--dataset DIR (--weights W | --oracle rectangles|targets) [--from 0] [--to 1] "
+       "[--begin I --end J] [--top N] "
        "[--threads 1] [--json]",
        "IoU accuracy of GNet weights (or of the ground truth itself) on a Cornell/Jacquard folder",
        RunEval},

@@ -77,6 +77,18 @@ GraspDataset GraspDataset::Open(const fs::path& folder) {
   return dataset;
 }
 
+GraspDataset GraspDataset::Subset(size_t begin, size_t end) const {
+  if (begin >= end || end > entries_.size()) {
+    Fail(ErrorKind::kInvalid, folder_.string(),
+         "sample range [" + std::to_string(begin) + ", " + std::to_string(end) +
+             ") is empty or beyond the " + std::to_string(entries_.size()) + " samples");
+  }
+  GraspDataset subset = *this;
+  subset.entries_.assign(entries_.begin() + static_cast<std::ptrdiff_t>(begin),
+                         entries_.begin() + static_cast<std::ptrdiff_t>(end));
+  return subset;
+}
+
 DatasetSample GraspDataset::Load(size_t index, bool with_rgb) const {
   if (index >= entries_.size()) {
     Fail(ErrorKind::kInvalid, folder_.string(),

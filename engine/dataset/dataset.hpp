@@ -41,6 +41,11 @@ class GraspDataset {
   const std::vector<DatasetEntry>& entries() const { return entries_; }
   size_t size() const { return entries_.size(); }
 
+  // Samples [begin, end) of this one (in its sorted order) as a dataset of their own, e.g. the
+  // first N of a folder that was generated larger. Error(kInvalid) when the range is empty or out
+  // of bounds.
+  GraspDataset Subset(size_t begin, size_t end) const;
+
   // Reads one sample; `with_rgb` also reads the colour image (Error(kNotFound) if it is missing).
   DatasetSample Load(size_t index, bool with_rgb) const;
 

@@ -54,10 +54,23 @@ PretrainResult PretrainGnet(const GraspDataset& dataset, const PretrainSettings&
     Fail(ErrorKind::kInvalid, dataset.folder().string(), "no training samples in the split");
 
   GraspNetwork network =
-      GraspNetwork::Create(settings.architecture, settings.input_channels, settings.seed);
+      settings.initial_weights.empty()
+          ? GraspNetwork::Create(settings.architecture, settings.input_channels, settings.seed)
+          : GraspNetwork::Load(settings.initial_weights);
+  if (network.info().architecture != settings.architecture ||
+      network.info().input_channels != settings.input_channels) {
+    Fail(ErrorKind::kInvalid, settings.initial_weights.string(),
+         std::string("initial weights are ") + ToString(network.info().architecture) + " with " +
+             std::to_string(network.info().input_channels) + " input channel(s), expected " +
+             ToString(settings.architecture) + " with " + std::to_string(settings.input_channels));
+  }
+  network.mutable_info().seed = settings.seed;
   network.mutable_info().training_data =
       dataset.folder().string() + " (" + ToString(dataset.layout()) + ", first " +
-      std::to_string(split) + " of " + std::to_string(dataset.size()) + " samples)";
+      std::to_string(split) + " of " + std::to_string(dataset.size()) + " samples)" +
+      (settings.initial_weights.empty()
+           ? std::string()
+           : ", initialised from " + settings.initial_weights.filename().string());
   TrainerSettings trainer_settings;
   trainer_settings.learning_rate = settings.learning_rate;
   trainer_settings.batch_size = settings.batch_size;
@@ -122,6 +135,7 @@ PretrainResult PretrainGnet(const GraspDataset& dataset, const PretrainSettings&
       best_accuracy = report.validation_accuracy;
       result.network = network.Clone();
       result.best_epoch = epoch;
+      if (!settings.checkpoint_path.empty()) result.network.Save(settings.checkpoint_path);
     }
     result.epochs.push_back(report);
     if (on_epoch) on_epoch(report);

@@ -5,6 +5,7 @@
 // IoU accuracy of the top grasp on un-augmented samples. Seeded: the same settings and seed give
 // the same weights. Torch-free header.
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -26,6 +27,12 @@ struct PretrainSettings {
   double train_fraction = 0.9;
   bool augment = true;
   uint64_t seed = 0;
+  // When set, training starts from these weights (same architecture and input channels) instead
+  // of a fresh seeded initialisation, e.g. fine-tuning published weights on a new domain.
+  std::filesystem::path initial_weights;
+  // When set, the best network so far is saved here whenever it changes (a run stopped early
+  // still leaves its best epoch behind).
+  std::filesystem::path checkpoint_path;
 };
 
 struct EpochReport {

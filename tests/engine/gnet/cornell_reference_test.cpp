@@ -223,6 +223,7 @@ TEST(CornellReference, PredictMatchesTheReferencePipeline) {
   const auto cornell = *test::SharedDir() / "reference/cornell";
   GraspDetector detector = GraspDetector::Load(*weights);
   constexpr int kTop = 5;
+  double max_peak = 0, max_angle = 0, max_length = 0, max_quality = 0;
   for (const char* image : {"pcd0100", "pcd0101"}) {
     const auto depth_path = cornell / (std::string(image) + "d.tiff");
     const std::vector<ReferenceGrasp> expected =
@@ -244,6 +245,10 @@ TEST(CornellReference, PredictMatchesTheReferencePipeline) {
           "angle %.4f length %.3f quality %.4f\n",
           image, i, e.row, e.col, e.angle, e.length, e.quality, a.y, a.x, a.angle, a.width,
           a.quality);
+      max_peak = std::max({max_peak, std::abs(a.y - e.row), std::abs(a.x - e.col)});
+      max_angle = std::max(max_angle, GraspAngleDistance(a.angle, e.angle));
+      max_length = std::max(max_length, std::abs(a.width - e.length));
+      max_quality = std::max(max_quality, std::abs(a.quality - e.quality));
       EXPECT_LE(std::abs(a.y - e.row), 1.0) << image << " #" << i;
       EXPECT_LE(std::abs(a.x - e.col), 1.0) << image << " #" << i;
       EXPECT_LE(GraspAngleDistance(a.angle, e.angle), 0.01) << image << " #" << i;
@@ -259,6 +264,8 @@ TEST(CornellReference, PredictMatchesTheReferencePipeline) {
       }
     }
   }
+  std::printf("max deviation: peak %.0f px, angle %.2e rad, length %.2e px, quality %.2e\n",
+              max_peak, max_angle, max_length, max_quality);
 }
 
 }  // namespace
