@@ -17,7 +17,8 @@ int RunEval(Args& args) {
   const std::optional<std::string> oracle = args.Value("--oracle");
   const double from = args.Double("--from", 0.0);
   const double to = args.Double("--to", 1.0);
-  // Sample indices (sorted order) instead of fractions: --begin A --end B evaluates [A, B).
+  // Grasps in --json are in the 300x300 sample window's pixels. Sample indices (sorted order)
+  // instead of fractions: --begin A --end B evaluates [A, B).
   const int first = args.Int("--begin", -1);
   const int last = args.Int("--end", -1);
   const int top = args.Int("--top", 1);
@@ -58,11 +59,19 @@ int RunEval(Args& args) {
   if (json) {
     nlohmann::json samples = nlohmann::json::array();
     for (const auto& s : report.samples) {
+      nlohmann::json grasps = nlohmann::json::array();
+      for (const ImageGrasp& g : s.grasps) {
+        grasps.push_back({{"x", g.x},
+                          {"y", g.y},
+                          {"angle", g.angle},
+                          {"length", g.width},
+                          {"quality", g.quality}});
+      }
       samples.push_back({{"name", s.name},
                          {"correct", s.correct},
                          {"best_iou", s.best_iou},
                          {"max_quality", s.max_quality},
-                         {"grasps", s.grasps.size()}});
+                         {"grasps", grasps}});
     }
     const nlohmann::json out = {{"dataset", dataset_dir},
                                 {"weights", weights.value_or("")},

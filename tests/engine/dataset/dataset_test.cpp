@@ -205,6 +205,13 @@ TEST(Dataset, OpensCornellLayoutSorted) {
   EXPECT_EQ(sample.rgb.type(), CV_8UC3);
   EXPECT_FLOAT_EQ(sample.depth.at<float>(2, 2), 0.5f);
   ExpectError([&] { dataset.Load(2, false); }, ErrorKind::kInvalid, {"out of range"});
+
+  const GraspDataset second = dataset.Subset(1, 2);
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_EQ(second.Load(0, false).name, "pcd0102");
+  EXPECT_EQ(second.layout(), DatasetLayout::kCornell);
+  ExpectError([&] { dataset.Subset(1, 1); }, ErrorKind::kInvalid, {"empty"});
+  ExpectError([&] { dataset.Subset(0, 3); }, ErrorKind::kInvalid, {"beyond the 2 samples"});
 }
 
 TEST(Dataset, OpensJacquardLayout) {

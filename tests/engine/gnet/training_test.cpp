@@ -63,6 +63,41 @@ TEST(Training, RunsSeededEpochsWithValidation) {
                     {"out of bounds"});
 }
 
+TEST(Training, StartsFromGivenWeightsOfTheSameArchitecture) {
+  test::TempDir dir("gnet_init");
+  WriteSyntheticCornell(dir.path(), 3);
+  const GraspDataset dataset = GraspDataset::Open(dir.path());
+  const std::filesystem::path init = dir.path() / "init.pt";
+  GraspNetwork::Create(GnetArchitecture::kGgcnn2, 1, 5).Save(init);
+  PretrainSettings settings;
+  settings.initial_weights = init;
+  test::ExpectError([&] { PretrainGnet(dataset, settings); }, ErrorKind::kInvalid,
+                    {"init.pt", "ggcnn2", "expected ggcnn"});
+  // With the matching architecture, one step moves the loaded weights (and only those are used).
+  settings.architecture = GnetArchitecture::kGgcnn2;
+  settings.epochs = 1;
+  settings.batches_per_epoch = 1;
+  settings.batch_size = 1;
+  settings.checkpoint_path = dir.path() / "best.pt";
+  const PretrainResult result = PretrainGnet(dataset, settings);
+  const StateDict start = GraspNetwork::Load(init).ExportStateDict();
+  const StateDict trained = result.network.ExportStateDict();
+  ASSERT_EQ(start.tensors.size(), trained.tensors.size());
+  double moved = 0.0, largest = 0.0;
+  for (size_t i = 0; i < start.tensors.size(); ++i) {
+    for (size_t k = 0; k < start.tensors[i].values.size(); ++k) {
+      const double d = std::abs(start.tensors[i].values[k] - trained.tensors[i].values[k]);
+      moved = std::max(moved, d);
+      largest = std::max(largest, static_cast<double>(std::abs(start.tensors[i].values[k])));
+    }
+  }
+  EXPECT_GT(moved, 0.0);
+  EXPECT_LT(moved, 0.01 * largest + 2e-3);  // one Adam step of lr 1e-3 from the given weights
+  EXPECT_TRUE(std::filesystem::exists(settings.checkpoint_path));
+  EXPECT_NE(result.network.info().training_data.find("initialised from init.pt"),
+            std::string::npos);
+}
+
 // The labels, the window / crop coordinates, the angle and length conventions, the post-processing
 // and the metric must agree: the ground truth itself scores 100 %, both as rectangles turned into
 // grasps and as target maps run through the peak detector (a break in any of them shows here).
