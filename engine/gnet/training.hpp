@@ -5,6 +5,7 @@
 // IoU accuracy of the top grasp on un-augmented samples. Seeded: the same settings and seed give
 // the same weights. Torch-free header.
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -26,6 +27,12 @@ struct PretrainSettings {
   double train_fraction = 0.9;
   bool augment = true;
   uint64_t seed = 0;
+  // When set, training starts from these weights (same architecture and input channels) instead
+  // of a fresh seeded initialisation, e.g. fine-tuning published weights on a new domain.
+  std::filesystem::path initial_weights;
+  // When set, the best network so far is saved here whenever it changes (a run stopped early
+  // still leaves its best epoch behind).
+  std::filesystem::path checkpoint_path;
 };
 
 struct EpochReport {
@@ -56,6 +63,7 @@ struct SampleEvaluation {
   std::string name;
   bool correct = false;
   double best_iou = 0.0;
+  double max_quality = 0.0;  // highest post-processed quality in the window (peaks need > 0.2)
   std::vector<ImageGrasp> grasps;  // in the 300x300 sample window's pixels
 };
 
@@ -71,5 +79,23 @@ struct EvaluationReport {
 EvaluationReport EvaluateGnet(GraspNetwork& network, const GraspDataset& dataset, size_t begin,
                               size_t end, int top_n = 1, const PeakSettings& peaks = {},
                               const std::function<void(size_t done, size_t total)>& on_sample = {});
+
+// Sanity checks of the labels, conventions and metric without a network (`eta eval --oracle`):
+// each must score 100 % on any well-formed dataset.
+enum class OracleSource {
+  // Every ground-truth rectangle of the un-augmented window, turned into the grasp a perfect
+  // network would report (centre, angle, length, jaw = length / 2), must match the ground truth.
+  kRectangles,
+  // The target maps training draws, fed through the network's post-processing and peak detection
+  // as if they were its output: the top grasps must match the ground truth.
+  kTargetMaps,
+};
+const char* ToString(OracleSource source);
+OracleSource ParseOracleSource(const std::string& name);  // "rectangles" | "targets"
+
+EvaluationReport EvaluateOracle(
+    const GraspDataset& dataset, size_t begin, size_t end, OracleSource source, int top_n = 1,
+    const PeakSettings& peaks = {},
+    const std::function<void(size_t done, size_t total)>& on_sample = {});
 
 }  // namespace eta
