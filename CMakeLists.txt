@@ -15,15 +15,11 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(ETA_BUILD_TESTS "Build the test suite" ON)
-option(ETA_SANITIZE "Build project code with ASan + UBSan" OFF)
 
 # Warning flags apply to project targets only (not to third-party headers, which are SYSTEM).
 add_library(eta_warnings INTERFACE)
 target_compile_options(eta_warnings INTERFACE -Wall -Wextra)
-if(ETA_SANITIZE)
-  target_compile_options(eta_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(eta_warnings INTERFACE -fsanitize=address,undefined)
-endif()
+include(cmake/sanitizers.cmake)  # ETA_SANITIZE (ASan + UBSan), ETA_FUZZ (libFuzzer targets)
 
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)

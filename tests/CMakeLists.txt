@@ -1,2 +1,2 @@
 # Mirrors the source tree.
-eta_add_components(support engine sim app ui)
+eta_add_components(support engine sim app ui fuzz bad_input)

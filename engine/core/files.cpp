@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "engine/core/error.hpp"
+#include "engine/core/limits.hpp"
 
 namespace eta {
 namespace fs = std::filesystem;
@@ -45,6 +46,9 @@ std::string ReadFile(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) Fail(ErrorKind::kNotFound, path.string(), "file does not exist");
   if (fs::is_directory(path, ec)) Fail(ErrorKind::kInvalid, path.string(), "is a directory, expected a file");
+  // Refuse before reading: a file too large for memory is an error, not an allocation failure.
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec) CheckFileBytes(size, path.string(), CurrentInputLimits());
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(ErrorKind::kIo, path.string(), "cannot open for reading");
   std::ostringstream buffer;

@@ -5,6 +5,7 @@
 
 #include "engine/core/error.hpp"
 #include "engine/core/files.hpp"
+#include "engine/core/limits.hpp"
 
 namespace eta {
 namespace {
@@ -14,6 +15,8 @@ namespace {
 cv::Mat Decode(const std::filesystem::path& path, int flags) {
   const std::string bytes = ReadFile(path);
   if (bytes.empty()) Fail(ErrorKind::kParse, path.string(), "empty file, expected an image");
+  const InputLimits limits = CurrentInputLimits();
+  CheckImageHeader(bytes, path.string(), limits);  // before the decoder allocates the pixels
   cv::Mat image;
   try {
     image = cv::imdecode(
@@ -25,6 +28,8 @@ cv::Mat Decode(const std::filesystem::path& path, int flags) {
   if (image.empty()) {
     Fail(ErrorKind::kParse, path.string(), "cannot decode image (truncated or not an image file)");
   }
+  CheckImagePixels(static_cast<std::uint64_t>(image.cols), static_cast<std::uint64_t>(image.rows),
+                   path.string(), limits);
   return image;
 }
 

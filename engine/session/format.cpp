@@ -13,6 +13,7 @@
 
 #include "engine/core/error.hpp"
 #include "engine/core/files.hpp"
+#include "engine/core/limits.hpp"
 
 #ifndef ETA_TOOL_VERSION
 #define ETA_TOOL_VERSION "eta (unknown version)"
@@ -105,6 +106,7 @@ cv::Mat DecodeImage(const fs::path& path, int expected_type, const char* expecte
                     int height) {
   const std::string bytes = ReadFile(path);
   if (bytes.empty()) Fail(ErrorKind::kParse, path.string(), "empty file, expected an image");
+  CheckImageHeader(bytes, path.string(), CurrentInputLimits());  // before the decoder allocates
   cv::Mat image;
   try {
     image = cv::imdecode(
@@ -416,8 +418,10 @@ json ReadStepJson(const fs::path& step_dir, int index) {
              std::to_string(index) + " (the directory name)");
   }
   StringField(step, "recorded_at", where, "recorded_at");
-  IntField(step, "width", where, "width", 1);
-  IntField(step, "height", where, "height", 1);
+  const std::int64_t width = IntField(step, "width", where, "width", 1);
+  const std::int64_t height = IntField(step, "height", where, "height", 1);
+  CheckImagePixels(static_cast<std::uint64_t>(width), static_cast<std::uint64_t>(height), where,
+                   CurrentInputLimits());
   const json& files = ObjectField(step, "files", where, "files");
   for (const char* role : {"rgb", "depth_mm", "depth_m", "candidates"}) {
     StepFileName(files, role, where, true);
