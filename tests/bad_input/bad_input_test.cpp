@@ -101,7 +101,7 @@ void WriteGnet(const fs::path& path, const StateDict& state,
 // One row of the table: make the input in `dir`, return the call that must fail.
 struct BadInput {
   std::string parser;  // what reads it
-  std::string kind;    // missing | empty | truncated | wrong type | NaN/Inf | huge | shape | version
+  std::string kind;  // missing | empty | truncated | wrong type | NaN/Inf | huge | shape | version
   ErrorKind expected;
   std::string problem;  // a substring of the message that says what is wrong
   // Builds the input under `dir`, returns {path the message must name, the failing call}.
@@ -113,8 +113,8 @@ std::vector<BadInput> Table() {
   std::vector<BadInput> rows;
   auto add = [&](std::string parser, std::string kind, ErrorKind expected, std::string problem,
                  std::function<Call(const fs::path&)> make) {
-    rows.push_back({std::move(parser), std::move(kind), expected, std::move(problem),
-                    std::move(make)});
+    rows.push_back(
+        {std::move(parser), std::move(kind), expected, std::move(problem), std::move(make)});
   };
 
   // Cornell rectangles (pcdNNNNcpos.txt).
@@ -145,8 +145,8 @@ std::vector<BadInput> Table() {
   });
 
   // Jacquard grasps (*_grasps.txt).
-  add("jacquard", "empty line fields", ErrorKind::kParse, "expected \"x;y;theta_deg;opening;jaw_size\"",
-      [](const fs::path& d) {
+  add("jacquard", "empty line fields", ErrorKind::kParse,
+      "expected \"x;y;theta_deg;opening;jaw_size\"", [](const fs::path& d) {
         const fs::path p = d / "a_grasps.txt";
         Put(p, "1;2;3;4\n");
         return Call{p.string() + ":1", [p] { ReadJacquardGrasps(p); }};
@@ -233,16 +233,15 @@ std::vector<BadInput> Table() {
         Put(p, R"({"format_version": 3, "steps": {}})");
         return Call{p.string(), [d] { SessionReader::Open(d / "s").LoadVotes(0); }};
       });
-  add("session step", "huge", ErrorKind::kResource, "100000x100000 pixels",
-      [](const fs::path& d) {
-        MakeSession(d / "s", 2);
-        const fs::path p = d / "s" / "steps" / "0001" / "step.json";
-        json step = json::parse(ReadFile(p));
-        step["width"] = 100000;
-        step["height"] = 100000;
-        Put(p, step.dump());
-        return Call{p.string(), [d] { SessionReader::Open(d / "s").LoadStep(1); }};
-      });
+  add("session step", "huge", ErrorKind::kResource, "100000x100000 pixels", [](const fs::path& d) {
+    MakeSession(d / "s", 2);
+    const fs::path p = d / "s" / "steps" / "0001" / "step.json";
+    json step = json::parse(ReadFile(p));
+    step["width"] = 100000;
+    step["height"] = 100000;
+    Put(p, step.dump());
+    return Call{p.string(), [d] { SessionReader::Open(d / "s").LoadStep(1); }};
+  });
   add("session step", "wrong type", ErrorKind::kParse, "field \"files\" must be an object",
       [](const fs::path& d) {
         MakeSession(d / "s", 2);
@@ -320,11 +319,12 @@ std::vector<BadInput> Table() {
     Put(p, "");
     return Call{p.string(), [p] { sim::LoadMesh(p); }};
   });
-  add("mesh", "truncated", ErrorKind::kParse, "line 5", [](const fs::path& d) {
-    const fs::path p = d / "m.obj";
-    Put(p, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0\n");
-    return Call{p.string(), [p] { sim::LoadMesh(p); }};
-  });
+  add("mesh", "truncated", ErrorKind::kParse, "line 4: vertex needs 3..7 numbers, found 2",
+      [](const fs::path& d) {
+        const fs::path p = d / "m.obj";
+        Put(p, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0\n");
+        return Call{p.string(), [p] { sim::LoadMesh(p); }};
+      });
   add("mesh", "NaN/Inf", ErrorKind::kInvalid, "non-finite number", [](const fs::path& d) {
     const fs::path p = d / "m.obj";
     Put(p, "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n");
@@ -409,9 +409,8 @@ std::vector<BadInput> Table() {
 
   // Loop settings (JSON objects from a settings file or a session manifest).
   add("loop settings", "wrong type", ErrorKind::kParse, "loop settings", [](const fs::path&) {
-    return Call{"loop settings", [] {
-                  LoopSettingsFromJson(json::parse(R"({"candidates_per_view": "ten"})"));
-                }};
+    return Call{"loop settings",
+                [] { LoopSettingsFromJson(json::parse(R"({"candidates_per_view": "ten"})")); }};
   });
   add("loop settings", "NaN/Inf", ErrorKind::kInvalid, "assess.quality.epsilon",
       [](const fs::path&) {
@@ -421,46 +420,37 @@ std::vector<BadInput> Table() {
                     }};
       });
   add("loop settings", "huge", ErrorKind::kInvalid, "candidates_per_view", [](const fs::path&) {
-    return Call{"loop settings",
-                [] { LoopSettingsFromJson(json{{"candidates_per_view", 1000000}}); }};
+    return Call{"loop settings", [] {
+                  LoopSettingsFromJson(json{{"candidates_per_view", 1000000}});
+                }};
   });
   return rows;
 }
 
-class BadInputTable : public ::testing::TestWithParam<size_t> {
- protected:
-  void TearDown() override { ::unsetenv("ETA_MAX_FILE_BYTES"); }
-};
-
-TEST_P(BadInputTable, ExactKindAndAMessageNamingTheFileAndTheProblem) {
-  const BadInput row = Table()[GetParam()];
-  SCOPED_TRACE(row.parser + " / " + row.kind);
-  const fs::path dir = FreshDir(std::to_string(GetParam()));
-  const auto [names, call] = row.make(dir);
-  try {
-    call();
-    FAIL() << "accepted bad input";
-  } catch (const Error& e) {
-    EXPECT_EQ(ToString(e.kind()), ToString(row.expected)) << e.what();
-    const std::string message = e.what();
-    EXPECT_NE(message.find(names), std::string::npos)
-        << "message does not name \"" << names << "\": " << message;
-    EXPECT_NE(message.find(row.problem), std::string::npos)
-        << "message does not say \"" << row.problem << "\": " << message;
+// One test walks the whole table (one process: the binary links libtorch, whose start-up would
+// otherwise be paid per row); each row's failure names the row.
+TEST(BadInputTable, ExactKindAndAMessageNamingTheFileAndTheProblem) {
+  const std::vector<BadInput> table = Table();
+  for (size_t i = 0; i < table.size(); ++i) {
+    const BadInput& row = table[i];
+    SCOPED_TRACE("row " + std::to_string(i) + ": " + row.parser + " / " + row.kind);
+    const fs::path dir = FreshDir(std::to_string(i));
+    const auto [names, call] = row.make(dir);
+    try {
+      call();
+      ADD_FAILURE() << "accepted bad input";
+    } catch (const Error& e) {
+      EXPECT_EQ(ToString(e.kind()), ToString(row.expected)) << e.what();
+      const std::string message = e.what();
+      EXPECT_NE(message.find(names), std::string::npos)
+          << "message does not name \"" << names << "\": " << message;
+      EXPECT_NE(message.find(row.problem), std::string::npos)
+          << "message does not say \"" << row.problem << "\": " << message;
+    }
+    ::unsetenv("ETA_MAX_FILE_BYTES");
+    fs::remove_all(dir);
   }
 }
-
-std::string RowName(const ::testing::TestParamInfo<size_t>& info) {
-  const BadInput row = Table()[info.param];
-  std::string name = std::to_string(info.param) + "_" + row.parser + "_" + row.kind;
-  for (char& c : name) {
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  }
-  return name;
-}
-
-INSTANTIATE_TEST_SUITE_P(AllInputs, BadInputTable, ::testing::Range<size_t>(0, Table().size()),
-                         RowName);
 
 // --- nothing in an open session is lost -------------------------------------------------------
 
@@ -559,8 +549,7 @@ TEST(InputLimits, EnvironmentOverridesAndMalformedValues) {
   ::unsetenv("ETA_MAX_IMAGE_PIXELS");
   // Overflow-safe: 2^32 x 2^32 does not wrap around to a small product.
   EXPECT_THROW(CheckImagePixels(1ull << 32, 1ull << 32, "x.png", InputLimits{}), Error);
-  EXPECT_THROW(CheckPoolEntries(InputLimits{}.max_pool_entries + 1, "pool", InputLimits{}),
-               Error);
+  EXPECT_THROW(CheckPoolEntries(InputLimits{}.max_pool_entries + 1, "pool", InputLimits{}), Error);
   const auto size = PeekImageDimensions(PngHeader(640, 480));
   ASSERT_TRUE(size.has_value());
   EXPECT_EQ(size->width, 640u);

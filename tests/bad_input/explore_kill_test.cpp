@@ -3,13 +3,14 @@
 // is reopened. It must open, every step on disk must load completely and equal the same step of
 // an uninterrupted run (same seed: the loop is deterministic), and steps must be 0..n-1 with no
 // gap: at most the step in flight is missing.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -28,9 +29,9 @@ using Clock = std::chrono::steady_clock;
 constexpr const char* kObject = "mug";
 
 pid_t SpawnExplore(const fs::path& session, const fs::path& weights) {
-  const std::vector<std::string> args = {ETA_BINARY,  "explore",    "--object", kObject,
-                                         "--seed",    "5",          "--weights", weights.string(),
-                                         "--session", session.string(), "--no-execute", "--json"};
+  const std::vector<std::string> args = {
+      ETA_BINARY,  "explore",        "--object",  kObject,          "--seed",       "5",
+      "--weights", weights.string(), "--session", session.string(), "--no-execute", "--json"};
   std::vector<char*> argv;
   for (const auto& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
   argv.push_back(nullptr);
@@ -111,8 +112,9 @@ TEST_F(ExploreKill, KilledAtRandomPointsLosesAtMostTheStepInFlight) {
       }
     }
     std::uniform_real_distribution<double> fraction(0.0, 1.0);
-    std::this_thread::sleep_for(std::chrono::duration<double>(
-        seed == 1 ? 0.05 * reference_.seconds * fraction(random) : step_seconds * fraction(random)));
+    std::this_thread::sleep_for(
+        std::chrono::duration<double>(seed == 1 ? 0.05 * reference_.seconds * fraction(random)
+                                                : step_seconds * fraction(random)));
     ::kill(pid, SIGKILL);
     int status = 0;
     ::waitpid(pid, &status, 0);
@@ -124,8 +126,13 @@ TEST_F(ExploreKill, KilledAtRandomPointsLosesAtMostTheStepInFlight) {
     }
     const SessionReader reader = SessionReader::Open(session);
     const int on_disk = static_cast<int>(reader.steps().size());
-    if (!finished) EXPECT_GE(on_disk, after_steps);
+    if (!finished) {
+      EXPECT_GE(on_disk, after_steps);
+    }
     if (on_disk > 0) ++kills_with_steps;
+    std::printf("seed %llu: killed %s after %d step dir(s) were seen; %d of %d steps on disk\n",
+                static_cast<unsigned long long>(seed), finished ? "(run had finished)" : "",
+                after_steps, on_disk, total);
     for (int i = 0; i < on_disk; ++i) {
       const StepEntry& entry = reader.steps()[static_cast<size_t>(i)];
       ASSERT_EQ(entry.index, i) << "a gap in the steps: an earlier step was lost";

@@ -16,7 +16,9 @@
 #include "engine/dataset/rectangles.hpp"
 #include "engine/explore/viewpoints.hpp"
 #include "engine/gnet/state_dict.hpp"
+#if ETA_FUZZ_WITH_LOOP
 #include "engine/loop/exploration_loop.hpp"
+#endif
 #include "engine/session/session.hpp"
 #include "sim/assets/catalogue.hpp"
 #include "sim/assets/mesh_io.hpp"
@@ -70,7 +72,8 @@ void CornellRectangles(std::string_view bytes) {
     Check(again.size() == rectangles.size(), "Cornell round-trip changed the rectangle count");
     for (size_t i = 0; i < again.size(); ++i) {
       for (int k = 0; k < 4; ++k) {
-        Check(again[i].corners[k] == rectangles[i].corners[k], "Cornell round-trip changed a corner");
+        Check(again[i].corners[k] == rectangles[i].corners[k],
+              "Cornell round-trip changed a corner");
       }
     }
   });
@@ -98,7 +101,8 @@ void DepthImage(std::string_view bytes) {
   WriteBytes(path, bytes);
   ExpectOnlyEtaErrors([&] {
     const cv::Mat depth = ReadDepthImage(path);
-    Check(depth.type() == CV_32FC1 && !depth.empty(), "ReadDepthImage returned a non-CV_32FC1 image");
+    Check(depth.type() == CV_32FC1 && !depth.empty(),
+          "ReadDepthImage returned a non-CV_32FC1 image");
   });
   ExpectOnlyEtaErrors([&] {
     const cv::Mat rgb = ReadRgbImage(path);
@@ -242,8 +246,8 @@ void StateDictTarget(std::string_view bytes) {
                                 ? std::string_view()
                                 : bytes.substr(marker + kMarker.size()));
   ExpectOnlyEtaErrors([&] {
-    const StateDict state =
-        ParseStateDictPickle(pickle, [&](const std::string&) { return records; }, "fuzz data.pkl");
+    const StateDict state = ParseStateDictPickle(
+        pickle, [&](const std::string&) { return records; }, "fuzz data.pkl");
     // What was accepted writes back and reads back identically.
     for (const auto& tensor : state.tensors) {
       Check(static_cast<int64_t>(tensor.values.size()) == tensor.numel(),
@@ -264,8 +268,7 @@ void StateDictTarget(std::string_view bytes) {
       const auto& a = again.tensors[i];
       const auto& b = state.tensors[i];
       Check(a.name == b.name && a.shape == b.shape && a.values.size() == b.values.size() &&
-                std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(float)) ==
-                    0,
+                std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(float)) == 0,
             "state-dict round-trip changed a tensor");
     }
   });
@@ -280,13 +283,28 @@ void LoopSettingsTarget(std::string_view bytes) {
   } catch (const nlohmann::json::parse_error&) {
     return;  // not JSON: the caller's file reader reports it (session_format::ReadJsonFile)
   }
+#if ETA_FUZZ_WITH_LOOP
   ExpectOnlyEtaErrors([&] {
     const LoopSettings settings = LoopSettingsFromJson(json);
     const nlohmann::json written = ToJson(settings);
     Check(ToJson(LoopSettingsFromJson(written)) == written, "loop settings round-trip differs");
   });
-  ExpectOnlyEtaErrors([&] { AssessSettingsFromJson(json); });
-  ExpectOnlyEtaErrors([&] { ViewpointSettingsFromJson(json); });
+#endif
+  // The sections on their own, as LoopSettingsFromJson reads them (and their round trips).
+  const nlohmann::json empty = nlohmann::json::object();
+  const nlohmann::json& assess =
+      json.is_object() && json.contains("assess") ? json["assess"] : json;
+  const nlohmann::json& views =
+      json.is_object() && json.contains("viewpoints") ? json["viewpoints"] : empty;
+  ExpectOnlyEtaErrors([&] {
+    const nlohmann::json written = ToJson(AssessSettingsFromJson(assess));
+    Check(ToJson(AssessSettingsFromJson(written)) == written, "assess settings round-trip differs");
+  });
+  ExpectOnlyEtaErrors([&] {
+    const nlohmann::json written = ToJson(ViewpointSettingsFromJson(views));
+    Check(ToJson(ViewpointSettingsFromJson(written)) == written,
+          "viewpoint settings round-trip differs");
+  });
 }
 
 }  // namespace

@@ -56,8 +56,10 @@ int main(int argc, char** argv) {
     cv::Mat millimetres;
     depth.convertTo(millimetres, CV_16U, 1000.0);
     Put(root / "depth_image/corpus/uint16.png", Encode(".png", millimetres));
-    Put(root / "depth_image/corpus/rgb.png", Encode(".png", cv::Mat(6, 8, CV_8UC3, cv::Scalar(1, 2, 3))));
-    Put(root / "depth_image/corpus/rgba.png", Encode(".png", cv::Mat(4, 4, CV_8UC4, cv::Scalar(9))));
+    Put(root / "depth_image/corpus/rgb.png",
+        Encode(".png", cv::Mat(6, 8, CV_8UC3, cv::Scalar(1, 2, 3))));
+    Put(root / "depth_image/corpus/rgba.png",
+        Encode(".png", cv::Mat(4, 4, CV_8UC4, cv::Scalar(9))));
 
     // A session: manifest, step.json, candidates.json.
     SessionInfo info;
