@@ -237,7 +237,7 @@ json ReadJsonFile(const fs::path& path) {
   const std::string text = ReadFile(path);
   try {
     return json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
     Fail(ErrorKind::kParse, path.string(),
          text.empty() ? std::string("empty file, expected JSON")
                       : std::string("not valid JSON (truncated or corrupt): ") + e.what());

@@ -211,7 +211,7 @@ ObjectCatalogue ObjectCatalogue::Load(const fs::path& json_path) {
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
     Fail(ErrorKind::kParse, file, std::string("not valid JSON: ") + e.what());
   }
   if (!root.is_object()) Fail(ErrorKind::kParse, file, "top level must be a JSON object");

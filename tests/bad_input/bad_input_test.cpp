@@ -226,6 +226,22 @@ std::vector<BadInput> Table() {
         Put(p, manifest.dump());
         return Call{p.string(), [d] { SessionReader::Open(d / "s"); }};
       });
+  add("session", "NaN/Inf", ErrorKind::kParse, "number overflow", [](const fs::path& d) {
+    MakeSession(d / "s", 1);
+    const fs::path p = d / "s" / "manifest.json";
+    std::string text = ReadFile(p);
+    text.replace(text.find("\"seed\": 0"), 9, "\"seed\": 1e999");  // JSON has no inf
+    Put(p, text);
+    return Call{p.string(), [d] { SessionReader::Open(d / "s"); }};
+  });
+  add("catalogue", "NaN/Inf", ErrorKind::kParse, "number overflow", [](const fs::path& d) {
+    Put(d / "m.obj", kTetrahedron);
+    std::string text = CatalogueJson().dump();
+    text.replace(text.find("0.1"), 3, "1e999");
+    Put(d / "catalogue.json", text);
+    const fs::path p = d / "catalogue.json";
+    return Call{p.string(), [p] { sim::ObjectCatalogue::Load(p); }};
+  });
   add("session votes", "version", ErrorKind::kUnsupported, "session format 3 is newer",
       [](const fs::path& d) {
         MakeSession(d / "s", 1);

@@ -231,7 +231,8 @@ void Mesh(std::string_view bytes) {
 // --- GG-CNN weights --------------------------------------------------------------------------
 
 // A zip archive ("PK...") goes through ReadStateDictArchive; anything else is a data.pkl pickle
-// whose storages are the bytes after the first "\n@@records@@\n" (the same bytes for every key).
+// followed by "\n@@records@@\n" and its storages separated by "\n@@\n": record "data/K" is the
+// K-th storage (empty when there is none).
 void StateDictTarget(std::string_view bytes) {
   if (bytes.substr(0, 2) == "PK") {
     const fs::path path = Scratch() / "weights.pt";
@@ -240,14 +241,28 @@ void StateDictTarget(std::string_view bytes) {
     return;
   }
   constexpr std::string_view kMarker = "\n@@records@@\n";
+  constexpr std::string_view kSeparator = "\n@@\n";
   const size_t marker = bytes.find(kMarker);
   const std::string_view pickle = bytes.substr(0, marker);
-  const std::string records(marker == std::string_view::npos
-                                ? std::string_view()
-                                : bytes.substr(marker + kMarker.size()));
+  std::vector<std::string> records;
+  if (marker != std::string_view::npos) {
+    std::string_view rest = bytes.substr(marker + kMarker.size());
+    while (true) {
+      const size_t next = rest.find(kSeparator);
+      records.emplace_back(rest.substr(0, next));
+      if (next == std::string_view::npos) break;
+      rest.remove_prefix(next + kSeparator.size());
+    }
+  }
+  const auto read_record = [&](const std::string& name) -> std::string {
+    const std::string key = name.substr(name.rfind('/') + 1);
+    if (key.empty() || key.size() > 6 || key.find_first_not_of("0123456789") != std::string::npos)
+      return {};
+    const size_t index = std::stoul(key);
+    return index < records.size() ? records[index] : std::string();
+  };
   ExpectOnlyEtaErrors([&] {
-    const StateDict state = ParseStateDictPickle(
-        pickle, [&](const std::string&) { return records; }, "fuzz data.pkl");
+    const StateDict state = ParseStateDictPickle(pickle, read_record, "fuzz data.pkl");
     // What was accepted writes back and reads back identically.
     for (const auto& tensor : state.tensors) {
       Check(static_cast<int64_t>(tensor.values.size()) == tensor.numel(),
@@ -280,7 +295,7 @@ void LoopSettingsTarget(std::string_view bytes) {
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(bytes);
-  } catch (const nlohmann::json::parse_error&) {
+  } catch (const nlohmann::json::exception&) {
     return;  // not JSON: the caller's file reader reports it (session_format::ReadJsonFile)
   }
 #if ETA_FUZZ_WITH_LOOP

@@ -87,10 +87,13 @@ int main(int argc, char** argv) {
     StateDict state;
     state.tensors.push_back({"conv1.weight", {2, 1, 2, 2}, std::vector<float>(8, 0.5f)});
     state.tensors.push_back({"conv1.bias", {2}, {0.25f, -1.0f}});
-    std::string storage(8 * sizeof(float), '\0');
-    std::memcpy(storage.data(), state.tensors[0].values.data(), storage.size());
-    Put(root / "state_dict/corpus/pickle.bin",
-        SerializeStateDictPickle(state) + "\n@@records@@\n" + storage);
+    std::string pickle = SerializeStateDictPickle(state) + "\n@@records@@\n";
+    for (size_t i = 0; i < state.tensors.size(); ++i) {
+      const auto& values = state.tensors[i].values;
+      if (i > 0) pickle += "\n@@\n";
+      pickle.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float));
+    }
+    Put(root / "state_dict/corpus/pickle.bin", pickle);
     WriteStateDictArchive(scratch / "w.pt", state, {{"eta_metadata.json", "{\"epoch\": 1}"}});
     Put(root / "state_dict/corpus/archive.pt", ReadFile(scratch / "w.pt"));
 
