@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "app/bench_methods.hpp"
 #include "app/bench_units.hpp"
@@ -12,6 +13,7 @@
 #include "app/progress.hpp"
 #include "app/scene_options.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/files.hpp"
 #include "engine/core/paths.hpp"
 #include "sim/gl/context.hpp"
 #include "sim/scenario/continual_runner.hpp"
@@ -43,6 +45,14 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
   options.env.finetune_steps = args.Int("--finetune-steps", options.env.finetune_steps);
   options.env.finetune_views_per_object =
       args.Int("--finetune-views", options.env.finetune_views_per_object);
+  // The paper's opening range [W_max/10, W_max/4] (SPEC 5) is the default; "gripper" widens the
+  // top to the whole gripper (W_max) — a documented deviation, reported beside the default.
+  const std::string width_range = args.ValueOr("--width-range", "paper");
+  if (width_range == "gripper") {
+    options.env.loop.assess.embodied.width_max_fraction = 1.0;
+  } else if (width_range != "paper") {
+    Fail(ErrorKind::kInvalid, "--width-range", "expected paper or gripper; got '" + width_range + "'");
+  }
   options.env.progress = !args.Flag("--no-progress");
   if (const auto shard = args.Value("--shard")) options.shard = ParseShard(*shard);
   options.json = args.Flag("--json");
@@ -78,6 +88,35 @@ UnitResult RunUnit(const BenchEnvironment& env, const BenchUnit& unit, int numbe
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+// Every unit in a folder must come from the same settings: the first run records them in
+// DIR/config.json, later runs (resumes, shards, sweeps) must match it.
+void CheckRunConfig(const BenchEnvironment& env) {
+  nlohmann::json config = {{"loop", ToJson(env.loop)},
+                           {"source_weights", env.source_weights.filename().string()},
+                           {"same_domain_weights", env.same_domain_weights.filename().string()},
+                           {"encoder", env.encoder_weights.filename().string()},
+                           {"finetune_steps", env.finetune_steps},
+                           {"finetune_views_per_object", env.finetune_views_per_object},
+                           {"finetune_learning_rate", env.finetune_learning_rate}};
+  const fs::path file = env.out / "config.json";
+  std::error_code ec;
+  if (fs::is_regular_file(file, ec)) {
+    nlohmann::json recorded;
+    try {
+      recorded = nlohmann::json::parse(ReadFile(file));
+    } catch (const nlohmann::json::exception& e) {
+      Fail(ErrorKind::kParse, file.string(), std::string("corrupt run configuration: ") + e.what());
+    }
+    if (recorded != config) {
+      Fail(ErrorKind::kInvalid, file.string(),
+           "this folder holds results of a run with other settings (weights, loop, finetune); "
+           "use another --out");
+    }
+    return;
+  }
+  WriteFileAtomic(file, config.dump(1) + "\n");
 }
 
 int Finish(const std::vector<UnitResult>& results, const RunOptions& options) {
@@ -118,6 +157,7 @@ int RunBenchTable(Args& args) {
   request.methods = methods;
   request.objects = objects;
   const auto units = ExpandUnits(request);
+  CheckRunConfig(options.env);
   auto context = sim::CreateHeadlessContext();
   auto results = RunUnits(units, options.shard, options.env.out,
                           [&](const BenchUnit& unit, int number, int total) {
@@ -138,6 +178,7 @@ int RunBenchAblation(Args& args) {
   const UnitRequest request = AblationRequest(kind, settings, seeds, objects, values);
   args.Finish();
   const auto units = ExpandUnits(request);
+  CheckRunConfig(options.env);
   auto context = sim::CreateHeadlessContext();
   auto results = RunUnits(units, options.shard, options.env.out,
                           [&](const BenchUnit& unit, int number, int total) {

@@ -65,7 +65,7 @@ const std::vector<Command>& AllCommands() {
       {"bench table",
        "--out DIR [--setting cross-domain|same-domain|both] [--objects 27] [--seed S|0-9] "
        "[--methods baseline,finetune-gt,...] [--shard I/N] [--weights W] "
-       "[--same-domain-weights W] [--json]",
+       "[--same-domain-weights W] [--encoder E] [--width-range paper|gripper] [--json]",
        "the paper's main tables in simulation: accuracy, delta over the baseline, grasp success",
        RunBenchTable},
       {"bench ablation",
