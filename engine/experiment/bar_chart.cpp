@@ -54,7 +54,7 @@ cv::Mat DrawBarChart(const BarChart& chart) {
     Fail(ErrorKind::kInvalid, chart.title, "bar chart: needs groups, series and y_max > 0");
   }
   cv::Mat image(chart.size, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int left = 70, right = 20, top = 50, bottom = 90;
+  const int left = 95, right = 20, top = 50, bottom = 90;  // left: y label + tick labels
   const int width = chart.size.width - left - right;
   const int height = chart.size.height - top - bottom;
   const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
@@ -64,7 +64,7 @@ cv::Mat DrawBarChart(const BarChart& chart) {
     const double v = chart.y_max * i / 5.0;
     const int y = top + height - static_cast<int>(std::lround(height * i / 5.0));
     cv::line(image, {left, y}, {left + width, y}, i == 0 ? black : grey, 1);
-    Text(image, Label(v, chart.percent), {left - 60, y + 5}, 0.45, black);
+    Text(image, Label(v, chart.percent), {left - 58, y + 5}, 0.45, black);
   }
   cv::line(image, {left, top}, {left, top + height}, black, 1);
   // The y label, rotated: draw horizontally into a strip and rotate it.

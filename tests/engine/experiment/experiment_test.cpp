@@ -124,9 +124,9 @@ TEST(BarChart, DrawsBarsOfTheRightHeightAndRejectsBadShapes) {
   // Group a's bar fills the plot from the axis to the top: a pixel half-way up is coloured;
   // group b's is empty there.
   const int mid_y = 50 + (chart.size.height - 50 - 90) / 2;
-  const int plot_w = chart.size.width - 70 - 20;
-  const cv::Vec3b a = image.at<cv::Vec3b>(mid_y, 70 + plot_w / 4);
-  const cv::Vec3b b = image.at<cv::Vec3b>(mid_y, 70 + 3 * plot_w / 4);
+  const int plot_w = chart.size.width - 95 - 20;
+  const cv::Vec3b a = image.at<cv::Vec3b>(mid_y, 95 + plot_w / 4);
+  const cv::Vec3b b = image.at<cv::Vec3b>(mid_y, 95 + 3 * plot_w / 4);
   EXPECT_NE(a, cv::Vec3b(255, 255, 255));
   EXPECT_EQ(b, cv::Vec3b(255, 255, 255));
   chart.values = {{1.0}};
