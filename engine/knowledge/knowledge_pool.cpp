@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "engine/core/error.hpp"
+#include "engine/core/limits.hpp"
 #include "engine/core/files.hpp"
 
 namespace eta {
@@ -98,6 +99,7 @@ void KnowledgePool::Reserve(size_t count) {
 }
 
 void KnowledgePool::Add(KnowledgeEntry entry) {
+  CheckPoolEntries(size() + 1, "knowledge pool", CurrentInputLimits());  // ETA_MAX_POOL_ENTRIES
   const std::string where = "knowledge entry '" + entry.object + "'";
   if (static_cast<int>(entry.embedding.size()) != dim_) {
     Fail(ErrorKind::kInvalid, where,
@@ -241,6 +243,7 @@ KnowledgePool KnowledgePool::Deserialize(std::string_view bytes, std::string_vie
          "field \"count\" = " + std::to_string(count) + " entries cannot fit in " +
              std::to_string(bytes.size()) + " bytes (corrupt or truncated file)");
   }
+  CheckPoolEntries(count, where, CurrentInputLimits());  // ETA_MAX_POOL_ENTRIES
   if (!(threshold >= -1.0 && threshold <= 1.0)) {
     Fail(ErrorKind::kParse, where, "field \"novelty_threshold\" is not in [-1, 1] (corrupt file)");
   }

@@ -173,3 +173,24 @@ TEST(KnowledgePool, RejectsCorruptFilesWithClearErrors) {
 
 }  // namespace
 }  // namespace eta
+
+namespace eta {
+namespace {
+
+TEST(KnowledgePool, RefusesEntriesBeyondTheConfiguredLimit) {
+  ::setenv("ETA_MAX_POOL_ENTRIES", "2", 1);
+  KnowledgePool pool(3);
+  pool.Add(Entry({1, 0, 0}, 0, "a"));
+  pool.Add(Entry({0, 1, 0}, 1, "b"));
+  try {
+    pool.Add(Entry({0, 0, 1}, 2, "c"));
+    ADD_FAILURE() << "expected Error(kResource)";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kResource) << e.what();
+  }
+  ::unsetenv("ETA_MAX_POOL_ENTRIES");
+  EXPECT_EQ(pool.size(), 2u);
+}
+
+}  // namespace
+}  // namespace eta
