@@ -41,7 +41,8 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
       args.ValueOr("--weights", DefaultModelPath("ggcnn_source.pt").string());
   options.env.same_domain_weights =
       args.ValueOr("--same-domain-weights", DefaultModelPath("ggcnn_target_env.pt").string());
-  options.env.encoder_weights = args.ValueOr("--encoder", DefaultModelPath(kDefaultEncoderFile).string());
+  options.env.encoder_weights =
+      args.ValueOr("--encoder", DefaultModelPath(kDefaultEncoderFile).string());
   options.env.finetune_steps = args.Int("--finetune-steps", options.env.finetune_steps);
   options.env.finetune_views_per_object =
       args.Int("--finetune-views", options.env.finetune_views_per_object);
@@ -51,7 +52,8 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
   if (width_range == "gripper") {
     options.env.loop.assess.embodied.width_max_fraction = 1.0;
   } else if (width_range != "paper") {
-    Fail(ErrorKind::kInvalid, "--width-range", "expected paper or gripper; got '" + width_range + "'");
+    Fail(ErrorKind::kInvalid, "--width-range",
+         "expected paper or gripper; got '" + width_range + "'");
   }
   options.env.progress = !args.Flag("--no-progress");
   if (const auto shard = args.Value("--shard")) options.shard = ParseShard(*shard);
@@ -72,8 +74,8 @@ UnitResult RunUnit(const BenchEnvironment& env, const BenchUnit& unit, int numbe
                                  : FinetuneOnGroundTruth(env, unit, pretrained);
     ProgressBar bar("  " + unit.method, static_cast<int>(objects.size()), env.progress);
     for (size_t i = 0; i < objects.size(); ++i) {
-      result.objects.push_back(
-          FirstViewOutcome(env, objects[i], sim::ObjectSeed(unit.seed, static_cast<int>(i)), detector));
+      result.objects.push_back(FirstViewOutcome(
+          env, objects[i], sim::ObjectSeed(unit.seed, static_cast<int>(i)), detector));
       bar.Update(static_cast<int>(i + 1), objects[i]);
     }
   } else if (unit.method == "eta-single" || unit.method == "eta-multi") {
@@ -134,6 +136,17 @@ int Finish(const std::vector<UnitResult>& results, const RunOptions& options) {
   return 0;
 }
 
+// Runs this shard's unfinished units headless, then writes the outputs (unless sharded).
+int RunAndFinish(const std::vector<BenchUnit>& units, const RunOptions& options) {
+  CheckRunConfig(options.env);
+  auto context = sim::CreateHeadlessContext();
+  auto results = RunUnits(units, options.shard, options.env.out,
+                          [&](const BenchUnit& unit, int number, int total) {
+                            return RunUnit(options.env, unit, number, total);
+                          });
+  return Finish(results, options);
+}
+
 }  // namespace
 
 int RunBenchTable(Args& args) {
@@ -157,13 +170,7 @@ int RunBenchTable(Args& args) {
   request.methods = methods;
   request.objects = objects;
   const auto units = ExpandUnits(request);
-  CheckRunConfig(options.env);
-  auto context = sim::CreateHeadlessContext();
-  auto results = RunUnits(units, options.shard, options.env.out,
-                          [&](const BenchUnit& unit, int number, int total) {
-                            return RunUnit(options.env, unit, number, total);
-                          });
-  return Finish(results, options);
+  return RunAndFinish(units, options);
 }
 
 int RunBenchAblation(Args& args) {
@@ -178,13 +185,7 @@ int RunBenchAblation(Args& args) {
   const UnitRequest request = AblationRequest(kind, settings, seeds, objects, values);
   args.Finish();
   const auto units = ExpandUnits(request);
-  CheckRunConfig(options.env);
-  auto context = sim::CreateHeadlessContext();
-  auto results = RunUnits(units, options.shard, options.env.out,
-                          [&](const BenchUnit& unit, int number, int total) {
-                            return RunUnit(options.env, unit, number, total);
-                          });
-  return Finish(results, options);
+  return RunAndFinish(units, options);
 }
 
 int RunBenchMerge(Args& args) {

@@ -16,6 +16,7 @@
 #include "engine/eval/rectangle_metric.hpp"
 #include "engine/gnet/detector.hpp"
 #include "engine/loop/exploration_loop.hpp"
+#include "engine/loop/session_step.hpp"
 #include "engine/perception/instance_segmenter.hpp"
 #include "engine/session/session.hpp"
 #include "sim/gl/context.hpp"
@@ -112,19 +113,9 @@ int RunExplore(Args& args) {
     records.push_back(loop.Step());
     const StepRecord& step = records.back();
     if (session) {
-      StepData data;
-      data.rgb = step.frame.rgb;
-      data.depth = step.frame.depth;
-      data.mask = step.mask;
-      nlohmann::json meta = ToJson(step);
-      if (meta.contains("decision")) {
-        data.candidates = meta["decision"]["candidates"];
-        meta["decision"].erase("candidates");
+      if (!step.frame.rgb.empty()) {
+        session->AppendStep(SessionStepData(step, scenario.object().name));
       }
-      meta["object"] = scenario.object().name;
-      data.meta = meta;
-      data.summary = {{"kind", meta["kind"]}, {"viewpoint", step.viewpoint}, {"message", step.message}};
-      if (!step.frame.rgb.empty()) session->AppendStep(data);
     }
     if (step.kind == StepKind::kView && step.reachable) {
       perception_ms.push_back(step.timings.perception_ms());

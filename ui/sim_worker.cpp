@@ -1,5 +1,7 @@
 #include "ui/sim_worker.hpp"
 
+#include "engine/loop/session_step.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -291,26 +293,14 @@ void SimWorker::Record(const StepRecord& step, WorkbenchSnapshot& state) {
                          : SessionWriter::Create(options_.record_session, info));
     state.session_dir = session_->dir();
   }
-  StepData data;
-  data.rgb = step.frame.rgb;
-  data.depth = step.frame.depth;
-  data.mask = step.mask;
-  nlohmann::json meta = ToJson(step);
-  if (meta.contains("decision")) {
-    data.candidates = meta["decision"]["candidates"];
-    meta["decision"].erase("candidates");
-  }
-  meta["object"] = state.scenario.object;
-  meta["episode"] = static_cast<int>(state.objects.size());
-  data.meta = meta;
-  data.summary = {
-      {"kind", meta["kind"]},
-      {"object", state.scenario.object},
-      {"viewpoint", step.viewpoint},
-      {"decision", meta.contains("decision") ? meta["decision"]["action"] : nlohmann::json("")},
-      {"best_score",
-       meta.contains("decision") ? meta["decision"]["best_score"] : nlohmann::json(nullptr)},
-      {"message", step.message}};
+  StepData data = SessionStepData(step, state.scenario.object);
+  const nlohmann::json& meta = data.meta;
+  data.meta["episode"] = static_cast<int>(state.objects.size());
+  data.summary["object"] = state.scenario.object;
+  data.summary["decision"] =
+      meta.contains("decision") ? meta["decision"]["action"] : nlohmann::json("");
+  data.summary["best_score"] =
+      meta.contains("decision") ? meta["decision"]["best_score"] : nlohmann::json(nullptr);
   state.session_step = session_->AppendStep(data);
 }
 

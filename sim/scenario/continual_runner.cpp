@@ -1,5 +1,7 @@
 #include "sim/scenario/continual_runner.hpp"
 
+#include "engine/loop/session_step.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,22 +26,9 @@ nlohmann::json Finite(double v) {
 }
 
 StepData ToStepData(const StepRecord& step, const std::string& object, int object_index) {
-  StepData data;
-  data.rgb = step.frame.rgb;
-  data.depth = step.frame.depth;
-  data.mask = step.mask;
-  nlohmann::json meta = ToJson(step);
-  if (meta.contains("decision")) {
-    data.candidates = meta["decision"]["candidates"];
-    meta["decision"].erase("candidates");
-  }
-  meta["object"] = object;
-  meta["object_index"] = object_index;
-  data.meta = meta;
-  data.summary = {{"object", object_index},
-                  {"kind", meta["kind"]},
-                  {"viewpoint", step.viewpoint},
-                  {"message", step.message}};
+  StepData data = SessionStepData(step, object);
+  data.meta["object_index"] = object_index;
+  data.summary["object"] = object_index;
   return data;
 }
 

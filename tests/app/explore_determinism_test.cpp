@@ -10,23 +10,11 @@
 
 #include "engine/core/files.hpp"
 #include "engine/core/paths.hpp"
+#include "tests/support/golden.hpp"
 
 namespace eta {
 namespace {
 namespace fs = std::filesystem;
-
-// The weights eta explore would use, or the Cornell reference weights; empty when neither exists.
-std::string Weights() {
-  if (fs::is_regular_file(DefaultModelPath("ggcnn_source.pt"))) {
-    return DefaultModelPath("ggcnn_source.pt").string();
-  }
-  if (const char* shared = std::getenv("ETA_SHARED_DIR")) {
-    const fs::path ref =
-        fs::path(shared) / "reference/ggcnn-cornell/ggcnn_epoch_23_cornell_statedict.pt";
-    if (fs::is_regular_file(ref)) return ref.string();
-  }
-  return "";
-}
 
 void StripClock(nlohmann::json& json) {
   if (json.is_object()) {
@@ -48,7 +36,7 @@ std::set<std::string> Files(const fs::path& dir) {
 }
 
 TEST(ExploreCommand, SameSeedGivesTheSameSessionExceptTheClock) {
-  const std::string weights = Weights();
+  const std::string weights = testing::TestGgcnnWeights();
   if (weights.empty()) GTEST_SKIP() << "no GG-CNN weights (assets/models or ETA_SHARED_DIR)";
   const fs::path root = fs::temp_directory_path() / ("eta_determinism_" + std::to_string(getpid()));
   fs::remove_all(root);

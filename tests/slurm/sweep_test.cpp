@@ -11,22 +11,11 @@
 
 #include "engine/core/files.hpp"
 #include "engine/core/paths.hpp"
+#include "tests/support/golden.hpp"
 
 namespace eta {
 namespace {
 namespace fs = std::filesystem;
-
-std::string Weights() {
-  if (fs::is_regular_file(DefaultModelPath("ggcnn_source.pt"))) {
-    return DefaultModelPath("ggcnn_source.pt").string();
-  }
-  if (const char* shared = std::getenv("ETA_SHARED_DIR")) {
-    const fs::path ref =
-        fs::path(shared) / "reference/ggcnn-cornell/ggcnn_epoch_23_cornell_statedict.pt";
-    if (fs::is_regular_file(ref)) return ref.string();
-  }
-  return "";
-}
 
 bool Have(const char* tool) {
   return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0;
@@ -41,7 +30,7 @@ class SlurmSweep : public ::testing::Test {
     for (const char* tool : {"slurmctld", "slurmd", "sbatch", "munged", "mungekey"}) {
       if (!Have(tool)) GTEST_SKIP() << tool << " not installed (scripts/setup installs it)";
     }
-    weights_ = Weights();
+    weights_ = testing::TestGgcnnWeights();
     if (weights_.empty()) GTEST_SKIP() << "no GG-CNN weights (assets/models or ETA_SHARED_DIR)";
     root_ = fs::temp_directory_path() / ("eta_sweep_" + std::to_string(::getpid()));
     fs::remove_all(root_);

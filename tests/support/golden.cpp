@@ -81,4 +81,15 @@ std::string SharedDir() {
   return fs::is_directory(dir / "reference", ec) ? fs::canonical(dir).string() : std::string();
 }
 
+std::string TestGgcnnWeights() {
+  std::error_code ec;
+  const fs::path shipped = eta::DefaultModelPath("ggcnn_source.pt");
+  if (fs::is_regular_file(shipped, ec)) return shipped.string();
+  const std::string shared = SharedDir();
+  if (shared.empty()) return "";
+  const fs::path reference =
+      fs::path(shared) / "reference/ggcnn-cornell/ggcnn_epoch_23_cornell_statedict.pt";
+  return fs::is_regular_file(reference, ec) ? reference.string() : std::string();
+}
+
 }  // namespace eta::testing

@@ -9,7 +9,7 @@
 namespace eta::testing {
 
 struct GoldenTolerance {
-  int max_channel_difference = 3;   // levels, per channel
+  int max_channel_difference = 3;      // levels, per channel
   double max_fraction_beyond = 0.005;  // of pixels allowed to exceed that
 };
 
@@ -25,5 +25,9 @@ GoldenResult CompareWithGolden(const cv::Mat& rgb, const std::string& golden_pat
 
 // The shared reference folder (../shared), or empty when absent.
 std::string SharedDir();
+
+// GG-CNN weights for tests that run the `eta` binary: the shipped assets/models/ggcnn_source.pt,
+// else the Cornell reference weights below SharedDir(); empty when neither exists (skip then).
+std::string TestGgcnnWeights();
 
 }  // namespace eta::testing
