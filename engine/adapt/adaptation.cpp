@@ -165,6 +165,16 @@ AdaptReport AdaptGnet(GraspNetwork& network, const std::vector<TrainingSample>& 
   return report;
 }
 
+AdaptReport AdaptOnEpisode(GraspNetwork& network, const std::vector<StepRecord>& steps,
+                           const std::vector<TrainingSample>& replay,
+                           const AdaptSettings& settings) {
+  const auto views = CollectPseudoLabels(steps, settings.views, settings.max_labels_per_view);
+  const auto samples = MakePseudoLabelSamples(views, network.info().input_channels);
+  AdaptReport report = AdaptGnet(network, samples, replay, settings);
+  for (const auto& v : views) report.labels += static_cast<int>(v.labels.size());
+  return report;
+}
+
 std::string GnetCheckpointBytes(const GraspNetwork& network) {
   const auto tmp = std::filesystem::temp_directory_path() /
                    ("eta_gnet_" + std::to_string(getpid()) + "_" +

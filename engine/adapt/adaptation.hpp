@@ -82,6 +82,17 @@ nlohmann::json ToJson(const AdaptReport& report);
 AdaptReport AdaptGnet(GraspNetwork& network, const std::vector<TrainingSample>& pseudo,
                       const std::vector<TrainingSample>& replay, const AdaptSettings& settings);
 
+// One object's test-time adaptation: the episode's accepted candidates (settings.views) become
+// pseudo-labels and `network` is adapted on them. `labels` in the report counts them.
+AdaptReport AdaptOnEpisode(GraspNetwork& network, const std::vector<StepRecord>& steps,
+                           const std::vector<TrainingSample>& replay,
+                           const AdaptSettings& settings);
+// L_act as the paper reports it: the loss the kept weights have on the pseudo-labels.
+inline double KeptLoss(const AdaptReport& report) {
+  if (!report.attempted) return 0.0;
+  return report.rolled_back ? report.loss_before : report.loss_after;
+}
+
 // Writes the network as a checkpoint and returns the file's bytes (for a session's models/).
 std::string GnetCheckpointBytes(const GraspNetwork& network);
 

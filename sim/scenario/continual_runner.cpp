@@ -107,24 +107,29 @@ nlohmann::json ToJson(const ObjectResult& r) {
             {"total", t.total_ms}}}};
 }
 
+cv::Mat CaptureFirstView(Scenario& scenario, const std::vector<Viewpoint>& viewpoints) {
+  for (const auto& viewpoint : viewpoints) {
+    if (scenario.robot().MoveCameraTo(viewpoint.pose).ok)
+      return scenario.robot().camera().Capture().rgb;
+  }
+  return {};
+}
+
 ContinualRunner::ContinualRunner(const ObjectCatalogue& catalogue, MeshLibrary& meshes,
                                  GraspDetector detector, std::optional<ImageEncoder> encoder,
                                  ContinualSettings settings)
     : catalogue_(catalogue),
       meshes_(meshes),
       detector_(std::move(detector)),
-      encoder_(std::move(encoder)),
-      settings_(std::move(settings)),
-      pool_(encoder_ ? encoder_->embedding_dim() : 1, settings_.novelty_threshold) {
+      settings_(std::move(settings)) {
   settings_.loop.assess.Validate();
   if (settings_.use_knowledge) {
-    if (!encoder_)
+    if (!encoder)
       Fail(ErrorKind::kInvalid, "continual runner",
            "knowledge is enabled but no encoder was given");
-    OpNetSettings opnet = settings_.opnet;
-    opnet.outputs = settings_.loop.viewpoints.observation_groups;
-    opnet.seed = settings_.seed;
-    opnet_ = std::make_unique<OpNet>(encoder_->embedding_dim(), opnet);
+    knowledge_ = std::make_unique<KnowledgeModule>(
+        std::move(*encoder), settings_.loop.viewpoints.observation_groups,
+        settings_.novelty_threshold, settings_.opnet, settings_.seed);
   }
 }
 
@@ -137,7 +142,9 @@ void ContinualRunner::AttachSession(SessionWriter* session) {
   session_->SetSettings(settings);
   nlohmann::json models = {{"gnet", detector_.network().info().origin},
                            {"gnet_training", detector_.network().info().training_data}};
-  if (encoder_) models["encoder"] = encoder_->info().origin + " " + encoder_->info().training;
+  if (knowledge_)
+    models["encoder"] =
+        knowledge_->encoder().info().origin + " " + knowledge_->encoder().info().training;
   session_->SetModels(models);
 }
 
@@ -185,35 +192,13 @@ ObjectResult ContinualRunner::RunObject(const std::string& object_name) {
   if (settings_.use_knowledge) {
     loop_settings.strategy = StartStrategy::kKnowledge;
     const auto t0 = Clock::now();
-    const auto viewpoints = MakeViewpoints(loop_settings.viewpoints, centre);
-    cv::Mat first_rgb;
-    for (const auto& vp : viewpoints) {
-      if (scenario.robot().MoveCameraTo(vp.pose).ok) {
-        first_rgb = scenario.robot().camera().Capture().rgb;
-        break;
-      }
-    }
+    const cv::Mat first_rgb =
+        CaptureFirstView(scenario, MakeViewpoints(loop_settings.viewpoints, centre));
     const auto t1 = Clock::now();
     if (!first_rgb.empty()) {
-      embedding = encoder_->Encode(first_rgb);
-      const auto t2 = Clock::now();
-      result.timings.encode_ms = Ms(t1, t2);
-      result.retrieval.queried = true;
-      const Retrieval hit = pool_.Query(embedding);
-      result.retrieval.entry = hit.index;
-      result.retrieval.matched = hit.matched;
-      result.retrieval.similarity = hit.index >= 0 ? hit.similarity : 0.0;
-      if (hit.index >= 0) {
-        result.retrieval.entry_object = pool_.object(static_cast<size_t>(hit.index));
-        result.retrieval.entry_category = pool_.category(static_cast<size_t>(hit.index));
-      }
-      if (hit.matched) {
-        const auto top = pool_.entry(static_cast<size_t>(hit.index));
-        const OpNetPrediction prediction = opnet_->Predict(top.embedding);
-        result.retrieval.predicted_group = prediction.group;
-        result.retrieval.probabilities = prediction.probabilities;
-      }
-      result.timings.retrieve_ms = Ms(t2, Clock::now());
+      result.retrieval = knowledge_->Retrieve(first_rgb, embedding);
+      result.timings.encode_ms = result.retrieval.encode_ms;
+      result.timings.retrieve_ms = result.retrieval.retrieve_ms;
     }
     result.timings.scene_ms += Ms(t0, t1);  // the move to t_1 and its capture
     scenario.robot().Home();
@@ -269,12 +254,8 @@ ObjectResult ContinualRunner::RunObject(const std::string& object_name) {
   if (settings_.adapt.enabled) {
     AdaptSettings adapt = settings_.adapt;
     adapt.seed = result.seed;
-    const auto views = CollectPseudoLabels(steps, adapt.views, adapt.max_labels_per_view);
-    const auto samples = MakePseudoLabelSamples(views, detector_.network().info().input_channels);
-    result.adapt = AdaptGnet(detector_.network(), samples, replay_, adapt);
-    for (const auto& v : views) result.adapt.labels += static_cast<int>(v.labels.size());
-    if (result.adapt.attempted)
-      result.l_act = result.adapt.rolled_back ? result.adapt.loss_before : result.adapt.loss_after;
+    result.adapt = AdaptOnEpisode(detector_.network(), steps, replay_, adapt);
+    result.l_act = KeptLoss(result.adapt);
     result.timings.adapt_ms = result.adapt.ms;
     if (session_ && result.adapt.attempted && !result.adapt.rolled_back) {
       char name[96];
@@ -298,19 +279,12 @@ ObjectResult ContinualRunner::RunObject(const std::string& object_name) {
     entry.provenance = "run seed " + std::to_string(settings_.seed) + ", object " +
                        std::to_string(result.index) + " (" +
                        std::string(ToString(settings_.domain)) + " domain)";
-    pool_.Add(std::move(entry));
+    result.l_know = knowledge_->Learn(std::move(entry));
     result.pool_added = true;
-    std::vector<std::vector<float>> x;
-    std::vector<int> y;
-    for (size_t k = 0; k < pool_.size(); ++k) {
-      x.emplace_back(pool_.embedding(k), pool_.embedding(k) + pool_.dim());
-      y.push_back(pool_.best_group(k));
-    }
-    result.l_know = opnet_->Train(x, y);
     result.timings.knowledge_ms = Ms(t0, Clock::now());
     if (session_) {
-      session_->WriteAuxFile("knowledge/pool.etapool", pool_.Serialize());
-      session_->WriteAuxFile("knowledge/opnet.pt", opnet_->SerializeToBytes());
+      session_->WriteAuxFile("knowledge/pool.etapool", knowledge_->pool().Serialize());
+      session_->WriteAuxFile("knowledge/opnet.pt", knowledge_->opnet().SerializeToBytes());
     }
   }
   result.timings.total_ms = Ms(t_start, Clock::now());

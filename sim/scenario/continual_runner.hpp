@@ -27,9 +27,7 @@
 
 #include "engine/adapt/adaptation.hpp"
 #include "engine/gnet/detector.hpp"
-#include "engine/knowledge/encoder.hpp"
-#include "engine/knowledge/knowledge_pool.hpp"
-#include "engine/knowledge/opnet.hpp"
+#include "engine/knowledge/knowledge_module.hpp"
 #include "engine/loop/exploration_loop.hpp"
 #include "engine/session/session.hpp"
 #include "sim/scenario/scenario.hpp"
@@ -56,16 +54,6 @@ nlohmann::json ToJson(const ContinualSettings& settings);
 // The scenario seed of the object at position `index` of a run seeded `seed`.
 uint64_t ObjectSeed(uint64_t seed, int index);
 
-struct RetrievalResult {
-  bool queried = false;  // knowledge enabled
-  bool matched = false;  // similarity >= threshold
-  int entry = -1;        // top-1 pool entry (-1: empty pool)
-  std::string entry_object, entry_category;
-  double similarity = 0.0;
-  int predicted_group = 0;            // the start group handed to the loop (0 = new object)
-  std::vector<double> probabilities;  // OPNet's softmax when matched
-};
-
 struct ObjectTimings {
   double scene_ms = 0, encode_ms = 0, retrieve_ms = 0, explore_ms = 0, truth_ms = 0, adapt_ms = 0,
          knowledge_ms = 0, total_ms = 0;
@@ -90,6 +78,9 @@ struct ObjectResult {
 
 nlohmann::json ToJson(const ObjectResult& result);
 
+// The RGB image of the first reachable viewpoint (I_t1, the encoder's input); empty when none is.
+cv::Mat CaptureFirstView(Scenario& scenario, const std::vector<Viewpoint>& viewpoints);
+
 class ContinualRunner {
  public:
   // `encoder` may be empty when settings.use_knowledge is false.
@@ -107,9 +98,9 @@ class ContinualRunner {
                                 const std::function<void(const ObjectResult&)>& on_object = {});
 
   GraspDetector& detector() { return detector_; }
-  const KnowledgePool& pool() const { return pool_; }
-  OpNet* opnet() { return opnet_.get(); }
-  ImageEncoder* encoder() { return encoder_ ? &*encoder_ : nullptr; }
+  const KnowledgePool& pool() const { return knowledge_ ? knowledge_->pool() : no_pool_; }
+  OpNet* opnet() { return knowledge_ ? &knowledge_->opnet() : nullptr; }
+  ImageEncoder* encoder() { return knowledge_ ? &knowledge_->encoder() : nullptr; }
   const std::vector<ObjectResult>& results() const { return results_; }
   const ContinualSettings& settings() const { return settings_; }
 
@@ -117,10 +108,9 @@ class ContinualRunner {
   const ObjectCatalogue& catalogue_;
   MeshLibrary& meshes_;
   GraspDetector detector_;
-  std::optional<ImageEncoder> encoder_;
   ContinualSettings settings_;
-  KnowledgePool pool_;
-  std::unique_ptr<OpNet> opnet_;
+  std::unique_ptr<KnowledgeModule> knowledge_;  // null: knowledge disabled
+  const KnowledgePool no_pool_{1};
   std::vector<TrainingSample> replay_;
   SessionWriter* session_ = nullptr;
   std::vector<ObjectResult> results_;

@@ -1,0 +1,64 @@
+#include "engine/knowledge/knowledge_module.hpp"
+
+#include <chrono>
+
+namespace eta {
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+OpNetSettings WithShape(OpNetSettings settings, int groups, uint64_t seed) {
+  settings.outputs = groups;
+  settings.seed = seed;
+  return settings;
+}
+
+}  // namespace
+
+KnowledgeModule::KnowledgeModule(ImageEncoder encoder, int observation_groups,
+                                 double novelty_threshold, OpNetSettings opnet, uint64_t seed)
+    : encoder_(std::move(encoder)),
+      pool_(encoder_.embedding_dim(), novelty_threshold),
+      opnet_(std::make_unique<OpNet>(encoder_.embedding_dim(),
+                                     WithShape(opnet, observation_groups, seed))) {}
+
+RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, std::vector<float>& embedding) {
+  RetrievalResult result;
+  const auto t0 = std::chrono::steady_clock::now();
+  embedding = encoder_.Encode(first_rgb);
+  result.encode_ms = MsSince(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+  result.queried = true;
+  const Retrieval hit = pool_.Query(embedding);
+  result.entry = hit.index;
+  result.matched = hit.matched;
+  result.similarity = hit.index >= 0 ? hit.similarity : 0.0;
+  if (hit.index >= 0) {
+    result.entry_object = pool_.object(static_cast<size_t>(hit.index));
+    result.entry_category = pool_.category(static_cast<size_t>(hit.index));
+  }
+  if (hit.matched) {
+    const OpNetPrediction prediction =
+        opnet_->Predict(pool_.entry(static_cast<size_t>(hit.index)).embedding);
+    result.predicted_group = prediction.group;
+    result.probabilities = prediction.probabilities;
+  }
+  result.retrieve_ms = MsSince(t1);
+  return result;
+}
+
+double KnowledgeModule::Learn(KnowledgeEntry entry) {
+  pool_.Add(std::move(entry));
+  std::vector<std::vector<float>> x;
+  std::vector<int> y;
+  for (size_t k = 0; k < pool_.size(); ++k) {
+    x.emplace_back(pool_.embedding(k), pool_.embedding(k) + pool_.dim());
+    y.push_back(pool_.best_group(k));
+  }
+  return opnet_->Train(x, y);
+}
+
+}  // namespace eta

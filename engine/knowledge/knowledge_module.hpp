@@ -1,0 +1,50 @@
+#pragma once
+// The knowledge half of ETA for one object at a time (SPEC section 3): encode the first view,
+// retrieve the top pool entry, let OPNet predict the start observation when the entry is similar
+// enough, and after a grasped object add (f_I, best group) to the pool and train OPNet (L_know).
+// The continual runner (headless tables, `eta run`) and the GUI worker both drive this class, so
+// retrieval behaves the same everywhere. Torch-free header.
+#include <cstdint>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/knowledge/encoder.hpp"
+#include "engine/knowledge/knowledge_pool.hpp"
+#include "engine/knowledge/opnet.hpp"
+
+namespace eta {
+
+struct RetrievalResult {
+  bool queried = false;  // knowledge enabled and a first view was captured
+  bool matched = false;  // similarity >= threshold
+  int entry = -1;        // top-1 pool entry (-1: empty pool)
+  std::string entry_object, entry_category;
+  double similarity = 0.0;
+  int predicted_group = 0;            // the start group handed to the loop (0 = new object)
+  std::vector<double> probabilities;  // OPNet's softmax when matched
+  double encode_ms = 0.0, retrieve_ms = 0.0;
+};
+
+class KnowledgeModule {
+ public:
+  KnowledgeModule(ImageEncoder encoder, int observation_groups, double novelty_threshold,
+                  OpNetSettings opnet, uint64_t seed);
+
+  // f_I = encoder(first_rgb) into `embedding`, then the top-1 entry and OPNet's start group.
+  RetrievalResult Retrieve(const cv::Mat& first_rgb, std::vector<float>& embedding);
+  // Appends the entry and trains OPNet on the whole pool; returns L_know after the update.
+  double Learn(KnowledgeEntry entry);
+
+  const KnowledgePool& pool() const { return pool_; }
+  OpNet& opnet() { return *opnet_; }
+  ImageEncoder& encoder() { return encoder_; }
+
+ private:
+  ImageEncoder encoder_;
+  KnowledgePool pool_;
+  std::unique_ptr<OpNet> opnet_;
+};
+
+}  // namespace eta
