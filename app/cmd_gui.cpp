@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "app/commands.hpp"
+#include "app/run_options.hpp"
 #include "app/scene_options.hpp"
 #include "app/workbench_options.hpp"
 #include "engine/core/error.hpp"
@@ -50,6 +51,10 @@ ui::WorkbenchOptions ReadWorkbenchOptions(Args& args, const sim::ObjectCatalogue
   ui::WorkbenchOptions options;
   const std::string size = args.ValueOr("--size", "1280x720");
   options.weights = args.ValueOr("--weights", DefaultModelPath("ggcnn_source.pt").string());
+  options.encoder = args.Flag("--no-knowledge")
+                        ? std::string()
+                        : args.ValueOr("--encoder", DefaultModelPath(kDefaultEncoderFile).string());
+  options.auto_adapt = !args.Flag("--no-adapt");
   options.screenshot_steps = args.Int("--steps", 0);
   options.show_help = args.Flag("--help-overlay");
   if (const auto dir = args.Value("--session")) options.session = *dir;

@@ -13,6 +13,8 @@
 #include "engine/perception/instance_segmenter.hpp"
 #include "sim/gl/context.hpp"
 #include "sim/render/visualize.hpp"
+#include "sim/scenario/continual_runner.hpp"
+#include "sim/truth/scenario_truth.hpp"
 
 namespace eta::ui {
 namespace {
@@ -180,7 +182,10 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       next.annotation_metric = state.annotation_metric;
       next.steps_per_second = state.steps_per_second;
       next.loop_steps_total = state.loop_steps_total;
+      next.last_adaptation = state.last_adaptation;
+      next.adaptations_total = state.adaptations_total;
       state = std::move(next);
+      state.auto_adapt = options_.auto_adapt;
       state.scenario = command.scenario;
       state.settings = options_.loop_settings;
       state.category = scenario_->object().category;
@@ -240,10 +245,45 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
     case WorkerCommand::Kind::kSaveAnnotation:
       SaveAnnotation(command.annotation, state);
       break;
+    case WorkerCommand::Kind::kAdaptNow:
+      AdaptNow(state);
+      break;
+    case WorkerCommand::Kind::kSetAutoAdapt:
+      options_.auto_adapt = command.flag;
+      state.auto_adapt = command.flag;
+      state.status = command.flag ? "GNet adapts after every finished object"
+                                  : "automatic adaptation off (use Adapt now)";
+      break;
     case WorkerCommand::Kind::kRun:
     case WorkerCommand::Kind::kPause:
     case WorkerCommand::Kind::kQuit:
       break;
+  }
+}
+
+void SimWorker::LoadKnowledge(WorkbenchSnapshot& state) {
+  if (knowledge_tried_) {
+    state.knowledge_available = knowledge_ != nullptr;
+    if (knowledge_) state.pool_entries = knowledge_->pool().size();
+    return;
+  }
+  knowledge_tried_ = true;
+  if (options_.encoder.empty() || !std::filesystem::exists(options_.encoder)) {
+    state.knowledge_unavailable_reason = options_.encoder.empty()
+                                             ? "no encoder given (--encoder FILE)"
+                                             : "encoder not found: " + options_.encoder.string();
+    return;
+  }
+  try {
+    const LoopSettings& loop = options_.loop_settings;
+    knowledge_ = std::make_unique<KnowledgeModule>(
+        ImageEncoder::Load(options_.encoder), loop.viewpoints.observation_groups,
+        kDefaultNoveltyThreshold, OpNetSettings{}, state.scenario.seed);
+    state.knowledge_available = true;
+  } catch (const std::exception& e) {
+    // A broken encoder file disables knowledge; the loop itself still runs.
+    state.knowledge_unavailable_reason = e.what();
+    Log(state, std::string("knowledge disabled: ") + e.what());
   }
 }
 
@@ -264,11 +304,27 @@ void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
   LoopSettings settings = options_.loop_settings;
   settings.seed = state.scenario.seed;
   settings.assess.embodied.gripper_max_opening_m = scenario_->robot().max_opening_m();
+  episode_steps_.clear();
+  episode_embedding_.clear();
+  episode_object_pose_ = scenario_->scene().ObjectPose(scenario_->object_id());
+  // Knowledge (when an encoder is available): I_t1 -> f_I -> top entry -> OPNet's start group.
+  LoadKnowledge(state);
+  state.retrieval = RetrievalResult{};
+  if (knowledge_) {
+    const cv::Mat first_rgb = sim::CaptureFirstView(
+        *scenario_, MakeViewpoints(settings.viewpoints, scenario_->ObjectCentre()));
+    if (!first_rgb.empty()) {
+      // The retrieved start group steers the loop only under the knowledge strategy; the
+      // retrieval itself always runs, so the pool and the similarity plot stay live.
+      state.retrieval = knowledge_->Retrieve(first_rgb, episode_embedding_);
+    }
+    scenario_->robot().Home();
+  }
   loop_ = std::make_unique<ExplorationLoop>(
       scenario_->robot(), *detector_, *segmenter_,
       std::make_shared<IkReachability>(scenario_->robot().arm()), settings);
   loop_->BeginObject(scenario_->object().name, scenario_->object().category,
-                     scenario_->ObjectCentre());
+                     scenario_->ObjectCentre(), state.retrieval.predicted_group);
   state.settings = settings;
   state.loop_available = true;
   state.episode_done = false;
@@ -313,6 +369,7 @@ void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
     Fail(ErrorKind::kRuntime, "workbench", "episode finished; reset or take the next object");
   }
   const StepRecord step = loop_->Step();
+  episode_steps_.push_back(step);
   ++state.loop_steps_total;
   Log(state, "step " + std::to_string(step.index) + ": " + step.message);
   if (step.kind == StepKind::kView && step.reachable) {
@@ -351,28 +408,86 @@ void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
   state.summary = loop_->summary();
   state.episode_done = loop_->done();
   state.status = step.message;
-  if (state.episode_done) {
-    ObjectResult result;
-    result.object = state.summary.object;
-    result.category = state.summary.category;
-    result.views_visited = state.summary.views_visited;
-    result.ee = state.summary.ee();
-    result.decided_grasp = state.summary.decided_grasp;
-    result.grasp_success = state.summary.grasp_success;
-    state.objects.push_back(result);
-    if (session_) {
-      session_objects_.push_back(ToJson(state.summary));
-      session_->SetObjects(session_objects_);
-    }
-    char text[200];
-    std::snprintf(text, sizeof(text), "episode done: SG = %d, EE = %.3f, grasp %s",
-                  state.summary.views_visited, state.summary.ee(),
-                  state.summary.grasp_attempted
-                      ? (state.summary.grasp_success ? "succeeded" : "failed")
-                      : "not attempted");
-    Log(state, text);
-    state.status = text;
+  if (state.episode_done) FinishEpisode(state);
+}
+
+void SimWorker::FinishEpisode(WorkbenchSnapshot& state) {
+  ObjectResult result;
+  result.object = state.summary.object;
+  result.category = state.summary.category;
+  result.views_visited = state.summary.views_visited;
+  result.ee = state.summary.ee();
+  result.decided_grasp = state.summary.decided_grasp;
+  result.grasp_success = state.summary.grasp_success;
+  if (state.retrieval.queried && state.retrieval.entry >= 0) {
+    result.retrieval_similarity = state.retrieval.similarity;
+    result.retrieval_matched = state.retrieval.matched;
+    result.predicted_group = state.retrieval.predicted_group;
   }
+  // Evaluation only: the decided grasp against physics-checked ground truth in its view.
+  if (options_.evaluate && state.summary.decided_grasp) {
+    const auto truth =
+        sim::ScenarioTruthGrasps(*scenario_, state.scenario.seed, episode_object_pose_);
+    for (const StepRecord& step : episode_steps_) {
+      if (step.kind != StepKind::kView || step.decision.action != ViewAction::kGrasp) continue;
+      const auto rectangles =
+          sim::ProjectTruthGrasps(truth, step.frame.intrinsics, step.frame.pose);
+      result.rect_correct = MatchGrasp(step.decision.best_candidate()->grasp, rectangles).correct;
+      result.evaluated = true;
+    }
+  }
+  // Knowledge update: (f_I, best group) into the pool, OPNet trained on the whole pool.
+  if (knowledge_ && !episode_embedding_.empty() && state.summary.decided_grasp &&
+      state.summary.best_group >= 0) {
+    KnowledgeEntry entry;
+    entry.embedding = episode_embedding_;
+    entry.best_group = state.summary.best_group;
+    entry.object = result.object;
+    entry.category = result.category;
+    entry.provenance = "workbench, seed " + std::to_string(state.scenario.seed);
+    result.l_know = knowledge_->Learn(std::move(entry));
+    state.pool_entries = knowledge_->pool().size();
+  }
+  state.objects.push_back(result);
+  if (session_) {
+    session_objects_.push_back(ToJson(state.summary));
+    session_->SetObjects(session_objects_);
+  }
+  char text[200];
+  std::snprintf(text, sizeof(text), "episode done: SG = %d, EE = %.3f, grasp %s",
+                state.summary.views_visited, state.summary.ee(),
+                state.summary.grasp_attempted
+                    ? (state.summary.grasp_success ? "succeeded" : "failed")
+                    : "not attempted");
+  Log(state, text);
+  state.status = text;
+  if (options_.auto_adapt) AdaptNow(state);
+}
+
+void SimWorker::AdaptNow(WorkbenchSnapshot& state) {
+  if (!detector_) {
+    Fail(ErrorKind::kRuntime, "adapt", "the loop is unavailable: " + state.loop_unavailable_reason);
+  }
+  AdaptSettings settings = options_.adapt;
+  settings.seed = state.scenario.seed;
+  const AdaptReport report = AdaptOnEpisode(detector_->network(), episode_steps_, {}, settings);
+  state.last_adaptation = report;
+  if (report.attempted) ++state.adaptations_total;
+  // The adaptation belongs to the finished object, or to the next one while this one runs.
+  if (state.episode_done && !state.objects.empty())
+    state.objects.back().adaptations.push_back(report);
+  char text[240];
+  if (!report.attempted) {
+    std::snprintf(text, sizeof(text), "adaptation skipped: %s", report.note.c_str());
+  } else {
+    std::snprintf(text, sizeof(text),
+                  "adapted GNet on %d pseudo-label(s) from %d view(s): L_act %.4f -> %.4f in %d "
+                  "steps, %.0f ms%s",
+                  report.labels, report.views, report.loss_before, report.loss_after, report.steps,
+                  report.ms, report.rolled_back ? " (rolled back)" : "");
+  }
+  Log(state, text);
+  state.status = text;
 }
 
 void SimWorker::SaveAnnotation(const AnnotationRequest& request, WorkbenchSnapshot& state) {

@@ -15,8 +15,10 @@
 #include <thread>
 #include <vector>
 
+#include "engine/adapt/adaptation.hpp"
 #include "engine/eval/rectangle_metric.hpp"
 #include "engine/explore/viewpoints.hpp"
+#include "engine/knowledge/knowledge_module.hpp"
 #include "engine/loop/exploration_loop.hpp"
 #include "engine/session/session.hpp"
 #include "sim/assets/catalogue.hpp"
@@ -33,9 +35,7 @@ struct StepScore {
   bool grasp = false;                                            // the view decided "grasp"
 };
 
-// One finished object of the sequence (EE / accuracy plots). Adaptation losses and retrieval
-// similarity are filled by the adaptation and knowledge modules once they run in the loop; the
-// workbench shows them only when a module has filled them.
+// One finished object of the sequence (EE, accuracy, loss and retrieval plots).
 struct ObjectResult {
   std::string object;
   std::string category;
@@ -43,8 +43,15 @@ struct ObjectResult {
   double ee = 0.0;
   bool decided_grasp = false;
   bool grasp_success = false;
-  std::vector<double> adaptation_losses;
+  bool evaluated = false;     // ground truth was computed (evaluation only)
+  bool rect_correct = false;  // the decided grasp vs the ground truth in its view
+  // Retrieval at the start of the object (NaN: knowledge off or an empty pool).
   double retrieval_similarity = std::numeric_limits<double>::quiet_NaN();
+  bool retrieval_matched = false;
+  int predicted_group = -1;
+  double l_know = std::numeric_limits<double>::quiet_NaN();  // OPNet after its update
+  // The adaptations run on this object (automatic after the episode, or "Adapt now").
+  std::vector<AdaptReport> adaptations;
 };
 
 // What the rectangle metric says about a step once ground truth exists for it.
@@ -91,6 +98,14 @@ struct WorkbenchSnapshot {
   std::optional<WorldGrasp> chosen_grasp;  // the grasp decided (and executed) this episode
   std::vector<StepScore> step_scores;
   std::vector<ObjectResult> objects;  // finished episodes, in order
+  // Knowledge and adaptation (ETA): what the current object retrieved, the pool, the last update.
+  bool knowledge_available = false;
+  std::string knowledge_unavailable_reason;
+  RetrievalResult retrieval;  // of the current object
+  size_t pool_entries = 0;
+  bool auto_adapt = true;  // adapt GNet after every finished episode (the method)
+  std::optional<AdaptReport> last_adaptation;
+  int adaptations_total = 0;
   std::vector<std::string> step_log;
   EpisodeSummary summary;
   // The live session every step is recorded into (empty: not recording) and the current view's
@@ -122,6 +137,8 @@ struct WorkerCommand {
     kPause,
     kSetSettings,
     kSaveAnnotation,
+    kAdaptNow,      // adapt GNet now on the current episode's pseudo-labels
+    kSetAutoAdapt,  // flag: adapt after every finished episode
     kQuit
   };
   Kind kind = Kind::kQuit;
@@ -129,6 +146,7 @@ struct WorkerCommand {
   int view = 0;                    // kMoveToView
   LoopSettings settings;           // kSetSettings
   AnnotationRequest annotation;    // kSaveAnnotation
+  bool flag = false;               // kSetAutoAdapt
 
   static WorkerCommand Of(Kind kind) {
     WorkerCommand c;
@@ -141,6 +159,10 @@ struct WorkerOptions {
   std::filesystem::path weights;  // GG-CNN weights; empty or missing: the loop is unavailable
   LoopSettings loop_settings;
   std::filesystem::path record_session;  // empty: steps are not recorded
+  std::filesystem::path encoder;  // knowledge encoder; empty or missing: no retrieval / OPNet
+  AdaptSettings adapt;            // test-time adaptation of GNet (SPEC section 7)
+  bool auto_adapt = true;         // adapt after every finished episode, as the method does
+  bool evaluate = true;  // ground truth per object (physics-checked, evaluation only) for accuracy
 };
 
 class SimWorker {
@@ -168,6 +190,9 @@ class SimWorker {
   void ApplyStep(WorkbenchSnapshot& state);
   void Record(const StepRecord& step, WorkbenchSnapshot& state);
   void SaveAnnotation(const AnnotationRequest& request, WorkbenchSnapshot& state);
+  void LoadKnowledge(WorkbenchSnapshot& state);
+  void FinishEpisode(WorkbenchSnapshot& state);
+  void AdaptNow(WorkbenchSnapshot& state);
 
   const sim::ObjectCatalogue catalogue_;
   WorkerOptions options_;
@@ -176,6 +201,12 @@ class SimWorker {
   std::unique_ptr<GraspDetector> detector_;
   std::unique_ptr<Segmenter> segmenter_;
   std::unique_ptr<ExplorationLoop> loop_;
+  std::unique_ptr<KnowledgeModule> knowledge_;
+  bool knowledge_tried_ = false;
+  // The current episode, for pseudo-labels, the knowledge update and the evaluation.
+  std::vector<StepRecord> episode_steps_;
+  std::vector<float> episode_embedding_;
+  Eigen::Isometry3d episode_object_pose_ = Eigen::Isometry3d::Identity();
   std::optional<SessionWriter> session_;
   nlohmann::json session_objects_ = nlohmann::json::array();
 

@@ -242,6 +242,7 @@ class WorkbenchUi {
         {"Space", "run the episode / pause it"},
         {"R", "reset the object (reload the scenario)"},
         {"N", "next object of the catalogue"},
+        {"A", "adapt GNet now on the episode's pseudo-labels"},
         {"F1", "this help"},
         {"3D view", "left drag orbit, right or shift+left drag pan, scroll zoom,"},
         {"", "double-click focus on the surface under the cursor"},
@@ -335,6 +336,10 @@ WorkerOptions MakeWorkerOptions(const WorkbenchOptions& options) {
   WorkerOptions worker;
   worker.weights = options.weights;
   worker.record_session = options.record_session;
+  worker.encoder = options.encoder;
+  worker.auto_adapt = options.auto_adapt;
+  // With an encoder the loop starts where the knowledge module says (the method's default).
+  if (!options.encoder.empty()) worker.loop_settings.strategy = StartStrategy::kKnowledge;
   return worker;
 }
 

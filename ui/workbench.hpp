@@ -14,6 +14,8 @@ namespace eta::ui {
 struct WorkbenchOptions {
   sim::ScenarioSettings scenario;
   std::string weights;  // GG-CNN weights for the loop (empty: the loop is unavailable)
+  std::string encoder;  // knowledge encoder (empty: no retrieval / OPNet)
+  bool auto_adapt = true;  // adapt GNet after every finished object
   bool show_help = false;
   int screenshot_steps = 0;  // loop steps to take before a screenshot
   int width = 1280;

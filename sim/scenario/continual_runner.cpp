@@ -11,7 +11,7 @@
 #include "engine/eval/rectangle_metric.hpp"
 #include "engine/explore/viewpoints.hpp"
 #include "engine/perception/instance_segmenter.hpp"
-#include "sim/truth/antipodal.hpp"
+#include "sim/truth/scenario_truth.hpp"
 
 namespace eta::sim {
 namespace {
@@ -223,14 +223,8 @@ ObjectResult ContinualRunner::RunObject(const std::string& object_name) {
   // Evaluation only: physics-checked antipodal ground truth, projected into the views.
   if (settings_.evaluate) {
     const auto t0 = Clock::now();
-    const auto& object = scenario.scene().object(scenario.object_id());
-    AntipodalSettings antipodal;
-    antipodal.seed = result.seed;
-    antipodal.friction = 1.2 * object.spec.friction;
-    const auto truth =
-        CheckGraspsInPhysics(SampleAntipodalGrasps(*object.spec.mesh, object_pose, antipodal),
-                             object.spec, object_pose, scenario.scene().table(), SimRobotSettings{},
-                             settings_.truth_max_checked, settings_.truth_max_kept);
+    const auto truth = ScenarioTruthGrasps(scenario, result.seed, object_pose,
+                                           {settings_.truth_max_checked, settings_.truth_max_kept});
     result.truth_grasps = static_cast<int>(truth.size());
     bool first = true;
     for (const StepRecord& step : steps) {

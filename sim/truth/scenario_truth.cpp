@@ -4,8 +4,14 @@ namespace eta::sim {
 
 std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,
                                             const ScenarioTruthSettings& settings) {
+  return ScenarioTruthGrasps(scenario, seed, scenario.scene().ObjectPose(scenario.object_id()),
+                             settings);
+}
+
+std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,
+                                            const Eigen::Isometry3d& pose,
+                                            const ScenarioTruthSettings& settings) {
   const auto& object = scenario.scene().object(scenario.object_id());
-  const Eigen::Isometry3d pose = scenario.scene().ObjectPose(scenario.object_id());
   AntipodalSettings antipodal;
   antipodal.seed = seed;
   // Ground truth may assume slightly more friction than the object has: the physics check, not

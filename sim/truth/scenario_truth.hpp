@@ -17,5 +17,10 @@ struct ScenarioTruthSettings {
 
 std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,
                                             const ScenarioTruthSettings& settings = {});
+// The same for the object at `object_pose` (its pose before the episode touched it): the checks
+// run in fresh physics copies, so this may be called after a grasp moved the object.
+std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,
+                                            const Eigen::Isometry3d& object_pose,
+                                            const ScenarioTruthSettings& settings = {});
 
 }  // namespace eta::sim

@@ -15,6 +15,7 @@ namespace {
 // GLFW key codes (Dear ImGui 1.86 indexes KeysDown by the backend's codes; letters are ASCII).
 constexpr int kKeyR = 'R';
 constexpr int kKeyN = 'N';
+constexpr int kKeyA = 'A';
 
 }  // namespace
 
@@ -132,6 +133,50 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
       (keyboard_free && ImGui::IsKeyPressed(kKeyN))) {
     object_index_ = (object_index_ + 1) % static_cast<int>(entries.size());
     LoadObject(snapshot, worker, object_index_);
+  }
+  // Test-time adaptation: automatically after each object (the method), or now, on the pseudo-
+  // labels the episode has so far.
+  ImGui::BeginDisabled(!snapshot.loop_available || snapshot.running);
+  if (ImGui::Button("Adapt now [A]", ImVec2(half, 0)) ||
+      (keyboard_free && !snapshot.running && snapshot.loop_available &&
+       ImGui::IsKeyPressed(kKeyA))) {
+    worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kAdaptNow));
+  }
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  bool auto_adapt = snapshot.auto_adapt;
+  if (ImGui::Checkbox("auto", &auto_adapt)) {
+    WorkerCommand command = WorkerCommand::Of(WorkerCommand::Kind::kSetAutoAdapt);
+    command.flag = auto_adapt;
+    worker.Post(command);
+  }
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("adapt GNet after every finished object");
+  if (snapshot.last_adaptation) {
+    const AdaptReport& a = *snapshot.last_adaptation;
+    if (a.attempted) {
+      ImGui::TextDisabled("adapted #%d: %d labels, L_act %.3f->%.3f%s", snapshot.adaptations_total,
+                          a.labels, a.loss_before, a.loss_after, a.rolled_back ? " undone" : "");
+    } else {
+      ImGui::TextDisabled("adaptation skipped: %s", a.note.c_str());
+    }
+  }
+  if (snapshot.knowledge_available) {
+    const RetrievalResult& r = snapshot.retrieval;
+    if (!r.queried) {
+      ImGui::TextDisabled("pool %zu: no first view", snapshot.pool_entries);
+    } else if (r.entry < 0) {
+      ImGui::TextDisabled("pool empty: new object, o1");
+    } else {
+      ImGui::TextDisabled("pool %zu: %s %.3f -> %s o%d", snapshot.pool_entries,
+                          r.entry_object.c_str(), r.similarity, r.matched ? "start" : "new,",
+                          r.predicted_group + 1);
+    }
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("knowledge pool: the first view's top entry and OPNet's start group");
+  } else {
+    ImGui::TextDisabled("knowledge off");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("%s", snapshot.knowledge_unavailable_reason.c_str());
   }
 
   // The method's parameters: applied when an edit finishes (strategy from the next object).

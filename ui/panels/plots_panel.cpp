@@ -5,81 +5,206 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
+#include "engine/knowledge/knowledge_pool.hpp"
+
 namespace eta::ui {
+namespace {
+
+struct Series {
+  std::vector<float> values;  // NaN: a gap
+  ImU32 colour;
+  const char* label;
+};
+
+// A framed line chart on the window's draw list: several series over a shared y range, an
+// optional dashed threshold, points marked so a one-value series is still visible.
+void DrawLineChart(const char* id, const std::vector<Series>& series, float lo, float hi,
+                   ImVec2 size, const char* empty_text, float threshold = NAN) {
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton(id, size);
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const ImGuiStyle& style = ImGui::GetStyle();
+  draw->AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y),
+                      ImGui::GetColorU32(ImGuiCol_FrameBg), style.FrameRounding);
+  const float pad = style.FramePadding.x;
+  const float x0 = origin.x + pad, x1 = origin.x + size.x - pad;
+  const float y0 = origin.y + pad, y1 = origin.y + size.y - pad;
+  const auto y_of = [&](float v) { return y1 - (y1 - y0) * (v - lo) / std::max(1e-9f, hi - lo); };
+  if (std::isfinite(threshold)) {
+    const float y = y_of(threshold);
+    for (float x = x0; x < x1 - 5; x += 10)
+      draw->AddLine(ImVec2(x, y), ImVec2(x + 5, y), IM_COL32(255, 220, 40, 200), 1.0f);
+  }
+  size_t longest = 0;
+  for (const Series& s : series) longest = std::max(longest, s.values.size());
+  if (longest == 0) {
+    const ImVec2 text = ImGui::CalcTextSize(empty_text);
+    draw->AddText(ImVec2(origin.x + (size.x - text.x) / 2, origin.y + (size.y - text.y) / 2),
+                  ImGui::GetColorU32(ImGuiCol_TextDisabled), empty_text);
+    return;
+  }
+  const float dx = longest > 1 ? (x1 - x0) / static_cast<float>(longest - 1) : 0.0f;
+  for (const Series& s : series) {
+    for (size_t i = 0; i < s.values.size(); ++i) {
+      if (!std::isfinite(s.values[i])) continue;
+      const ImVec2 p(longest > 1 ? x0 + dx * i : (x0 + x1) / 2,
+                     y_of(std::clamp(s.values[i], lo, hi)));
+      draw->AddCircleFilled(p, 2.5f, s.colour);
+      if (i > 0 && std::isfinite(s.values[i - 1])) {
+        const ImVec2 q(x0 + dx * (i - 1), y_of(std::clamp(s.values[i - 1], lo, hi)));
+        draw->AddLine(q, p, s.colour, 1.5f);
+      }
+    }
+  }
+  // Legend, top left.
+  float x = x0 + 2;
+  for (const Series& s : series) {
+    if (s.label == nullptr) continue;
+    draw->AddRectFilled(ImVec2(x, y0 + 4), ImVec2(x + 8, y0 + 12), s.colour);
+    draw->AddText(ImVec2(x + 11, y0), ImGui::GetColorU32(ImGuiCol_Text), s.label);
+    x += 16 + ImGui::CalcTextSize(s.label).x;
+  }
+}
+
+constexpr ImU32 kBlue = IM_COL32(90, 160, 255, 255);
+constexpr ImU32 kGreen = IM_COL32(90, 220, 120, 255);
+constexpr ImU32 kOrange = IM_COL32(255, 150, 60, 255);
+
+}  // namespace
 
 void PlotsPanel::Draw(const WorkbenchSnapshot& snapshot, float width, float height) {
-  const float plot_height = std::max(60.0f, height - 3 * ImGui::GetTextLineHeightWithSpacing());
-  const float column = (width - 2 * ImGui::GetStyle().ItemSpacing.x) / 3;
+  // Five plots side by side, each at least kMinColumn wide; a narrower panel scrolls sideways.
+  constexpr int kColumns = 5;
+  constexpr float kMinColumn = 200.0f;
+  const float scrollbar = ImGui::GetStyle().ScrollbarSize;
+  const float spacing = ImGui::GetStyle().ItemSpacing.x;
+  const float fitted = (width - (kColumns - 1) * spacing) / static_cast<float>(kColumns);
+  const float column = std::max(kMinColumn, fitted);
+  const bool scrolls = fitted < kMinColumn;
+  const float plot_height = std::max(
+      60.0f, height - 3 * ImGui::GetTextLineHeightWithSpacing() - (scrolls ? scrollbar : 0.0f));
+  const ImVec2 size(column, plot_height);
+  ImGui::BeginChild("##plots", ImVec2(width, height), false, ImGuiWindowFlags_HorizontalScrollbar);
 
-  // Best S per view step, with the epsilon threshold as a dashed line.
+  // 1. Best S per view step, with the epsilon threshold.
   ImGui::BeginGroup();
   const double epsilon = snapshot.settings.assess.quality.epsilon;
-  std::vector<float> scores;
+  Series scores{{}, kBlue, nullptr};
   float top = static_cast<float>(epsilon) * 1.5f;
   for (const StepScore& s : snapshot.step_scores) {
-    const float v = std::isfinite(s.best_score) ? static_cast<float>(s.best_score) : 0.0f;
-    scores.push_back(v);
-    top = std::max(top, v * 1.1f);
+    scores.values.push_back(std::isfinite(s.best_score) ? static_cast<float>(s.best_score) : 0.0f);
+    top = std::max(top, scores.values.back() * 1.1f);
   }
   ImGui::Text("best S per step, eps %.2f", epsilon);
-  const ImVec2 origin = ImGui::GetCursorScreenPos();
-  const ImVec2 size(column, plot_height);
-  if (scores.size() == 1) scores.push_back(scores.front());  // PlotLines needs two points
-  ImGui::PlotLines("##S", scores.data(), static_cast<int>(scores.size()), 0,
-                   scores.empty() ? "no view step yet" : nullptr, 0.0f, top, size);
-  const ImGuiStyle& style = ImGui::GetStyle();
-  const float inner_top = origin.y + style.FramePadding.y;
-  const float inner_height = size.y - 2 * style.FramePadding.y;
-  const float y_eps = inner_top + inner_height * (1.0f - static_cast<float>(epsilon) / top);
-  ImDrawList* draw = ImGui::GetWindowDrawList();
-  for (float x = origin.x + style.FramePadding.x; x < origin.x + size.x - 8; x += 10) {
-    draw->AddLine(ImVec2(x, y_eps), ImVec2(x + 5, y_eps), IM_COL32(255, 220, 40, 200), 1.0f);
-  }
+  DrawLineChart("##S", {scores}, 0.0f, top, size, "no view step yet", static_cast<float>(epsilon));
   if (!snapshot.step_scores.empty()) {
     std::string views;
     for (const StepScore& s : snapshot.step_scores) {
-      views += 't';
-      views += std::to_string(s.viewpoint + 1);
-      views += s.grasp ? "* " : " ";
+      views += 't' + std::to_string(s.viewpoint + 1) + (s.grasp ? "* " : " ");
     }
     ImGui::TextDisabled("%s", views.c_str());
   }
   ImGui::EndGroup();
 
-  // EE per object and the cumulative success rate over the object sequence.
-  std::vector<float> ee, success;
-  int successes = 0;
-  for (size_t i = 0; i < snapshot.objects.size(); ++i) {
-    ee.push_back(static_cast<float>(snapshot.objects[i].ee));
-    successes += snapshot.objects[i].grasp_success ? 1 : 0;
-    success.push_back(static_cast<float>(successes) / static_cast<float>(i + 1));
-  }
-  ImGui::SameLine();
-  ImGui::BeginGroup();
+  // 2. EE per object.
+  std::vector<float> ee;
+  for (const ObjectResult& o : snapshot.objects) ee.push_back(static_cast<float>(o.ee));
   double mean_ee = 0.0;
   for (float v : ee) mean_ee += v;
   if (!ee.empty()) mean_ee /= static_cast<double>(ee.size());
+  ImGui::SameLine();
+  ImGui::BeginGroup();
   ImGui::Text("EE per object, mean %.2f", mean_ee);
   ImGui::PlotHistogram("##EE", ee.data(), static_cast<int>(ee.size()), 0,
                        ee.empty() ? "no object finished" : nullptr, 0.0f, 1.0f, size);
   if (ImGui::IsItemHovered() && !snapshot.objects.empty()) {
     ImGui::BeginTooltip();
     for (const ObjectResult& o : snapshot.objects) {
-      ImGui::Text("%-16s SG %2d  EE %.3f  %s", o.object.c_str(), o.views_visited, o.ee,
-                  o.grasp_success ? "grasped" : (o.decided_grasp ? "grasp failed" : "no grasp"));
+      ImGui::Text(
+          "%-16s SG %2d  EE %.3f  %s%s", o.object.c_str(), o.views_visited, o.ee,
+          o.grasp_success ? "grasped" : (o.decided_grasp ? "grasp failed" : "no grasp"),
+          o.evaluated ? (o.rect_correct ? ", rectangle correct" : ", rectangle wrong") : "");
     }
     ImGui::EndTooltip();
   }
   ImGui::EndGroup();
+
+  // 3. Accuracy (rectangle metric; an object without a decided grasp counts as wrong) and
+  // physical success over the sequence, cumulative.
+  Series accuracy{{}, kGreen, "accuracy"}, success{{}, kBlue, "success"};
+  int correct = 0, successes = 0;
+  for (size_t i = 0; i < snapshot.objects.size(); ++i) {
+    correct += snapshot.objects[i].rect_correct ? 1 : 0;
+    successes += snapshot.objects[i].grasp_success ? 1 : 0;
+    accuracy.values.push_back(static_cast<float>(correct) / static_cast<float>(i + 1));
+    success.values.push_back(static_cast<float>(successes) / static_cast<float>(i + 1));
+  }
   ImGui::SameLine();
   ImGui::BeginGroup();
-  ImGui::Text("grasped %d of %zu", successes, snapshot.objects.size());
-  if (success.size() == 1) success.push_back(success.front());
-  ImGui::PlotLines("##success", success.data(), static_cast<int>(success.size()), 0,
-                   success.empty() ? "no object finished" : nullptr, 0.0f, 1.0f, size);
+  ImGui::Text("correct %d, grasped %d of %zu", correct, successes, snapshot.objects.size());
+  DrawLineChart("##accuracy", {accuracy, success}, 0.0f, 1.0f, size, "no object finished");
   ImGui::EndGroup();
+
+  // 4. Losses: L_act per step of the last adaptation; L_know per object in the tooltip.
+  Series act{{}, kOrange, "L_act"};
+  float loss_top = 1e-3f;
+  if (snapshot.last_adaptation) {
+    for (double v : snapshot.last_adaptation->step_losses) {
+      act.values.push_back(static_cast<float>(v));
+      if (std::isfinite(v)) loss_top = std::max(loss_top, static_cast<float>(v) * 1.1f);
+    }
+  }
+  ImGui::SameLine();
+  ImGui::BeginGroup();
+  if (snapshot.last_adaptation && snapshot.last_adaptation->attempted) {
+    ImGui::Text("last adaptation, %zu steps%s", act.values.size(),
+                snapshot.last_adaptation->rolled_back ? " (rolled back)" : "");
+  } else {
+    ImGui::Text("adaptation losses");
+  }
+  DrawLineChart("##losses", {act}, 0.0f, loss_top, size, "no adaptation yet");
+  if (ImGui::IsItemHovered() && !snapshot.objects.empty()) {
+    ImGui::BeginTooltip();
+    for (const ObjectResult& o : snapshot.objects) {
+      const AdaptReport* a = o.adaptations.empty() ? nullptr : &o.adaptations.back();
+      const double l_act = a != nullptr ? KeptLoss(*a) : 0.0;
+      const double l_know = std::isfinite(o.l_know) ? o.l_know : 0.0;
+      ImGui::Text("%-16s L_act %.4f  L_know %.4f  L %.4f%s", o.object.c_str(), l_act, l_know,
+                  l_act + l_know, a != nullptr && a->rolled_back ? "  rolled back" : "");
+    }
+    ImGui::EndTooltip();
+  }
+  ImGui::EndGroup();
+
+  // 5. Retrieval similarity of each object's first view to the pool's top entry.
+  Series similarity{{}, kGreen, nullptr};
+  for (const ObjectResult& o : snapshot.objects)
+    similarity.values.push_back(static_cast<float>(o.retrieval_similarity));
+  ImGui::SameLine();
+  ImGui::BeginGroup();
+  ImGui::Text("retrieval similarity, pool %zu", snapshot.pool_entries);
+  DrawLineChart("##retrieval", {similarity}, 0.0f, 1.0f, size,
+                snapshot.knowledge_available ? "no object finished" : "knowledge off",
+                static_cast<float>(kDefaultNoveltyThreshold));
+  if (ImGui::IsItemHovered() && !snapshot.objects.empty()) {
+    ImGui::BeginTooltip();
+    for (const ObjectResult& o : snapshot.objects) {
+      if (std::isfinite(o.retrieval_similarity)) {
+        ImGui::Text("%-16s %.3f %s", o.object.c_str(), o.retrieval_similarity,
+                    o.retrieval_matched
+                        ? ("matched, start o" + std::to_string(o.predicted_group + 1)).c_str()
+                        : "new object");
+      } else {
+        ImGui::Text("%-16s (empty pool)", o.object.c_str());
+      }
+    }
+    ImGui::EndTooltip();
+  }
+  ImGui::EndGroup();
+  ImGui::EndChild();
 }
 
 }  // namespace eta::ui
