@@ -1,7 +1,9 @@
 // `eta`: the workbench GUI by default, subcommands for headless work.
 #include <malloc.h>
+#include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
@@ -22,9 +24,24 @@ void PrintHelp() {
   std::printf("\n`eta COMMAND --help` shows one command.\n");
 }
 
+// libtorch's OpenMP threads (libgomp) spin ~300 000 rounds after every parallel region before
+// they sleep, so between two GG-CNN passes they steal the cores llvmpipe renders on. 100 000
+// rounds keep them warm within a pass but idle between stages: `eta bench explore`, 10 episodes,
+// quiet machine: step 17.2 ms (render 6.2, detect 10.4) against 19.2-20.1 ms (6.7, 12.0-12.4)
+// with the default, with GG-CNN's forward unchanged. libgomp reads the setting when it is loaded,
+// before main, so the process re-executes itself once with it set (same pid, same arguments);
+// a user's own OMP_WAIT_POLICY or GOMP_SPINCOUNT is left alone.
+void ReexecWithShortOpenMpSpin(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr)
+    return;
+  if (setenv("GOMP_SPINCOUNT", "100000", 0) != 0) return;
+  execv("/proc/self/exe", argv);  // returns only on failure: carry on with the default spin
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  ReexecWithShortOpenMpSpin(argv);
   // Keep freed image buffers in the heap instead of returning them to the kernel: re-faulting
   // fresh pages for every 640x480 frame cost ~7 ms of a 13 ms render pass here (measured), and
   // libtorch's per-call tensors behave the same way.

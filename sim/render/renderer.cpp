@@ -3,6 +3,7 @@
 #include <epoxy/gl.h>
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 #include <string>
 
 #include "engine/core/error.hpp"
@@ -97,7 +98,8 @@ GLuint CompileShader(GLenum type, const char* source, const char* label) {
     char log[2048] = {0};
     glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
     glDeleteShader(shader);
-    Fail(ErrorKind::kRuntime, std::string("shader ") + label, std::string("compile failed: ") + log);
+    Fail(ErrorKind::kRuntime, std::string("shader ") + label,
+         std::string("compile failed: ") + log);
   }
   return shader;
 }
@@ -117,7 +119,8 @@ GLuint LinkProgram(const char* vertex, const char* fragment, const char* label) 
     char log[2048] = {0};
     glGetProgramInfoLog(program, sizeof(log), nullptr, log);
     glDeleteProgram(program);
-    Fail(ErrorKind::kRuntime, std::string("shader program ") + label, std::string("link failed: ") + log);
+    Fail(ErrorKind::kRuntime, std::string("shader program ") + label,
+         std::string("link failed: ") + log);
   }
   return program;
 }
@@ -153,15 +156,16 @@ struct Renderer::Impl {
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
       glFramebufferTexture2D(GL_FRAMEBUFFER, attachment, GL_TEXTURE_2D, *texture, 0);
     };
-    make_texture(&colour_texture, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_COLOR_ATTACHMENT0, GL_LINEAR);
+    make_texture(&colour_texture, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_COLOR_ATTACHMENT0,
+                 GL_LINEAR);
     make_texture(&depth_texture, GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT, GL_FLOAT,
                  GL_DEPTH_ATTACHMENT, GL_NEAREST);
     const GLenum buffers[] = {GL_COLOR_ATTACHMENT0};
     glDrawBuffers(1, buffers);
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
-      Fail(ErrorKind::kResource, "renderer", "offscreen framebuffer incomplete (status 0x" +
-                                                 std::to_string(status) + ")");
+      Fail(ErrorKind::kResource, "renderer",
+           "offscreen framebuffer incomplete (status 0x" + std::to_string(status) + ")");
     }
     target_width = width;
     target_height = height;
@@ -219,12 +223,13 @@ struct Renderer::Impl {
                 scale_loc = loc("u_pattern_scale");
     for (const DrawItem& item : items) {
       if (id_in_alpha && item.instance_id > 255) {
-        Fail(ErrorKind::kResource, "renderer", "instance id " + std::to_string(item.instance_id) +
-                                                   " above 255 (ids are 8-bit per view)");
+        Fail(ErrorKind::kResource, "renderer",
+             "instance id " + std::to_string(item.instance_id) +
+                 " above 255 (ids are 8-bit per view)");
       }
       if (item.mesh < 0 || item.mesh >= static_cast<int>(meshes.size())) {
-        Fail(ErrorKind::kInvalid, "renderer", "draw item names unknown mesh handle " +
-                                                  std::to_string(item.mesh));
+        Fail(ErrorKind::kInvalid, "renderer",
+             "draw item names unknown mesh handle " + std::to_string(item.mesh));
       }
       const GpuMesh& mesh = meshes[item.mesh];
       glUniformMatrix4fv(model_loc, 1, GL_FALSE, item.model.data());
@@ -247,7 +252,7 @@ struct Renderer::Impl {
       for (const LineBatch& batch : lines) {
         if (batch.points.size() < 2) continue;
         glUniform3fv(glGetUniformLocation(line_program, "u_colour"), 1, batch.colour.data());
-      glUniform1i(glGetUniformLocation(line_program, "u_id_in_alpha"), id_in_alpha ? 1 : 0);
+        glUniform1i(glGetUniformLocation(line_program, "u_id_in_alpha"), id_in_alpha ? 1 : 0);
         glBufferData(GL_ARRAY_BUFFER, batch.points.size() * sizeof(Eigen::Vector3f),
                      batch.points.data(), GL_STREAM_DRAW);
         glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(batch.points.size() / 2 * 2));
@@ -288,9 +293,9 @@ int Renderer::UploadMesh(const TriangleMesh& mesh, const std::string& name) {
   std::vector<float> vertices;
   vertices.reserve(mesh.positions.size() * 6);
   for (size_t i = 0; i < mesh.positions.size(); ++i) {
-    vertices.insert(vertices.end(), {mesh.positions[i].x(), mesh.positions[i].y(),
-                                     mesh.positions[i].z(), mesh.normals[i].x(),
-                                     mesh.normals[i].y(), mesh.normals[i].z()});
+    vertices.insert(vertices.end(),
+                    {mesh.positions[i].x(), mesh.positions[i].y(), mesh.positions[i].z(),
+                     mesh.normals[i].x(), mesh.normals[i].y(), mesh.normals[i].z()});
   }
   GpuMesh gpu;
   gpu.index_count = static_cast<GLsizei>(mesh.indices.size());
@@ -326,14 +331,18 @@ RenderImages Renderer::Render(const std::vector<DrawItem>& items, const RenderRe
     glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, impl_->depth_scratch.data());
     out.depth.create(h, w, CV_32FC1);
     const double n = request.near_m, f = request.far_m;
-    for (int row = 0; row < h; ++row) {
-      const float* src = impl_->depth_scratch.data() + static_cast<size_t>(h - 1 - row) * w;
-      float* dst = out.depth.ptr<float>(row);
-      for (int col = 0; col < w; ++col) {
-        const double d = src[col];
-        dst[col] = d >= 1.0 ? 0.0f : static_cast<float>(LinearizeDepth(d, n, f));
+    const float* scratch = impl_->depth_scratch.data();
+    // Rows are independent: linearise them on every core (llvmpipe is idle while we read back).
+    cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+      for (int row = rows.start; row < rows.end; ++row) {
+        const float* src = scratch + static_cast<size_t>(h - 1 - row) * w;
+        float* dst = out.depth.ptr<float>(row);
+        for (int col = 0; col < w; ++col) {
+          const double d = src[col];
+          dst[col] = d >= 1.0 ? 0.0f : static_cast<float>(LinearizeDepth(d, n, f));
+        }
       }
-    }
+    });
   }
   // One RGBA8 read (the format Mesa copies without conversion) gives colour and ids; one pass
   // splits them and flips the rows.
@@ -342,21 +351,24 @@ RenderImages Renderer::Render(const std::vector<DrawItem>& items, const RenderRe
     glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, impl_->rgba_scratch.data);
     if (request.read_rgb) out.rgb.create(h, w, CV_8UC3);
     if (request.read_ids) out.instance_ids.create(h, w, CV_32SC1);
-    for (int row = 0; row < h; ++row) {
-      const uint8_t* src = impl_->rgba_scratch.ptr<uint8_t>(h - 1 - row);
-      if (request.read_rgb) {
-        uint8_t* dst = out.rgb.ptr<uint8_t>(row);
-        for (int col = 0; col < w; ++col) {
-          dst[3 * col] = src[4 * col];
-          dst[3 * col + 1] = src[4 * col + 1];
-          dst[3 * col + 2] = src[4 * col + 2];
+    const cv::Mat& rgba = impl_->rgba_scratch;
+    cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+      for (int row = rows.start; row < rows.end; ++row) {
+        const uint8_t* src = rgba.ptr<uint8_t>(h - 1 - row);
+        if (request.read_rgb) {
+          uint8_t* dst = out.rgb.ptr<uint8_t>(row);
+          for (int col = 0; col < w; ++col) {
+            dst[3 * col] = src[4 * col];
+            dst[3 * col + 1] = src[4 * col + 1];
+            dst[3 * col + 2] = src[4 * col + 2];
+          }
+        }
+        if (request.read_ids) {
+          int32_t* ids = out.instance_ids.ptr<int32_t>(row);
+          for (int col = 0; col < w; ++col) ids[col] = src[4 * col + 3];
         }
       }
-      if (request.read_ids) {
-        int32_t* ids = out.instance_ids.ptr<int32_t>(row);
-        for (int col = 0; col < w; ++col) ids[col] = src[4 * col + 3];
-      }
-    }
+    });
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   return out;

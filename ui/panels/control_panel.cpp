@@ -57,14 +57,15 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
     settings_initialised_ = true;
   }
 
-  // Robot backend: the loop only sees the Robot interface; the real-robot backend is another
-  // issue, so the simulated one is the only one that can be active here.
+  // Robot backend: the loop only sees the Robot interface. The ROS 1 backend (sim/ros) drives the
+  // same loop headless (eta explore --robot ros); its dry-run confirmations and STOP are not
+  // wired into the workbench yet, so the simulated backend is the only one selectable here.
   ImGui::SetNextItemWidth(-70);
   const char* backends[] = {"simulated (Bullet)", "ROS robot"};
   if (ImGui::BeginCombo("backend", backends[backend_])) {
     ImGui::Selectable(backends[0], backend_ == 0);
     ImGui::BeginDisabled(true);
-    ImGui::Selectable("ROS robot (not in this build)", false);
+    ImGui::Selectable("ROS robot (headless only: eta explore --robot ros)", false);
     ImGui::EndDisabled();
     ImGui::EndCombo();
   }
