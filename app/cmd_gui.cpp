@@ -94,6 +94,7 @@ int RunGui(Args& args) {
   const bool no_record = args.Flag("--no-record");
   const auto layout = args.Value("--layout");
   const double measure = args.Double("--measure", 0.0);
+  const double max_fps_running = args.Double("--max-fps-running", 30.0);
   const auto catalogue = LoadCatalogue(args);
   ui::WorkbenchOptions options = ReadWorkbenchOptions(args, catalogue);
   args.Finish();
@@ -111,6 +112,9 @@ int RunGui(Args& args) {
   if (options.record_session.empty() && !no_record) options.record_session = DefaultRecordDir();
   options.layout_file = layout ? std::filesystem::path(*layout) : DefaultLayoutFile();
   options.measure_seconds = measure;
+  if (!(max_fps_running >= 0.0 && max_fps_running <= 1000.0))
+    Fail(ErrorKind::kInvalid, "--max-fps-running", "expected 0 (uncapped) .. 1000");
+  options.max_fps_running = max_fps_running;
   if (!options.record_session.empty()) {
     std::printf("recording the live run into %s\n", options.record_session.string().c_str());
   }

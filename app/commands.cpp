@@ -7,7 +7,7 @@ const std::vector<Command>& AllCommands() {
       {"gui",
        "[--weights W] [--encoder E | --no-knowledge] [--no-adapt] [--record DIR | --no-record] "
        "[--session DIR [--step N]] [--layout FILE] "
-       "[--measure SECONDS] [--screenshot FILE.png [--steps N] [--help-overlay] "
+       "[--measure SECONDS] [--max-fps-running 30] [--screenshot FILE.png [--steps N] [--help-overlay] "
        "[--camera-tab views|annotate] [--annotator A] [--tab plots|log|sessions]] [--size WxH] "
        "[--object NAME] [--domain source|target]",
        "the workbench window (the default); --screenshot draws it offscreen into a PNG", RunGui},

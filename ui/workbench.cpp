@@ -381,7 +381,16 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
     const auto seconds = [&] {
       return std::chrono::duration<double>(Clock::now() - phase_start).count();
     };
+    Clock::time_point frame_start = Clock::now();
     while (!window.ShouldClose()) {
+      // Frame cap while the loop runs (not while measuring the idle and orbit rates).
+      const auto latest = worker.Latest();
+      if (latest->running && options.max_fps_running > 0 && (!measuring || phase == Phase::kRun)) {
+        std::this_thread::sleep_until(
+            frame_start + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(1.0 / options.max_fps_running)));
+      }
+      frame_start = Clock::now();
       if (!measuring && !worker.Busy() && !ImGui::IsAnyMouseDown()) {
         // Nothing moves by itself: wait for input (or the next replay tick) instead of spinning,
         // so the worker and the rest of the machine keep the CPU.
@@ -470,10 +479,10 @@ int RunWorkbenchWindow(const sim::ObjectCatalogue& catalogue, const WorkbenchOpt
       if (phase == Phase::kDone) {
         std::printf(
             "workbench %dx%d: idle %.1f fps (%.1f ms process CPU per frame), orbiting %.1f fps "
-            "(%.1f ms), running %.1f fps with %.2f loop steps/s (%.0f ms process CPU per step, "
-            "UI frames included)\n",
-            w, h, idle_fps, idle_cpu_ms, orbit_fps, orbit_cpu_ms, run_fps, run_steps_per_s,
-            run_cpu_ms_per_step);
+            "(%.1f ms), running %.1f fps (cap %.0f) with %.2f loop steps/s including object "
+            "reloads, %.2f within runs (%.0f ms process CPU per step, UI frames included)\n",
+            w, h, idle_fps, idle_cpu_ms, orbit_fps, orbit_cpu_ms, run_fps, options.max_fps_running,
+            run_steps_per_s, snapshot->steps_per_second, run_cpu_ms_per_step);
         std::fflush(stdout);
         break;
       }

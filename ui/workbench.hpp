@@ -35,6 +35,9 @@ struct WorkbenchOptions {
   // > 0: the window measures itself for this many seconds per phase (idle with the overlays of two
   // loop steps, orbiting the 3D view every frame, running the loop), prints the figures and exits.
   double measure_seconds = 0.0;
+  // While the loop runs the UI draws at most this many frames per second (0: uncapped): on two
+  // cores every UI frame llvmpipe rasterises is CPU the loop's worker does not get.
+  double max_fps_running = 30.0;
 };
 
 // Opens a window (needs a display) and runs until it is closed. Returns the process exit code.

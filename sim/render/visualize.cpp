@@ -27,12 +27,15 @@ cv::Mat ColouriseDepth(const cv::Mat& depth, double min_m, double max_m, bool sc
   if (scale_bar) {
     const int bar_width = 14, margin = 8, top = 24, bottom = depth.rows - 24;
     const int x0 = depth.cols - bar_width - margin - 48;
+    // One colour-map call for the whole bar: OpenCV rebuilds its lookup table on every call,
+    // which per bar row cost more than the rest of the frame's visualisation.
+    cv::Mat ramp(256, 1, CV_8U), palette;
+    for (int v = 0; v < 256; ++v) ramp.at<uint8_t>(v) = static_cast<uint8_t>(v);
+    cv::applyColorMap(ramp, palette, cv::COLORMAP_TURBO);
     for (int y = top; y < bottom; ++y) {
       const double t = 1.0 - static_cast<double>(y - top) / (bottom - top - 1);  // top = far
-      cv::Mat one(1, 1, CV_8U, cv::Scalar(static_cast<int>(std::lround(255 * (1 - t)))));
-      cv::Mat colour;
-      cv::applyColorMap(one, colour, cv::COLORMAP_TURBO);
-      cv::line(bgr, {x0, y}, {x0 + bar_width, y}, cv::Scalar(colour.at<cv::Vec3b>(0)), 1);
+      const auto level = static_cast<int>(std::lround(255 * (1 - t)));
+      cv::line(bgr, {x0, y}, {x0 + bar_width, y}, cv::Scalar(palette.at<cv::Vec3b>(level)), 1);
     }
     cv::rectangle(bgr, {x0, top}, {x0 + bar_width, bottom}, cv::Scalar(255, 255, 255), 1);
     char label[32];
