@@ -66,12 +66,14 @@ const std::vector<Command>& AllCommands() {
       {"bench table",
        "--out DIR [--setting cross-domain|same-domain|both] [--objects 27] [--seed S|0-9] "
        "[--methods baseline,finetune-gt,...] [--shard I/N] [--weights W] "
-       "[--same-domain-weights W] [--encoder E] [--width-range paper|gripper] [--json]",
+       "[--same-domain-weights W] [--encoder E] [--width-range paper|gripper] "
+       "[--gripper 2f85|2f140] [--json]",
        "the paper's main tables in simulation: accuracy, delta over the baseline, grasp success",
        RunBenchTable},
       {"bench ablation",
        "--kind strategies|epsilon|revisit --out DIR [--setting cross-domain|same-domain|both] "
-       "[--objects 27] [--seed S|0-9] [--values a,b] [--shard I/N] [--json]",
+       "[--objects 27] [--seed S|0-9] [--values a,b] [--shard I/N] [--weights W] "
+       "[--width-range paper|gripper] [--gripper 2f85|2f140] [--json]",
        "the paper's ablations: start strategy (accuracy, EE), threshold epsilon, first vs second "
        "visit",
        RunBenchAblation},
