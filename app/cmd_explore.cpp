@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/commands.hpp"
 #include "app/robot_backend.hpp"
@@ -20,14 +20,12 @@
 #include "engine/perception/instance_segmenter.hpp"
 #include "engine/session/session.hpp"
 #include "sim/gl/context.hpp"
-#include "sim/truth/antipodal.hpp"
+#include "sim/truth/scenario_truth.hpp"
 
 namespace eta::app {
 namespace {
 
-std::filesystem::path DefaultWeights() {
-  return DefaultModelPath("ggcnn_source.pt");
-}
+std::filesystem::path DefaultWeights() { return DefaultModelPath("ggcnn_source.pt"); }
 
 }  // namespace
 
@@ -43,6 +41,7 @@ int RunExplore(Args& args) {
   const bool json = args.Flag("--json");
   const bool no_execute = args.Flag("--no-execute");
   const auto session_dir = args.Value("--session");
+  const bool resume = args.Flag("--resume");
   const RobotBackendOptions robot_options = ReadRobotBackendOptions(args);
   const bool adapt = args.Flag("--adapt");
   AdaptSettings adapt_settings;
@@ -55,6 +54,8 @@ int RunExplore(Args& args) {
   args.Finish();
   settings.execute_grasp = !no_execute;
   settings.assess.Validate();
+  if (resume && !session_dir)
+    Fail(ErrorKind::kInvalid, "--resume", "needs --session DIR (the session to continue)");
   if (!std::filesystem::exists(weights)) {
     Fail(ErrorKind::kNotFound, weights.string(),
          "GG-CNN weights not found; pass --weights FILE (a project checkpoint or a PyTorch "
@@ -75,26 +76,20 @@ int RunExplore(Args& args) {
                    backend.target.value_or(scenario.ObjectCentre()), knowledge_group);
 
   // Ground truth before anything touches the object: antipodal grasps that held in physics.
-  const auto& object = scenario.scene().object(scenario.object_id());
-  const Eigen::Isometry3d object_pose = scenario.scene().ObjectPose(scenario.object_id());
-  sim::AntipodalSettings antipodal;
-  antipodal.seed = scenario_settings.seed;
-  antipodal.friction = 1.2 * object.spec.friction;
-  const auto truth =
-      !backend.simulated()
-          ? std::vector<sim::TruthGrasp>{}  // a real cell has no simulator ground truth
-          : sim::CheckGraspsInPhysics(
-                sim::SampleAntipodalGrasps(*object.spec.mesh, object_pose, antipodal), object.spec,
-                object_pose, scenario.scene().table(), sim::SimRobotSettings{}, 16, 10);
+  const auto truth = !backend.simulated()
+                         ? std::vector<sim::TruthGrasp>{}  // a real cell has no simulator truth
+                         : sim::ScenarioTruthGrasps(scenario, scenario_settings.seed);
 
   if (!json) {
-    std::printf("object %s (%s), %s domain, strategy %s, epsilon %.2f, seed %llu, %zu ground-truth grasps\n",
-                scenario.object().name.c_str(), scenario.object().category.c_str(),
-                std::string(sim::ToString(scenario_settings.domain)).c_str(),
-                std::string(ToString(settings.strategy)).c_str(), settings.assess.quality.epsilon,
-                static_cast<unsigned long long>(settings.seed), truth.size());
-    std::printf("%4s %5s %4s %5s %6s %5s %8s  %s\n", "step", "view", "obs", "cands", "kept", "best S",
-                "ms", "decision");
+    std::printf(
+        "object %s (%s), %s domain, strategy %s, epsilon %.2f, seed %llu, %zu ground-truth "
+        "grasps\n",
+        scenario.object().name.c_str(), scenario.object().category.c_str(),
+        std::string(sim::ToString(scenario_settings.domain)).c_str(),
+        std::string(ToString(settings.strategy)).c_str(), settings.assess.quality.epsilon,
+        static_cast<unsigned long long>(settings.seed), truth.size());
+    std::printf("%4s %5s %4s %5s %6s %5s %8s  %s\n", "step", "view", "obs", "cands", "kept",
+                "best S", "ms", "decision");
   }
   // Every step goes to the session as it happens (crash-safe: a kill loses at most that step).
   std::optional<SessionWriter> session;
@@ -104,17 +99,36 @@ int RunExplore(Args& args) {
     info.seed = scenario_settings.seed;
     info.name = "explore " + scenario.object().name;
     info.models = {{"gnet", weights.filename().string()}};
-    session.emplace(SessionWriter::Create(*session_dir, info));
+    session.emplace(resume ? SessionWriter::Resume(*session_dir)
+                           : SessionWriter::Create(*session_dir, info));
   }
+  // --resume: the loop is deterministic for a seed, so the steps already on disk are run again
+  // (not rewritten) to bring robot and loop to where the run stopped; each must equal its
+  // recorded step, otherwise the session came from other settings, weights or seed.
+  const int recorded_steps = session && resume ? session->next_step() : 0;
+  std::optional<SessionReader> recorded;
+  if (recorded_steps > 0) recorded.emplace(SessionReader::Open(*session_dir));
+
   bool rect_correct = false;
   std::vector<double> perception_ms;
   std::vector<StepRecord> records;  // kept for adaptation after the object
+  int replayed = 0;                 // recorded steps run again under --resume
   while (!loop.done()) {
     records.push_back(loop.Step());
     const StepRecord& step = records.back();
-    if (session) {
-      if (!step.frame.rgb.empty()) {
-        session->AppendStep(SessionStepData(step, scenario.object().name));
+    if (session && !step.frame.rgb.empty()) {
+      StepData data = SessionStepData(step, scenario.object().name);
+      if (replayed < recorded_steps) {
+        const StepData on_disk = recorded->LoadStep(replayed);
+        if (on_disk.summary != data.summary || on_disk.candidates != data.candidates) {
+          Fail(ErrorKind::kInvalid, *session_dir,
+               "--resume: step " + std::to_string(replayed) +
+                   " on disk differs from the same step run again; the session was recorded "
+                   "with other settings, weights or seed (nothing was written)");
+        }
+        ++replayed;
+      } else {
+        session->AppendStep(data);
       }
     }
     if (step.kind == StepKind::kView && step.reachable) {
@@ -126,15 +140,17 @@ int RunExplore(Args& args) {
         if (!c.kept) ++drops[c.drop_reason.substr(0, c.drop_reason.find(':'))];
       }
       std::string why;
-      for (const auto& [reason, count] : drops) why += (why.empty() ? "" : ", ") + std::to_string(count) + " " + reason;
+      for (const auto& [reason, count] : drops)
+        why += (why.empty() ? "" : ", ") + std::to_string(count) + " " + reason;
       if (step.decision.action == ViewAction::kGrasp) {
-        const auto rectangles = sim::ProjectTruthGrasps(truth, step.frame.intrinsics, step.frame.pose);
+        const auto rectangles =
+            sim::ProjectTruthGrasps(truth, step.frame.intrinsics, step.frame.pose);
         rect_correct = MatchGrasp(step.decision.best_candidate()->grasp, rectangles).correct;
       }
       if (!json) {
         std::printf("%4d    t%-2d  o%-2d %5zu %6d %6.2f %8.1f  %-8s %s\n", step.index,
-                    step.viewpoint + 1, step.group + 1, step.decision.candidates.size(),
-                    kept, std::isfinite(step.decision.best_score) ? step.decision.best_score : 0.0,
+                    step.viewpoint + 1, step.group + 1, step.decision.candidates.size(), kept,
+                    std::isfinite(step.decision.best_score) ? step.decision.best_score : 0.0,
                     step.timings.perception_ms(), ToString(step.decision.action),
                     why.empty() ? "" : ("dropped: " + why).c_str());
       }
@@ -149,10 +165,7 @@ int RunExplore(Args& args) {
   result["ground_truth_grasps"] = truth.size();
   if (adapt) {
     // After the object, GNet (frozen while exploring) is fine-tuned on the accepted candidates.
-    const auto views = CollectPseudoLabels(records, adapt_settings.views, adapt_settings.max_labels_per_view);
-    const auto samples = MakePseudoLabelSamples(views, detector.network().info().input_channels);
-    AdaptReport report = AdaptGnet(detector.network(), samples, {}, adapt_settings);
-    for (const auto& v : views) report.labels += static_cast<int>(v.labels.size());
+    const AdaptReport report = AdaptOnEpisode(detector.network(), records, {}, adapt_settings);
     result["adapt"] = ToJson(report);
     result["adapt_settings"] = ToJson(adapt_settings);
     if (session && report.attempted && !report.rolled_back) {
@@ -162,10 +175,12 @@ int RunExplore(Args& args) {
     }
     if (!json) {
       if (report.attempted) {
-        std::printf("adapted (%s-view): %d views, %d pseudo-labels, %d steps, L_act %.5f -> %.5f, %.0f ms%s\n",
-                    ToString(adapt_settings.views), report.views, report.labels, report.steps,
-                    report.loss_before, report.loss_after, report.ms,
-                    report.rolled_back ? (", rolled back: " + report.note).c_str() : "");
+        std::printf(
+            "adapted (%s-view): %d views, %d pseudo-labels, %d steps, L_act %.5f -> %.5f, %.0f "
+            "ms%s\n",
+            ToString(adapt_settings.views), report.views, report.labels, report.steps,
+            report.loss_before, report.loss_after, report.ms,
+            report.rolled_back ? (", rolled back: " + report.note).c_str() : "");
       } else {
         std::printf("not adapted: %s\n", report.note.c_str());
       }
@@ -173,9 +188,10 @@ int RunExplore(Args& args) {
   }
   if (session) session->SetObjects(nlohmann::json::array({result}));
   if (!json) {
-    std::printf("SG = %d, EE = %.3f, decided grasp: %s, physical success: %s, rectangle metric: %s\n",
-                summary.views_visited, summary.ee(), summary.decided_grasp ? "yes" : "no",
-                summary.grasp_success ? "yes" : "no", rect_correct ? "correct" : "wrong");
+    std::printf(
+        "SG = %d, EE = %.3f, decided grasp: %s, physical success: %s, rectangle metric: %s\n",
+        summary.views_visited, summary.ee(), summary.decided_grasp ? "yes" : "no",
+        summary.grasp_success ? "yes" : "no", rect_correct ? "correct" : "wrong");
   }
   std::printf("%s\n", result.dump().c_str());
   return 0;

@@ -33,7 +33,8 @@ const std::vector<Command>& AllCommands() {
       {"explore",
        "--object NAME [--strategy SE|RV|RO|SO|knowledge] [--epsilon 4] [--seed S] [--weights W] "
        "[--robot sim|ros [--config FILE] [--confirm-all]] "
-       "[--session DIR] [--json] [--adapt [--views single|multi] [--lr 0.001] [--adapt-steps 10] "
+       "[--session DIR [--resume]] [--json] [--adapt [--views single|multi] [--lr 0.001] "
+       "[--adapt-steps 10] "
        "[--trainable heads|decoder|all]]",
        "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
       {"bench explore", "[--episodes N] [--object NAME] [--weights W] [--json]",

@@ -2,7 +2,8 @@
 // (several seeds: during start-up, while a step is being written, between steps), then the session
 // is reopened. It must open, every step on disk must load completely and equal the same step of
 // an uninterrupted run (same seed: the loop is deterministic), and steps must be 0..n-1 with no
-// gap: at most the step in flight is missing.
+// gap: at most the step in flight is missing. `eta explore --resume` then completes each killed
+// session into the uninterrupted run's steps.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -28,10 +29,11 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kObject = "mug";
 
-pid_t SpawnExplore(const fs::path& session, const fs::path& weights) {
-  const std::vector<std::string> args = {
+pid_t SpawnExplore(const fs::path& session, const fs::path& weights, bool resume = false) {
+  std::vector<std::string> args = {
       ETA_BINARY,  "explore",        "--object",  kObject,          "--seed",       "5",
       "--weights", weights.string(), "--session", session.string(), "--no-execute", "--json"};
+  if (resume) args.push_back("--resume");
   std::vector<char*> argv;
   for (const auto& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
   argv.push_back(nullptr);
@@ -144,11 +146,25 @@ TEST_F(ExploreKill, KilledAtRandomPointsLosesAtMostTheStepInFlight) {
       EXPECT_EQ(step.candidates, reference_.candidates[static_cast<size_t>(i)]) << "step " << i;
     }
     // The session resumes: unfinished writes are cleaned up and steps continue after the last.
-    SessionWriter writer = SessionWriter::Resume(session);
-    EXPECT_EQ(writer.next_step(), on_disk);
-    for (const auto& ignored : writer.ignored()) {
-      EXPECT_NE(ignored.reason.find("unfinished"), std::string::npos)
-          << ignored.path << ": " << ignored.reason;
+    {
+      SessionWriter writer = SessionWriter::Resume(session);
+      EXPECT_EQ(writer.next_step(), on_disk);
+      for (const auto& ignored : writer.ignored()) {
+        EXPECT_NE(ignored.reason.find("unfinished"), std::string::npos)
+            << ignored.path << ": " << ignored.reason;
+      }
+    }
+    // `eta explore --resume` finishes the run: afterwards the session equals the uninterrupted
+    // one step for step (the recorded steps are run again and checked, not rewritten).
+    const pid_t resumed = SpawnExplore(session, weights_, /*resume=*/true);
+    ::waitpid(resumed, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "eta explore --resume failed";
+    const SessionReader completed = SessionReader::Open(session);
+    ASSERT_EQ(static_cast<int>(completed.steps().size()), total);
+    for (int i = 0; i < total; ++i) {
+      const StepData step = completed.LoadStep(i);
+      EXPECT_EQ(step.summary, reference_.summaries[static_cast<size_t>(i)]) << "step " << i;
+      EXPECT_EQ(step.candidates, reference_.candidates[static_cast<size_t>(i)]) << "step " << i;
     }
   }
   EXPECT_GE(kills_with_steps, 3) << "too few kills landed while steps were being recorded";
