@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "app/commands.hpp"
+#include "app/robot_backend.hpp"
 #include "app/run_options.hpp"
 #include "app/scene_options.hpp"
 #include "app/workbench_options.hpp"
@@ -55,6 +56,20 @@ ui::WorkbenchOptions ReadWorkbenchOptions(Args& args, const sim::ObjectCatalogue
                         ? std::string()
                         : args.ValueOr("--encoder", DefaultModelPath(kDefaultEncoderFile).string());
   options.auto_adapt = !args.Flag("--no-adapt");
+  // The backend switch's real robot: the ROS 1 backend, configured like `eta explore --robot ros
+  // --config FILE`; it connects only when the operator switches to it.
+  const auto ros_config = args.Value("--ros-config");
+  if (RosBackendBuilt()) {
+    RobotBackendOptions ros;
+    ros.kind = "ros";
+    if (ros_config) ros.config = *ros_config;
+    options.real_robot = [ros](sim::Scenario& scenario) {
+      return MakeRobotBackend(ros, scenario, nullptr);
+    };
+  } else if (ros_config) {
+    Fail(ErrorKind::kUnsupported, "--ros-config",
+         "this build has no ROS 1 backend (ETA_WITH_ROS=OFF or the ROS packages were missing)");
+  }
   options.screenshot_steps = args.Int("--steps", 0);
   options.show_help = args.Flag("--help-overlay");
   if (const auto dir = args.Value("--session")) options.session = *dir;

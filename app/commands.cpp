@@ -5,7 +5,8 @@ namespace eta::app {
 const std::vector<Command>& AllCommands() {
   static const std::vector<Command> commands = {
       {"gui",
-       "[--weights W] [--encoder E | --no-knowledge] [--no-adapt] [--record DIR | --no-record] "
+       "[--weights W] [--encoder E | --no-knowledge] [--no-adapt] [--ros-config FILE] "
+       "[--record DIR | --no-record] "
        "[--session DIR [--step N]] [--layout FILE] "
        "[--measure SECONDS] [--max-fps-running 30] [--screenshot FILE.png [--steps N] [--help-overlay] "
        "[--camera-tab views|annotate] [--annotator A] [--tab plots|log|sessions]] [--size WxH] "

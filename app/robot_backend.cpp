@@ -44,18 +44,39 @@ struct RealRobot {
   std::unique_ptr<ros1::RosRobot> robot;
 };
 
-void PrintPreview(const ros1::MotionPreview& preview) {
-  std::fprintf(stderr, "dry run: %s (speed scaling %.2f)\n", preview.what.c_str(),
-               preview.speed_scaling);
+// The preview as text: what moves, then one line per pose (TCP, approach, joints).
+std::string DescribePreview(const ros1::MotionPreview& preview) {
+  char line[256];
+  std::snprintf(line, sizeof(line), "dry run: %s (speed scaling %.2f)\n", preview.what.c_str(),
+                preview.speed_scaling);
+  std::string text = line;
   for (const auto& p : preview.poses) {
     const Eigen::Vector3d t = p.tcp_in_world.translation();
     const Eigen::Vector3d z = p.tcp_in_world.linear().col(2);
-    std::fprintf(stderr,
-                 "  %-10s TCP (%.3f, %.3f, %.3f) m, approach (%.2f, %.2f, %.2f), joints [%.3f %.3f "
-                 "%.3f %.3f %.3f %.3f] rad\n",
-                 p.label.c_str(), t.x(), t.y(), t.z(), z.x(), z.y(), z.z(), p.joints[0],
-                 p.joints[1], p.joints[2], p.joints[3], p.joints[4], p.joints[5]);
+    std::snprintf(
+        line, sizeof(line),
+        "  %-10s TCP (%.3f, %.3f, %.3f) m, approach (%.2f, %.2f, %.2f), joints [%.3f %.3f "
+        "%.3f %.3f %.3f %.3f] rad\n",
+        p.label.c_str(), t.x(), t.y(), t.z(), z.x(), z.y(), z.z(), p.joints[0], p.joints[1],
+        p.joints[2], p.joints[3], p.joints[4], p.joints[5]);
+    text += line;
   }
+  return text;
+}
+
+void PrintPreview(const ros1::MotionPreview& preview) {
+  std::fputs(DescribePreview(preview).c_str(), stderr);
+}
+
+std::string DescribeStatus(const ros1::RosRobotStatus& status) {
+  const char* state = status.state == ros1::InterlockState::kClear     ? "clear"
+                      : status.state == ros1::InterlockState::kStopped ? "STOPPED"
+                                                                       : "paused";
+  char line[256];
+  std::snprintf(line, sizeof(line), "%s%s%s (silent: camera %.2f s, arm %.2f s, gripper %.2f s)",
+                state, status.message.empty() ? "" : ": ", status.message.c_str(),
+                status.camera_silent_s, status.arm_silent_s, status.gripper_silent_s);
+  return line;
 }
 
 ros1::PreviewHook HeadlessPreview(bool confirm_all, ros1::RosRobot* robot) {
@@ -132,6 +153,16 @@ RobotBackend MakeRobotBackend(const RobotBackendOptions& options, sim::Scenario&
   backend.reachability = std::make_shared<IkReachability>(robot->gate().arm());
   backend.segmenter = std::make_unique<DepthPlaneSegmenter>();
   backend.target = config.target;
+  OperatorControls controls;
+  controls.stop = [robot] { robot->Stop(); };
+  controls.resume = [robot] { robot->Resume(); };
+  controls.status = [robot] { return DescribeStatus(robot->status()); };
+  controls.set_confirmation = [robot](std::function<bool(const std::string&)> ask) {
+    robot->set_preview_hook([ask = std::move(ask)](const ros1::MotionPreview& preview) {
+      return ask(DescribePreview(preview));
+    });
+  };
+  backend.controls = std::move(controls);
   backend.owned = std::move(real);
   return backend;
 #else
@@ -139,6 +170,14 @@ RobotBackend MakeRobotBackend(const RobotBackendOptions& options, sim::Scenario&
   Fail(ErrorKind::kUnsupported, "--robot ros",
        "this build has no ROS 1 backend (ETA_WITH_ROS=OFF or the ROS packages were missing); run "
        "scripts/setup and rebuild");
+#endif
+}
+
+bool RosBackendBuilt() {
+#ifdef ETA_HAVE_ROS
+  return true;
+#else
+  return false;
 #endif
 }
 

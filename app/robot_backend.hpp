@@ -13,9 +13,7 @@
 #include <string>
 
 #include "app/args.hpp"
-#include "engine/assess/reachability.hpp"
-#include "engine/perception/segmenter.hpp"
-#include "engine/robot.hpp"
+#include "engine/robot_binding.hpp"
 #include "sim/scenario/scenario.hpp"
 
 namespace eta::app {
@@ -31,17 +29,13 @@ struct RobotBackendOptions {
 // Reads --robot, --config, --confirm-all (call before Args::Finish).
 RobotBackendOptions ReadRobotBackendOptions(Args& args);
 
-struct RobotBackend {
-  Robot* robot = nullptr;                            // what the loop drives
-  std::shared_ptr<const Reachability> reachability;  // the driven arm's IK
-  std::unique_ptr<Segmenter> segmenter;              // set when the frames have no instance ids
-  std::optional<Eigen::Vector3d> target;             // where the viewpoints look on a real cell
-  std::shared_ptr<void> owned;                       // keeps the real robot (and SIGINT) alive
-  bool simulated() const { return owned == nullptr; }
-};
+using RobotBackend = RobotBinding;
 
 // `simulated_reachability` is the scenario robot's; returned as is for --robot sim.
 RobotBackend MakeRobotBackend(const RobotBackendOptions& options, sim::Scenario& scenario,
                               std::shared_ptr<const Reachability> simulated_reachability);
+
+// True when this build has the ROS 1 backend.
+bool RosBackendBuilt();
 
 }  // namespace eta::app

@@ -48,6 +48,12 @@ SimWorker::SimWorker(sim::ObjectCatalogue catalogue, const sim::ScenarioSettings
 
 SimWorker::~SimWorker() {
   {
+    // A step blocked on an operator confirmation gets "declined", so the worker can finish.
+    std::lock_guard<std::mutex> lock(operator_mutex_);
+    quitting_ = true;
+  }
+  operator_changed_.notify_all();
+  {
     std::lock_guard<std::mutex> lock(mutex_);
     queue_.clear();
     running_ = false;
@@ -83,6 +89,115 @@ bool SimWorker::Busy() const {
   return applying_ || running_ || !queue_.empty();
 }
 
+void SimWorker::AnswerConfirmation(bool send) {
+  {
+    std::lock_guard<std::mutex> lock(operator_mutex_);
+    if (pending_confirmation_.empty()) return;
+    confirmation_answer_ = send;
+  }
+  operator_changed_.notify_all();
+}
+
+void SimWorker::StopRobot() {
+  std::function<void()> stop;
+  {
+    std::lock_guard<std::mutex> lock(operator_mutex_);
+    if (operator_controls_ && operator_controls_->stop) stop = operator_controls_->stop;
+  }
+  if (stop) stop();
+  AnswerConfirmation(false);
+  std::lock_guard<std::mutex> lock(mutex_);
+  running_ = false;  // and the run ends at the next step boundary
+}
+
+void SimWorker::ResumeRobot() {
+  std::function<void()> resume;
+  {
+    std::lock_guard<std::mutex> lock(operator_mutex_);
+    if (operator_controls_ && operator_controls_->resume) resume = operator_controls_->resume;
+  }
+  if (resume) resume();
+}
+
+std::string SimWorker::RobotStatus() const {
+  std::function<std::string()> status;
+  {
+    std::lock_guard<std::mutex> lock(operator_mutex_);
+    if (operator_controls_ && operator_controls_->status) status = operator_controls_->status;
+  }
+  return status ? status() : std::string();
+}
+
+bool SimWorker::AskOperator(const std::string& description) {
+  {
+    std::lock_guard<std::mutex> lock(operator_mutex_);
+    if (quitting_) return false;
+    pending_confirmation_ = description;
+    confirmation_answer_.reset();
+  }
+  if (current_ != nullptr) {
+    current_->confirmation = description;
+    current_->status = "dry run: confirm or decline the motion";
+    Publish(*current_);
+  }
+  bool send = false;
+  {
+    std::unique_lock<std::mutex> lock(operator_mutex_);
+    operator_changed_.wait(lock, [&] { return confirmation_answer_.has_value() || quitting_; });
+    send = !quitting_ && confirmation_answer_.value_or(false);
+    pending_confirmation_.clear();
+    confirmation_answer_.reset();
+  }
+  if (current_ != nullptr) {
+    current_->confirmation.clear();
+    Log(*current_, send ? "operator sent the motion" : "operator declined the motion");
+    Publish(*current_);
+  }
+  return send;
+}
+
+Robot& SimWorker::ActiveRobot() {
+  if (real_active_ && real_) return *real_->robot;
+  if (!scenario_) Fail(ErrorKind::kRuntime, "workbench", "no scenario loaded");
+  return scenario_->robot();
+}
+
+void SimWorker::SetBackend(bool real, WorkbenchSnapshot& state) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    running_ = false;
+  }
+  if (real) {
+    if (!options_.real_robot)
+      Fail(ErrorKind::kUnsupported, "backend", "this build has no real-robot backend");
+    if (!scenario_) Fail(ErrorKind::kRuntime, "workbench", "no scenario loaded");
+    if (!real_) {
+      loop_.reset();  // nothing may hold the old segmenter while the binding is built
+      RobotBinding binding = options_.real_robot(*scenario_);  // throws: stays simulated
+      if (binding.robot == nullptr)
+        Fail(ErrorKind::kRuntime, "backend", "the real-robot backend returned no robot");
+      if (binding.controls && binding.controls->set_confirmation) {
+        binding.controls->set_confirmation(
+            [this](const std::string& description) { return AskOperator(description); });
+      }
+      {
+        std::lock_guard<std::mutex> lock(operator_mutex_);
+        operator_controls_ = binding.controls;
+      }
+      real_ = std::move(binding);
+    }
+    real_active_ = true;
+    state.backend = real_->robot->name();
+  } else {
+    real_active_ = false;
+    state.backend = "simulated (Bullet)";
+  }
+  state.real_robot_active = real_active_;
+  BeginEpisode(state);
+  state.status = "backend: " + state.backend;
+  Log(state, state.status);
+}
+
 void SimWorker::Publish(const WorkbenchSnapshot& state) {
   auto copy = std::make_shared<WorkbenchSnapshot>(state);
   {
@@ -96,6 +211,8 @@ void SimWorker::Publish(const WorkbenchSnapshot& state) {
 
 void SimWorker::Run() {
   WorkbenchSnapshot state;
+  state.real_robot_available = static_cast<bool>(options_.real_robot);
+  current_ = &state;
   std::unique_ptr<sim::GlContext> context;
   try {
     context = sim::CreateHeadlessContext();
@@ -160,7 +277,9 @@ void SimWorker::Run() {
     Publish(state);
   }
   // Camera renderers die with the scenario, while the context is still current.
+  current_ = nullptr;
   loop_.reset();
+  real_.reset();
   scenario_.reset();
 }
 
@@ -184,6 +303,9 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       next.loop_steps_total = state.loop_steps_total;
       next.last_adaptation = state.last_adaptation;
       next.adaptations_total = state.adaptations_total;
+      next.backend = state.backend;
+      next.real_robot_available = state.real_robot_available;
+      next.real_robot_active = state.real_robot_active;
       state = std::move(next);
       state.auto_adapt = options_.auto_adapt;
       state.scenario = command.scenario;
@@ -207,19 +329,21 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       if (command.view < 0 || command.view >= static_cast<int>(state.viewpoints.size())) {
         Fail(ErrorKind::kInvalid, "workbench", "no viewpoint " + std::to_string(command.view));
       }
-      const MotionResult moved =
-          scenario_->robot().MoveCameraTo(state.viewpoints[command.view].pose);
+      Robot& robot = ActiveRobot();
+      const MotionResult moved = robot.MoveCameraTo(state.viewpoints[command.view].pose);
       if (!moved.ok) {
         Fail(ErrorKind::kInvalid, "viewpoint " + std::to_string(command.view), moved.message);
       }
-      const Frame frame = scenario_->robot().camera().Capture();
+      const Frame frame = robot.camera().Capture();
       state.current_view = command.view;
       state.view_pose = frame.pose;
       state.rgb = frame.rgb;
       state.depth = frame.depth;
       state.depth_rgb = sim::ColouriseDepth(frame.depth);
       state.mask_rgb =
-          sim::MaskToRgb(frame.instance_ids == static_cast<int>(scenario_->object_id()));
+          frame.instance_ids.empty()
+              ? cv::Mat()  // a real camera has no instance ids
+              : sim::MaskToRgb(frame.instance_ids == static_cast<int>(scenario_->object_id()));
       state.has_decision = false;
       state.session_step = -1;
       state.status = "view t" + std::to_string(command.view + 1) + " (o" +
@@ -247,6 +371,9 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       break;
     case WorkerCommand::Kind::kAdaptNow:
       AdaptNow(state);
+      break;
+    case WorkerCommand::Kind::kSetBackend:
+      SetBackend(command.flag, state);
       break;
     case WorkerCommand::Kind::kSetAutoAdapt:
       options_.auto_adapt = command.flag;
@@ -299,11 +426,25 @@ void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
   if (!detector_) {
     detector_ = std::make_unique<GraspDetector>(GraspDetector::Load(options_.weights));
   }
+  // The robot the loop drives: the simulated one, or the real one (its own segmenter, IK and
+  // target; the simulated scenario stays loaded as the 3D view's twin).
+  const bool real = real_active_ && real_;
+  Robot& robot = ActiveRobot();
+  const Eigen::Vector3d target = real && real_->target ? *real_->target : scenario_->ObjectCentre();
   segmenter_ =
       std::make_unique<InstanceMaskSegmenter>(static_cast<int32_t>(scenario_->object_id()));
+  Segmenter& segmenter = real && real_->segmenter ? *real_->segmenter : *segmenter_;
+  const std::shared_ptr<const Reachability> reachability =
+      real ? real_->reachability : std::make_shared<IkReachability>(scenario_->robot().arm());
   LoopSettings settings = options_.loop_settings;
   settings.seed = state.scenario.seed;
-  settings.assess.embodied.gripper_max_opening_m = scenario_->robot().max_opening_m();
+  settings.assess.embodied.gripper_max_opening_m = robot.max_opening_m();
+  if (real) {
+    state.viewpoints = MakeViewpoints(settings.viewpoints, target);
+    state.reachable.clear();
+    for (const auto& v : state.viewpoints)
+      state.reachable.push_back(robot.CameraPoseReachable(v.pose));
+  }
   episode_steps_.clear();
   episode_embedding_.clear();
   episode_object_pose_ = scenario_->scene().ObjectPose(scenario_->object_id());
@@ -311,20 +452,18 @@ void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
   LoadKnowledge(state);
   state.retrieval = RetrievalResult{};
   if (knowledge_) {
-    const cv::Mat first_rgb = sim::CaptureFirstView(
-        *scenario_, MakeViewpoints(settings.viewpoints, scenario_->ObjectCentre()));
+    const cv::Mat first_rgb =
+        sim::CaptureFirstView(robot, MakeViewpoints(settings.viewpoints, target));
     if (!first_rgb.empty()) {
       // The retrieved start group steers the loop only under the knowledge strategy; the
       // retrieval itself always runs, so the pool and the similarity plot stay live.
       state.retrieval = knowledge_->Retrieve(first_rgb, episode_embedding_);
     }
-    scenario_->robot().Home();
+    robot.Home();
   }
-  loop_ = std::make_unique<ExplorationLoop>(
-      scenario_->robot(), *detector_, *segmenter_,
-      std::make_shared<IkReachability>(scenario_->robot().arm()), settings);
-  loop_->BeginObject(scenario_->object().name, scenario_->object().category,
-                     scenario_->ObjectCentre(), state.retrieval.predicted_group);
+  loop_ = std::make_unique<ExplorationLoop>(robot, *detector_, segmenter, reachability, settings);
+  loop_->BeginObject(scenario_->object().name, scenario_->object().category, target,
+                     state.retrieval.predicted_group);
   state.settings = settings;
   state.loop_available = true;
   state.episode_done = false;
@@ -425,7 +564,7 @@ void SimWorker::FinishEpisode(WorkbenchSnapshot& state) {
     result.predicted_group = state.retrieval.predicted_group;
   }
   // Evaluation only: the decided grasp against physics-checked ground truth in its view.
-  if (options_.evaluate && state.summary.decided_grasp) {
+  if (options_.evaluate && state.summary.decided_grasp && !real_active_) {
     const auto truth =
         sim::ScenarioTruthGrasps(*scenario_, state.scenario.seed, episode_object_pose_);
     for (const StepRecord& step : episode_steps_) {

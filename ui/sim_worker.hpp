@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -20,6 +21,7 @@
 #include "engine/explore/viewpoints.hpp"
 #include "engine/knowledge/knowledge_module.hpp"
 #include "engine/loop/exploration_loop.hpp"
+#include "engine/robot_binding.hpp"
 #include "engine/session/session.hpp"
 #include "sim/assets/catalogue.hpp"
 #include "sim/scenario/scenario.hpp"
@@ -82,6 +84,10 @@ struct WorkbenchSnapshot {
   sim::ScenarioSettings scenario;
   std::string category;
   std::string backend = "simulated (Bullet)";
+  bool real_robot_available = false;  // a real-robot backend can be switched to
+  bool real_robot_active = false;
+  // Dry run of the real robot: the motion waiting for the operator (empty: none).
+  std::string confirmation;
   // The exploration loop (when weights are loaded): the last view step's assessment, the visiting
   // order, which viewpoints were visited, and the episode so far.
   bool loop_available = false;
@@ -139,6 +145,7 @@ struct WorkerCommand {
     kSaveAnnotation,
     kAdaptNow,      // adapt GNet now on the current episode's pseudo-labels
     kSetAutoAdapt,  // flag: adapt after every finished episode
+    kSetBackend,    // flag: true = the real robot, false = the simulated one
     kQuit
   };
   Kind kind = Kind::kQuit;
@@ -146,7 +153,7 @@ struct WorkerCommand {
   int view = 0;                    // kMoveToView
   LoopSettings settings;           // kSetSettings
   AnnotationRequest annotation;    // kSaveAnnotation
-  bool flag = false;               // kSetAutoAdapt
+  bool flag = false;               // kSetAutoAdapt, kSetBackend
 
   static WorkerCommand Of(Kind kind) {
     WorkerCommand c;
@@ -163,6 +170,9 @@ struct WorkerOptions {
   AdaptSettings adapt;            // test-time adaptation of GNet (SPEC section 7)
   bool auto_adapt = true;         // adapt after every finished episode, as the method does
   bool evaluate = true;  // ground truth per object (physics-checked, evaluation only) for accuracy
+  // The real-robot backend, built on the worker thread when the operator switches to it (empty:
+  // none in this build). The simulated scenario stays loaded as the 3D view's twin.
+  std::function<RobotBinding(sim::Scenario&)> real_robot;
 };
 
 class SimWorker {
@@ -181,6 +191,14 @@ class SimWorker {
   // True while commands are queued, one is being applied or a run is in progress.
   bool Busy() const;
 
+  // Real-robot operator controls, callable from the UI thread at any time (also while the worker
+  // waits for a confirmation): answer the pending dry-run motion, STOP (declines a pending one),
+  // resume, and the backend's status line ("" when no real robot was built).
+  void AnswerConfirmation(bool send);
+  void StopRobot();
+  void ResumeRobot();
+  std::string RobotStatus() const;
+
  private:
   void Run();
   void Apply(const WorkerCommand& command, WorkbenchSnapshot& state);
@@ -191,6 +209,9 @@ class SimWorker {
   void Record(const StepRecord& step, WorkbenchSnapshot& state);
   void SaveAnnotation(const AnnotationRequest& request, WorkbenchSnapshot& state);
   void LoadKnowledge(WorkbenchSnapshot& state);
+  void SetBackend(bool real, WorkbenchSnapshot& state);
+  Robot& ActiveRobot();
+  bool AskOperator(const std::string& description);
   void FinishEpisode(WorkbenchSnapshot& state);
   void AdaptNow(WorkbenchSnapshot& state);
 
@@ -202,6 +223,9 @@ class SimWorker {
   std::unique_ptr<Segmenter> segmenter_;
   std::unique_ptr<ExplorationLoop> loop_;
   std::unique_ptr<KnowledgeModule> knowledge_;
+  std::optional<RobotBinding> real_;  // built on first use, kept for the worker's life
+  bool real_active_ = false;
+  WorkbenchSnapshot* current_ = nullptr;  // the worker's state, for publishing from inside a step
   bool knowledge_tried_ = false;
   // The current episode, for pseudo-labels, the knowledge update and the evaluation.
   std::vector<StepRecord> episode_steps_;
@@ -216,6 +240,13 @@ class SimWorker {
   bool applying_ = false;
   bool running_ = false;  // guarded by mutex_
   std::shared_ptr<const WorkbenchSnapshot> latest_;
+  // Operator channel, separate from the command queue (the worker may be blocked in a step).
+  mutable std::mutex operator_mutex_;
+  std::condition_variable operator_changed_;
+  std::string pending_confirmation_;
+  std::optional<bool> confirmation_answer_;
+  bool quitting_ = false;
+  std::optional<OperatorControls> operator_controls_;
   uint64_t version_ = 0;
   std::thread thread_;
 };

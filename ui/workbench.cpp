@@ -243,6 +243,7 @@ class WorkbenchUi {
         {"R", "reset the object (reload the scenario)"},
         {"N", "next object of the catalogue"},
         {"A", "adapt GNet now on the episode's pseudo-labels"},
+        {"Esc", "STOP the real robot (when it is the active backend)"},
         {"F1", "this help"},
         {"3D view", "left drag orbit, right or shift+left drag pan, scroll zoom,"},
         {"", "double-click focus on the surface under the cursor"},
@@ -338,6 +339,7 @@ WorkerOptions MakeWorkerOptions(const WorkbenchOptions& options) {
   worker.record_session = options.record_session;
   worker.encoder = options.encoder;
   worker.auto_adapt = options.auto_adapt;
+  worker.real_robot = options.real_robot;
   // With an encoder the loop starts where the knowledge module says (the method's default).
   if (!options.encoder.empty()) worker.loop_settings.strategy = StartStrategy::kKnowledge;
   return worker;

@@ -4,8 +4,10 @@
 // browser) in the middle, the camera views (inspect / annotate) on the right, a status bar at the
 // bottom. The three splitters can be dragged; their positions persist in the ImGui ini file.
 #include <filesystem>
+#include <functional>
 #include <string>
 
+#include "engine/robot_binding.hpp"
 #include "sim/assets/catalogue.hpp"
 #include "sim/scenario/scenario.hpp"
 
@@ -15,7 +17,8 @@ struct WorkbenchOptions {
   sim::ScenarioSettings scenario;
   std::string weights;  // GG-CNN weights for the loop (empty: the loop is unavailable)
   std::string encoder;  // knowledge encoder (empty: no retrieval / OPNet)
-  bool auto_adapt = true;  // adapt GNet after every finished object
+  std::function<RobotBinding(sim::Scenario&)> real_robot;  // the backend switch's real robot
+  bool auto_adapt = true;                                  // adapt GNet after every finished object
   bool show_help = false;
   int screenshot_steps = 0;  // loop steps to take before a screenshot
   int width = 1280;

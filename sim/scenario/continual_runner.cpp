@@ -107,10 +107,9 @@ nlohmann::json ToJson(const ObjectResult& r) {
             {"total", t.total_ms}}}};
 }
 
-cv::Mat CaptureFirstView(Scenario& scenario, const std::vector<Viewpoint>& viewpoints) {
+cv::Mat CaptureFirstView(Robot& robot, const std::vector<Viewpoint>& viewpoints) {
   for (const auto& viewpoint : viewpoints) {
-    if (scenario.robot().MoveCameraTo(viewpoint.pose).ok)
-      return scenario.robot().camera().Capture().rgb;
+    if (robot.MoveCameraTo(viewpoint.pose).ok) return robot.camera().Capture().rgb;
   }
   return {};
 }
@@ -193,7 +192,7 @@ ObjectResult ContinualRunner::RunObject(const std::string& object_name) {
     loop_settings.strategy = StartStrategy::kKnowledge;
     const auto t0 = Clock::now();
     const cv::Mat first_rgb =
-        CaptureFirstView(scenario, MakeViewpoints(loop_settings.viewpoints, centre));
+        CaptureFirstView(scenario.robot(), MakeViewpoints(loop_settings.viewpoints, centre));
     const auto t1 = Clock::now();
     if (!first_rgb.empty()) {
       result.retrieval = knowledge_->Retrieve(first_rgb, embedding);

@@ -79,7 +79,7 @@ struct ObjectResult {
 nlohmann::json ToJson(const ObjectResult& result);
 
 // The RGB image of the first reachable viewpoint (I_t1, the encoder's input); empty when none is.
-cv::Mat CaptureFirstView(Scenario& scenario, const std::vector<Viewpoint>& viewpoints);
+cv::Mat CaptureFirstView(Robot& robot, const std::vector<Viewpoint>& viewpoints);
 
 class ContinualRunner {
  public:

@@ -34,6 +34,9 @@ void ControlPanel::LoadObject(const WorkbenchSnapshot& snapshot, SimWorker& work
 
 void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bool keyboard_free) {
   const auto& entries = worker.catalogue().entries();
+  const auto half_width = [] {
+    return (ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) / 2;
+  };
   if (entries.empty()) {
     ImGui::TextUnformatted("the object catalogue is empty");
     return;
@@ -57,19 +60,54 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
     settings_initialised_ = true;
   }
 
-  // Robot backend: the loop only sees the Robot interface. The ROS 1 backend (sim/ros) drives the
-  // same loop headless (eta explore --robot ros); its dry-run confirmations and STOP are not
-  // wired into the workbench yet, so the simulated backend is the only one selectable here.
+  // Robot backend: the loop only sees the Robot interface, so switching changes what it drives,
+  // nothing else. The simulated scenario stays loaded as the 3D view's twin.
   ImGui::SetNextItemWidth(-70);
-  const char* backends[] = {"simulated (Bullet)", "ROS robot"};
-  if (ImGui::BeginCombo("backend", backends[backend_])) {
-    ImGui::Selectable(backends[0], backend_ == 0);
-    ImGui::BeginDisabled(true);
-    ImGui::Selectable("ROS robot (headless only: eta explore --robot ros)", false);
-    ImGui::EndDisabled();
+  const int active = snapshot.real_robot_active ? 1 : 0;
+  const char* backends[] = {"simulated (Bullet)", "ROS 1 robot"};
+  if (ImGui::BeginCombo("backend", backends[active])) {
+    for (int i = 0; i < 2; ++i) {
+      ImGui::BeginDisabled(i == 1 && !snapshot.real_robot_available);
+      if (ImGui::Selectable(i == 1 && !snapshot.real_robot_available
+                                ? "ROS 1 robot (not in this build)"
+                                : backends[i],
+                            active == i) &&
+          i != active) {
+        WorkerCommand command = WorkerCommand::Of(WorkerCommand::Kind::kSetBackend);
+        command.flag = i == 1;
+        worker.Post(command);
+      }
+      ImGui::EndDisabled();
+    }
     ImGui::EndCombo();
   }
-  ImGui::TextColored(ImVec4(0.4f, 0.9f, 0.5f, 1.0f), "active: %s", snapshot.backend.c_str());
+  ImGui::TextColored(
+      snapshot.real_robot_active ? ImVec4(1.0f, 0.6f, 0.2f, 1.0f) : ImVec4(0.4f, 0.9f, 0.5f, 1.0f),
+      "active: %s", snapshot.backend.c_str());
+  if (snapshot.real_robot_active) {
+    // STOP first and biggest; Escape works from anywhere in the window.
+    ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.75f, 0.1f, 0.1f, 1.0f));
+    if (ImGui::Button("STOP [Esc]", ImVec2(half_width(), 0)) ||
+        ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
+      worker.StopRobot();
+    }
+    ImGui::PopStyleColor();
+    ImGui::SameLine();
+    if (ImGui::Button("Resume", ImVec2(-1, 0))) worker.ResumeRobot();
+    const std::string status = worker.RobotStatus();
+    if (!status.empty()) ImGui::TextWrapped("robot: %s", status.c_str());
+  }
+  if (!snapshot.confirmation.empty()) {
+    // The dry run: the motion is sent only when the operator says so.
+    ImGui::PushStyleColor(ImGuiCol_ChildBg, ImVec4(0.35f, 0.25f, 0.05f, 1.0f));
+    ImGui::BeginChild("##confirm", ImVec2(-1, 8 * ImGui::GetTextLineHeightWithSpacing()), true);
+    ImGui::TextWrapped("%s", snapshot.confirmation.c_str());
+    if (ImGui::Button("Send motion", ImVec2(half_width(), 0))) worker.AnswerConfirmation(true);
+    ImGui::SameLine();
+    if (ImGui::Button("Decline", ImVec2(-1, 0))) worker.AnswerConfirmation(false);
+    ImGui::EndChild();
+    ImGui::PopStyleColor();
+  }
 
   ImGui::Separator();
   const auto& current = entries[static_cast<size_t>(object_index_)];

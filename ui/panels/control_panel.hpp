@@ -1,5 +1,6 @@
 #pragma once
-// The control bar: robot backend, scenario, loop controls (Step, Run/Pause, Reset object, Next
+// The control bar: robot backend (simulated / ROS 1, with STOP, resume, status and the dry-run
+// confirmation of the real robot), scenario, loop controls (Step, Run/Pause, Reset object, Next
 // object), the method's parameters (strategy, epsilon, lambda1, lambda2, candidates per view) and
 // the robot's (gripper, camera working range, grasp execution). Keyboard: Right step, Space
 // run/pause, R reset, N next object.
@@ -18,7 +19,6 @@ class ControlPanel {
   int domain_ = 1;
   int seed_ = 0;
   int gripper_ = 0;  // 0: Robotiq 2F-85, 1: 2F-140
-  int backend_ = 0;  // 0: simulated; the real-robot backend is not in this build
   bool settings_initialised_ = false;
   LoopSettings settings_;
 };
