@@ -56,14 +56,7 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
          "expected paper or gripper; got '" + width_range + "'");
   }
   // W_max (SPEC 5 leaves it configurable): the Robotiq 2F-85 by default, or the 2F-140.
-  const std::string gripper = args.ValueOr("--gripper", "2f85");
-  if (gripper == "2f140") {
-    options.env.loop.assess.embodied.gripper_max_opening_m = 0.140;
-  } else if (gripper == "2f85") {
-    options.env.loop.assess.embodied.gripper_max_opening_m = 0.085;
-  } else {
-    Fail(ErrorKind::kInvalid, "--gripper", "expected 2f85 or 2f140; got '" + gripper + "'");
-  }
+  options.env.loop.assess.embodied.gripper_max_opening_m = ReadGripperOpening(args);
   options.env.progress = !args.Flag("--no-progress");
   if (const auto shard = args.Value("--shard")) options.shard = ParseShard(*shard);
   options.json = args.Flag("--json");

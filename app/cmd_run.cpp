@@ -45,6 +45,7 @@ ContinualOptions ReadContinualOptions(Args& args) {
   s.adapt.rollback = !args.Flag("--no-rollback");
   s.novelty_threshold = args.Double("--novelty", s.novelty_threshold);
   s.evaluate = !args.Flag("--no-eval");
+  s.gripper_max_opening_m = ReadGripperOpening(args);
   o.weights = args.ValueOr("--weights", DefaultModelPath("ggcnn_source.pt").string());
   o.encoder = args.ValueOr("--encoder", DefaultModelPath(kDefaultEncoderFile).string());
   return o;
