@@ -193,8 +193,13 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
   if (snapshot.last_adaptation) {
     const AdaptReport& a = *snapshot.last_adaptation;
     if (a.attempted) {
-      ImGui::TextDisabled("adapted #%d: %d labels, L_act %.3f->%.3f%s", snapshot.adaptations_total,
-                          a.labels, a.loss_before, a.loss_after, a.rolled_back ? " undone" : "");
+      ImGui::TextDisabled("adapt #%d: L_act %.3f->%.3f%s", snapshot.adaptations_total,
+                          a.loss_before, a.loss_after, a.rolled_back ? " undone" : "");
+      if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("%d pseudo-label(s) from %d view(s), %d steps, %.0f ms%s", a.labels,
+                          a.views, a.steps, a.ms,
+                          a.rolled_back ? ("; rolled back: " + a.note).c_str() : "");
+      }
     } else {
       ImGui::TextDisabled("adaptation skipped: %s", a.note.c_str());
     }
