@@ -20,6 +20,7 @@ int RunDatasetGenerate(Args& args) {
   settings.views_per_scene = args.Int("--views-per-scene", 1);
   settings.max_checked = args.Int("--max-checked", settings.max_checked);
   settings.max_kept = args.Int("--max-kept", settings.max_kept);
+  settings.geometric_labels = args.Int("--geometric-labels", 0);
   const int seed = args.Int("--seed", 0);
   const std::string out = args.Require("--out");
   if (const auto list = args.Value("--objects")) {
@@ -31,10 +32,12 @@ int RunDatasetGenerate(Args& args) {
   const auto catalogue = LoadCatalogue(args);
   args.Finish();
   if (seed < 0) Fail(ErrorKind::kInvalid, "--seed", "must be >= 0");
+  if (settings.geometric_labels < 0)
+    Fail(ErrorKind::kInvalid, "--geometric-labels", "expected >= 0 (0 = physics-checked labels)");
   if (settings.max_checked < 1 || settings.max_kept < 1 || settings.max_kept > settings.max_checked)
     Fail(ErrorKind::kInvalid, "--max-checked/--max-kept",
-         "need 1 <= --max-kept <= --max-checked, got " + std::to_string(settings.max_kept) + " and " +
-             std::to_string(settings.max_checked));
+         "need 1 <= --max-kept <= --max-checked, got " + std::to_string(settings.max_kept) +
+             " and " + std::to_string(settings.max_checked));
   settings.seed = static_cast<uint64_t>(seed);
   auto context = sim::CreateHeadlessContext();
   sim::MeshLibrary meshes;

@@ -43,7 +43,7 @@ const std::vector<Command>& AllCommands() {
        RunBenchExplore},
       {"dataset generate",
        "--out DIR [--domain source|target] [--count SCENES] [--views-per-scene 1] [--seed S] "
-       "[--objects a,b] [--max-checked 12] [--max-kept 8]",
+       "[--objects a,b] [--max-checked 12] [--max-kept 8] [--geometric-labels N]",
        "render a Cornell-layout dataset with physics-checked antipodal ground truth",
        RunDatasetGenerate},
       {"predict", "--weights W --depth D.tiff [--rgb R.png] [--crop-origin X,Y] [--top N] [--json]",

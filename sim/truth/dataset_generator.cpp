@@ -1,5 +1,7 @@
 #include "sim/truth/dataset_generator.hpp"
 
+#include <algorithm>
+
 #include <cstdio>
 #include <numbers>
 #include <random>
@@ -70,8 +72,15 @@ DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& mes
     const auto candidates = SampleAntipodalGrasps(*object.spec.mesh, pose, antipodal);
     SimRobotSettings robot;
     // The grasps are checked once per scene (world frame) and projected into every view.
-    const auto held = CheckGraspsInPhysics(candidates, object.spec, pose, scenario.scene().table(),
-                                           robot, settings.max_checked, settings.max_kept);
+    const auto held =
+        settings.geometric_labels > 0
+            ? std::vector<TruthGrasp>(
+                  candidates.begin(),
+                  candidates.begin() +
+                      std::min<size_t>(candidates.size(),
+                                       static_cast<size_t>(settings.geometric_labels)))
+            : CheckGraspsInPhysics(candidates, object.spec, pose, scenario.scene().table(), robot,
+                                   settings.max_checked, settings.max_kept);
     bool wrote_any = false;
     for (const CameraPose& camera : cameras) {
       if (held.empty()) break;

@@ -23,6 +23,9 @@ struct DatasetSettings {
   std::vector<std::string> objects;  // empty: every object of the domain's set
   int max_checked = 12;              // physics checks per sample
   int max_kept = 8;                  // ground-truth grasps per sample
+  // > 0: the labels are instead the best this many geometric antipodal grasps (friction cone,
+  // duplicates suppressed), not executed in physics: denser training labels, weaker truth.
+  int geometric_labels = 0;
 };
 
 struct DatasetReport {
