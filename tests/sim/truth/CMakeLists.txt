@@ -1,1 +1,2 @@
-eta_test(eta_truth_tests SOURCES antipodal_test.cpp DEPS eta_truth eta_scenario)
+eta_test(eta_truth_tests SOURCES antipodal_test.cpp dataset_generator_test.cpp
+         DEPS eta_truth eta_scenario eta_dataset)
