@@ -52,9 +52,10 @@ int RunDatasetGenerate(Args& args) {
       });
   std::fprintf(stderr, "\n");
   std::printf(
-      "wrote %d samples to %s from %d scenes x %d views (%d scenes skipped: no grasp held), "
+      "wrote %d samples to %s from %d scenes x %d views (%d scenes skipped: %s), "
       "%.1f rectangles per sample, %zu objects, %s domain, seed %d\n",
       report.written, out.c_str(), settings.count, settings.views_per_scene, report.skipped,
+      settings.geometric_labels > 0 ? "no antipodal grasp in view" : "no grasp held",
       report.mean_rectangles, report.objects.size(),
       std::string(sim::ToString(settings.domain)).c_str(), seed);
   return 0;

@@ -13,7 +13,6 @@
 #include "engine/assess/reachability.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/paths.hpp"
-#include "engine/eval/rectangle_metric.hpp"
 #include "engine/gnet/detector.hpp"
 #include "engine/loop/exploration_loop.hpp"
 #include "engine/loop/session_step.hpp"
@@ -109,7 +108,6 @@ int RunExplore(Args& args) {
   std::optional<SessionReader> recorded;
   if (recorded_steps > 0) recorded.emplace(SessionReader::Open(*session_dir));
 
-  bool rect_correct = false;
   std::vector<double> perception_ms;
   std::vector<StepRecord> records;  // kept for adaptation after the object
   int replayed = 0;                 // recorded steps run again under --resume
@@ -142,11 +140,6 @@ int RunExplore(Args& args) {
       std::string why;
       for (const auto& [reason, count] : drops)
         why += (why.empty() ? "" : ", ") + std::to_string(count) + " " + reason;
-      if (step.decision.action == ViewAction::kGrasp) {
-        const auto rectangles =
-            sim::ProjectTruthGrasps(truth, step.frame.intrinsics, step.frame.pose);
-        rect_correct = MatchGrasp(step.decision.best_candidate()->grasp, rectangles).correct;
-      }
       if (!json) {
         std::printf("%4d    t%-2d  o%-2d %5zu %6d %6.2f %8.1f  %-8s %s\n", step.index,
                     step.viewpoint + 1, step.group + 1, step.decision.candidates.size(), kept,
@@ -161,6 +154,7 @@ int RunExplore(Args& args) {
   }
   const EpisodeSummary& summary = loop.summary();
   nlohmann::json result = ToJson(summary);
+  const bool rect_correct = sim::DecidedGraspMatchesTruth(truth, records);
   result["rect_correct"] = rect_correct;
   result["ground_truth_grasps"] = truth.size();
   if (adapt) {

@@ -172,7 +172,6 @@ void SimWorker::SetBackend(bool real, WorkbenchSnapshot& state) {
       Fail(ErrorKind::kUnsupported, "backend", "this build has no real-robot backend");
     if (!scenario_) Fail(ErrorKind::kRuntime, "workbench", "no scenario loaded");
     if (!real_) {
-      loop_.reset();  // nothing may hold the old segmenter while the binding is built
       RobotBinding binding = options_.real_robot(*scenario_);  // throws: stays simulated
       if (binding.robot == nullptr)
         Fail(ErrorKind::kRuntime, "backend", "the real-robot backend returned no robot");
@@ -567,13 +566,8 @@ void SimWorker::FinishEpisode(WorkbenchSnapshot& state) {
   if (options_.evaluate && state.summary.decided_grasp && !real_active_) {
     const auto truth =
         sim::ScenarioTruthGrasps(*scenario_, state.scenario.seed, episode_object_pose_);
-    for (const StepRecord& step : episode_steps_) {
-      if (step.kind != StepKind::kView || step.decision.action != ViewAction::kGrasp) continue;
-      const auto rectangles =
-          sim::ProjectTruthGrasps(truth, step.frame.intrinsics, step.frame.pose);
-      result.rect_correct = MatchGrasp(step.decision.best_candidate()->grasp, rectangles).correct;
-      result.evaluated = true;
-    }
+    result.rect_correct = sim::DecidedGraspMatchesTruth(truth, episode_steps_);
+    result.evaluated = true;
   }
   // Knowledge update: (f_I, best group) into the pool, OPNet trained on the whole pool.
   if (knowledge_ && !episode_embedding_.empty() && state.summary.decided_grasp &&

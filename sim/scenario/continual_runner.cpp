@@ -225,21 +225,18 @@ ObjectResult ContinualRunner::RunObject(const std::string& object_name) {
     const auto truth = ScenarioTruthGrasps(scenario, result.seed, object_pose,
                                            {settings_.truth_max_checked, settings_.truth_max_kept});
     result.truth_grasps = static_cast<int>(truth.size());
-    bool first = true;
     for (const StepRecord& step : steps) {
       if (step.kind != StepKind::kView || step.frame.rgb.empty()) continue;
-      const bool grasp = step.decision.action == ViewAction::kGrasp;
-      if (!first && !grasp) continue;
-      const auto rectangles = ProjectTruthGrasps(truth, step.frame.intrinsics, step.frame.pose);
-      if (first) {
-        if (const CandidateRecord* top = TopCandidate(step.decision)) {
-          result.first_view_correct = MatchGrasp(top->grasp, rectangles).correct;
-        }
-        first = false;
+      // GNet's top-1 on the first captured view, before anything adapted.
+      if (const CandidateRecord* top = TopCandidate(step.decision)) {
+        result.first_view_correct =
+            MatchGrasp(top->grasp,
+                       ProjectTruthGrasps(truth, step.frame.intrinsics, step.frame.pose))
+                .correct;
       }
-      if (grasp)
-        result.rect_correct = MatchGrasp(step.decision.best_candidate()->grasp, rectangles).correct;
+      break;
     }
+    result.rect_correct = DecidedGraspMatchesTruth(truth, steps);
     result.timings.truth_ms = Ms(t0, Clock::now());
   }
 

@@ -1,5 +1,7 @@
 #include "sim/truth/scenario_truth.hpp"
 
+#include "engine/eval/rectangle_metric.hpp"
+
 namespace eta::sim {
 
 std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,
@@ -20,6 +22,19 @@ std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,
   return CheckGraspsInPhysics(SampleAntipodalGrasps(*object.spec.mesh, pose, antipodal),
                               object.spec, pose, scenario.scene().table(), SimRobotSettings{},
                               settings.max_checked, settings.max_kept);
+}
+
+bool DecidedGraspMatchesTruth(const std::vector<TruthGrasp>& truth,
+                              const std::vector<StepRecord>& steps) {
+  for (const StepRecord& step : steps) {
+    if (step.kind != StepKind::kView || step.decision.action != ViewAction::kGrasp) continue;
+    const CandidateRecord* best = step.decision.best_candidate();
+    if (best == nullptr) continue;
+    return MatchGrasp(best->grasp,
+                      ProjectTruthGrasps(truth, step.frame.intrinsics, step.frame.pose))
+        .correct;
+  }
+  return false;
 }
 
 }  // namespace eta::sim

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/loop/exploration_loop.hpp"
 #include "sim/scenario/scenario.hpp"
 #include "sim/truth/antipodal.hpp"
 
@@ -22,5 +23,10 @@ std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,
 std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,
                                             const Eigen::Isometry3d& object_pose,
                                             const ScenarioTruthSettings& settings = {});
+
+// Evaluation: whether the episode's decided grasp matches `truth` projected into the view it was
+// decided in (the rectangle metric). False when no view decided a grasp.
+bool DecidedGraspMatchesTruth(const std::vector<TruthGrasp>& truth,
+                              const std::vector<StepRecord>& steps);
 
 }  // namespace eta::sim

@@ -116,6 +116,12 @@ bool WaitFor(const SimWorker& worker, Predicate predicate, double seconds) {
   return false;
 }
 
+void SwitchBackend(SimWorker& worker, bool real) {
+  WorkerCommand command = WorkerCommand::Of(WorkerCommand::Kind::kSetBackend);
+  command.flag = real;
+  worker.Post(command);
+}
+
 void WaitIdle(const SimWorker& worker, double seconds) {
   const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
   while (worker.Busy() && Clock::now() < deadline)
@@ -135,9 +141,7 @@ TEST(WorkerBackend, RealRobotMotionsWaitForTheOperatorAndStopHalts) {
   ASSERT_FALSE(worker.Latest()->real_robot_active);
   EXPECT_EQ(worker.RobotStatus(), "");  // nothing built yet
 
-  WorkerCommand to_real = WorkerCommand::Of(WorkerCommand::Kind::kSetBackend);
-  to_real.flag = true;
-  worker.Post(to_real);
+  SwitchBackend(worker, true);
   WaitIdle(worker, 120);
   auto snapshot = worker.Latest();
   ASSERT_TRUE(snapshot->error.empty()) << snapshot->error;
@@ -182,9 +186,7 @@ TEST(WorkerBackend, RealRobotMotionsWaitForTheOperatorAndStopHalts) {
   EXPECT_EQ(worker.RobotStatus(), "clear");
 
   // Back to the simulated robot: no confirmation is asked for.
-  WorkerCommand to_sim = WorkerCommand::Of(WorkerCommand::Kind::kSetBackend);
-  to_sim.flag = false;
-  worker.Post(to_sim);
+  SwitchBackend(worker, false);
   worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kStep));
   WaitIdle(worker, 60);
   snapshot = worker.Latest();
@@ -203,9 +205,7 @@ TEST(WorkerBackend, QuittingWhileAConfirmationIsPendingDoesNotHang) {
   sim::ScenarioSettings scenario;
   scenario.object = "mug";
   auto worker = std::make_unique<SimWorker>(catalogue, scenario, options);
-  WorkerCommand to_real = WorkerCommand::Of(WorkerCommand::Kind::kSetBackend);
-  to_real.flag = true;
-  worker->Post(to_real);
+  SwitchBackend(*worker, true);
   worker->Post(WorkerCommand::Of(WorkerCommand::Kind::kStep));
   ASSERT_TRUE(WaitFor(
       *worker, [](const WorkbenchSnapshot& s) { return !s.confirmation.empty(); }, 120));
@@ -224,14 +224,17 @@ TEST(WorkerBackend, FailingRealBackendLeavesTheSimulatedOneActive) {
   sim::ScenarioSettings scenario;
   scenario.object = "mug";
   SimWorker worker(catalogue, scenario, options);
-  WorkerCommand to_real = WorkerCommand::Of(WorkerCommand::Kind::kSetBackend);
-  to_real.flag = true;
-  worker.Post(to_real);
+  SwitchBackend(worker, true);
   WaitIdle(worker, 120);
   const auto snapshot = worker.Latest();
   EXPECT_NE(snapshot->error.find("no rosmaster"), std::string::npos) << snapshot->error;
   EXPECT_FALSE(snapshot->real_robot_active);
   EXPECT_EQ(snapshot->backend, "simulated (Bullet)");
+  // The simulated episode it was on is intact: the loop still steps.
+  worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kStep));
+  WaitIdle(worker, 60);
+  EXPECT_TRUE(worker.Latest()->error.empty()) << worker.Latest()->error;
+  EXPECT_EQ(worker.Latest()->visited.size(), 1u);
 }
 
 }  // namespace
