@@ -5,13 +5,47 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "app/commands.hpp"
 #include "app/scene_options.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/files.hpp"
 #include "sim/gl/context.hpp"
 #include "sim/truth/dataset_generator.hpp"
 
 namespace eta::app {
+
+namespace {
+
+// checks.json: per object, how the physics checks of its antipodal candidates ended (held, or why
+// not), and a one-line summary: which objects' geometric grasps the gripper cannot hold.
+void WritePhysicsChecks(const sim::DatasetReport& report, const std::filesystem::path& out) {
+  nlohmann::json objects = nlohmann::json::object();
+  sim::PhysicsCheckTally total;
+  for (const auto& [name, tally] : report.checks) {
+    total.Add(tally);
+    objects[name] = {{"checked", tally.checked},
+                     {"held", tally.held},
+                     {"unreachable", tally.unreachable},
+                     {"failures", tally.failures}};
+  }
+  const nlohmann::json doc = {{"objects", objects},
+                              {"total",
+                               {{"checked", total.checked},
+                                {"held", total.held},
+                                {"unreachable", total.unreachable},
+                                {"failures", total.failures}}}};
+  WriteFileAtomic(out / "checks.json", doc.dump(2) + "\n");
+  std::printf("physics checks: %d of %d held (%.1f %%), %d unreachable; per object in %s\n",
+              total.held, total.checked, total.checked ? 100.0 * total.held / total.checked : 0.0,
+              total.unreachable, (out / "checks.json").c_str());
+  for (const auto& [message, count] : total.failures) {
+    std::printf("  %6d  %s\n", count, message.c_str());
+  }
+}
+
+}  // namespace
 
 int RunDatasetGenerate(Args& args) {
   sim::DatasetSettings settings;
@@ -58,6 +92,7 @@ int RunDatasetGenerate(Args& args) {
       settings.geometric_labels > 0 ? "no antipodal grasp in view" : "no grasp held",
       report.mean_rectangles, report.objects.size(),
       std::string(sim::ToString(settings.domain)).c_str(), seed);
+  if (!report.checks.empty()) WritePhysicsChecks(report, out);
   return 0;
 }
 

@@ -127,6 +127,13 @@ std::vector<TruthGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh,
   return kept;
 }
 
+void PhysicsCheckTally::Add(const PhysicsCheckTally& other) {
+  unreachable += other.unreachable;
+  checked += other.checked;
+  held += other.held;
+  for (const auto& [message, count] : other.failures) failures[message] += count;
+}
+
 WorldGrasp ToWorldGrasp(const TruthGrasp& grasp, const GripperSettings& gripper) {
   WorldGrasp w;
   w.approach = grasp.approach;
@@ -141,7 +148,8 @@ std::vector<TruthGrasp> CheckGraspsInPhysics(const std::vector<TruthGrasp>& cand
                                              const Eigen::Isometry3d& object_pose,
                                              const TableSettings& table,
                                              const SimRobotSettings& robot_settings,
-                                             int max_checked, int max_kept) {
+                                             int max_checked, int max_kept,
+                                             PhysicsCheckTally* tally) {
   std::vector<TruthGrasp> held;
   int checked = 0;
   for (const auto& candidate : candidates) {
@@ -151,9 +159,20 @@ std::vector<TruthGrasp> CheckGraspsInPhysics(const std::vector<TruthGrasp>& cand
     scene.physics().SetPose(scene.object(id).body, object_pose);
     SimRobot robot(scene, robot_settings);
     const WorldGrasp world = ToWorldGrasp(candidate, robot_settings.gripper);
-    if (!robot.GraspReachable(world)) continue;
+    if (!robot.GraspReachable(world)) {
+      if (tally) ++tally->unreachable;
+      continue;
+    }
     ++checked;
     const GraspOutcome outcome = robot.ExecuteGrasp(world);
+    if (tally) {
+      ++tally->checked;
+      if (outcome.success) {
+        ++tally->held;
+      } else {
+        ++tally->failures[outcome.message];
+      }
+    }
     TruthGrasp g = candidate;
     g.checked = true;
     g.held = outcome.success;

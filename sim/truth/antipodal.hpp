@@ -5,6 +5,8 @@
 // projected into any view as Cornell-style rectangles for the rectangle metric.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "engine/geometry/camera.hpp"
@@ -16,25 +18,28 @@
 namespace eta::sim {
 
 struct AntipodalSettings {
-  int surface_samples = 800;         // points drawn on the surface (area-weighted)
-  double friction = 0.8;             // Coulomb coefficient of the object-finger pair
-  double min_width_m = 0.004;        // thinner than this is not a grasp
-  double max_width_m = 0.075;        // leave room inside the 2F-85's 85 mm
-  double max_approach_tilt_deg = 50; // approach within this of straight down (top views)
-  double min_centre_height_m = 0.006;  // fingertips need room above the table
-  double duplicate_distance_m = 0.008; // non-maximum suppression radius ...
-  double duplicate_angle_deg = 15;     // ... and angle
+  int surface_samples = 800;   // points drawn on the surface (area-weighted)
+  double friction = 0.8;       // Coulomb coefficient of the object-finger pair
+  double min_width_m = 0.004;  // thinner than this is not a grasp
+  double max_width_m = 0.075;  // leave room inside the 2F-85's 85 mm
+  // Approach within this of straight down: planar (4-DoF) top grasps, the form GG-CNN predicts.
+  // 50 degrees let in steep pinches on round objects that fingers squeeze out (checks.json of
+  // `eta dataset generate`: 30.8 % of the checked grasps held at 50, 41.4 % at 20).
+  double max_approach_tilt_deg = 20;
+  double min_centre_height_m = 0.006;   // fingertips need room above the table
+  double duplicate_distance_m = 0.008;  // non-maximum suppression radius ...
+  double duplicate_angle_deg = 15;      // ... and angle
   uint64_t seed = 0;
 };
 
 struct TruthGrasp {
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();        // world, between the contacts
-  Eigen::Vector3d closing_axis = Eigen::Vector3d::UnitX(); // world, unit, contact 1 -> contact 2
-  Eigen::Vector3d approach = -Eigen::Vector3d::UnitZ();    // world, unit, perpendicular to closing
-  double width_m = 0.0;                                    // contact separation
-  double quality = 0.0;   // antipodality: min over both contacts of cos(normal, axis)
-  bool checked = false;   // executed in physics
-  bool held = false;      // ... and the object was lifted and held
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();         // world, between the contacts
+  Eigen::Vector3d closing_axis = Eigen::Vector3d::UnitX();  // world, unit, contact 1 -> contact 2
+  Eigen::Vector3d approach = -Eigen::Vector3d::UnitZ();     // world, unit, perpendicular to closing
+  double width_m = 0.0;                                     // contact separation
+  double quality = 0.0;  // antipodality: min over both contacts of cos(normal, axis)
+  bool checked = false;  // executed in physics
+  bool held = false;     // ... and the object was lifted and held
 };
 
 // Geometric candidates for the mesh at `mesh_pose` (world), best antipodality first, duplicates
@@ -43,15 +48,24 @@ std::vector<TruthGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh,
                                               const Eigen::Isometry3d& mesh_pose,
                                               const AntipodalSettings& settings);
 
+// What the physics checks of a set of candidates came to (for reports: which grasps fail, why).
+struct PhysicsCheckTally {
+  int unreachable = 0;  // skipped before any motion: pose or pre-grasp outside the arm's reach
+  int checked = 0;
+  int held = 0;
+  std::map<std::string, int> failures;  // GraspOutcome::message -> count
+  void Add(const PhysicsCheckTally& other);
+};
+
 // Executes each candidate (best first) in a fresh copy of the tabletop (same table, the object at
 // the same pose) with the simulated gripper; returns up to `max_kept` grasps that held, having
-// tried at most `max_checked`.
+// tried at most `max_checked`. `tally`, when given, accumulates the outcomes.
 std::vector<TruthGrasp> CheckGraspsInPhysics(const std::vector<TruthGrasp>& candidates,
                                              const ObjectSpec& object,
                                              const Eigen::Isometry3d& object_pose,
                                              const TableSettings& table,
                                              const SimRobotSettings& robot, int max_checked,
-                                             int max_kept);
+                                             int max_kept, PhysicsCheckTally* tally = nullptr);
 
 // The grasp as the robot would execute it: the contact centre, moved back against the approach by
 // the gripper's insertion so that SimRobot lands the TCP on the centre.
@@ -60,8 +74,7 @@ WorldGrasp ToWorldGrasp(const TruthGrasp& grasp, const GripperSettings& gripper)
 // Rectangles in a view (GG-CNN convention: length = projected opening + margin, jaw = length / 2);
 // grasps whose centre projects outside the image or behind the camera are left out.
 std::vector<GraspRectangle> ProjectTruthGrasps(const std::vector<TruthGrasp>& grasps,
-                                               const Intrinsics& intrinsics,
-                                               const CameraPose& pose,
+                                               const Intrinsics& intrinsics, const CameraPose& pose,
                                                double opening_margin_m = 0.005);
 
 }  // namespace eta::sim

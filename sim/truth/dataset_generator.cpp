@@ -80,7 +80,8 @@ DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& mes
                       std::min<size_t>(candidates.size(),
                                        static_cast<size_t>(settings.geometric_labels)))
             : CheckGraspsInPhysics(candidates, object.spec, pose, scenario.scene().table(), robot,
-                                   settings.max_checked, settings.max_kept);
+                                   settings.max_checked, settings.max_kept,
+                                   &report.checks[scenario_settings.object]);
     bool wrote_any = false;
     for (const CameraPose& camera : cameras) {
       if (held.empty()) break;

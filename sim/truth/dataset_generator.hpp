@@ -7,11 +7,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "sim/assets/catalogue.hpp"
 #include "sim/scenario/scenario.hpp"
+#include "sim/truth/antipodal.hpp"
 
 namespace eta::sim {
 
@@ -33,6 +35,7 @@ struct DatasetReport {
   int skipped = 0;  // scenes whose object had no grasp that held (or none visible in a view)
   double mean_rectangles = 0.0;
   std::vector<std::string> objects;
+  std::map<std::string, PhysicsCheckTally> checks;  // per object; empty for geometric labels
 };
 
 // Needs a current GL context. `progress(done, total)` is called after each sample.

@@ -11,9 +11,13 @@
 
 namespace eta::sim {
 
+// The rectangle metric counts a prediction correct when it matches any ground-truth grasp, so the
+// truth should cover the object's graspable places, not a handful of them (Cornell labels every
+// good grasp it can): up to 40 candidates (best antipodality first) are executed, all that hold
+// are kept.
 struct ScenarioTruthSettings {
-  int max_checked = 16;  // physics checks
-  int max_kept = 10;     // grasps kept
+  int max_checked = 40;  // physics checks
+  int max_kept = 40;     // grasps kept
 };
 
 std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,

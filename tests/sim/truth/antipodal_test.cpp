@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "sim/assets/primitives.hpp"
 #include "sim/gl/context.hpp"
 #include "sim/scenario/scenario.hpp"
 
@@ -54,13 +55,42 @@ TEST(Antipodal, PhysicsKeepsOnlyGraspsThatHold) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation().z() = 0.025;
   const auto candidates = SampleAntipodalGrasps(*box, pose, AntipodalSettings{});
-  const auto held = CheckGraspsInPhysics(candidates, spec, pose, TableSettings{}, SimRobotSettings{},
-                                         8, 4);
+  PhysicsCheckTally tally;
+  const auto held = CheckGraspsInPhysics(candidates, spec, pose, TableSettings{},
+                                         SimRobotSettings{}, 8, 4, &tally);
   ASSERT_FALSE(held.empty());
   for (const auto& g : held) {
     EXPECT_TRUE(g.checked);
     EXPECT_TRUE(g.held);
   }
+  // The tally accounts for every executed candidate: held ones and each failure with its reason.
+  EXPECT_EQ(tally.held, static_cast<int>(held.size()));
+  int failed = 0;
+  for (const auto& [message, count] : tally.failures) {
+    EXPECT_FALSE(message.empty());
+    failed += count;
+  }
+  EXPECT_EQ(tally.held + failed, tally.checked);
+  EXPECT_LE(tally.checked, 8);
+  PhysicsCheckTally sum;
+  sum.Add(tally);
+  sum.Add(tally);
+  EXPECT_EQ(sum.checked, 2 * tally.checked);
+  EXPECT_EQ(sum.held, 2 * tally.held);
+}
+
+TEST(Antipodal, TopGraspsStayNearVerticalForARoundObject) {
+  // GG-CNN's grasps are planar (4-DoF, approach along the view): on a sphere every axis through
+  // the centre is antipodal, but only near-horizontal ones are kept as top grasps.
+  const TriangleMesh ball = MakeEllipsoid(Eigen::Vector3f(0.03f, 0.03f, 0.03f));
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation().z() = 0.03;
+  AntipodalSettings settings;
+  EXPECT_LE(settings.max_approach_tilt_deg, 20.0);
+  const auto grasps = SampleAntipodalGrasps(ball, pose, settings);
+  ASSERT_GT(grasps.size(), 5u);
+  const double max_tilt = std::sin(settings.max_approach_tilt_deg * 3.14159265358979 / 180.0);
+  for (const auto& g : grasps) EXPECT_LE(std::abs(g.closing_axis.z()), max_tilt + 1e-9);
 }
 
 TEST(Antipodal, ProjectionMatchesThePinholeModel) {
@@ -90,8 +120,8 @@ TEST(Antipodal, CatalogueTapeRollHasPhysicallyCheckedGrasps) {
   const auto& object = scenario.scene().object(scenario.object_id());
   AntipodalSettings antipodal;
   antipodal.friction = 1.2 * object.spec.friction;
-  const auto candidates =
-      SampleAntipodalGrasps(*object.spec.mesh, scenario.scene().ObjectPose(scenario.object_id()), antipodal);
+  const auto candidates = SampleAntipodalGrasps(
+      *object.spec.mesh, scenario.scene().ObjectPose(scenario.object_id()), antipodal);
   ASSERT_FALSE(candidates.empty());
   const auto held = CheckGraspsInPhysics(candidates, object.spec,
                                          scenario.scene().ObjectPose(scenario.object_id()),
@@ -112,8 +142,8 @@ TEST(Antipodal, ProjectedTruthLandsOnTheRenderedObject) {
   SimScene scene;
   auto box = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.02f, 0.035f, 0.02f)));
   const ObjectSpec spec{"box", "box", box, {0.8f, 0.2f, 0.2f}, 0.08, 0.9, nullptr};
-  const uint32_t id = scene.AddObject(spec, 0.03, -0.02,
-                                      Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+  const uint32_t id = scene.AddObject(
+      spec, 0.03, -0.02, Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix());
   scene.Settle();
   SimRobot robot(scene);
   auto& camera = static_cast<SimCamera&>(robot.camera());
@@ -126,7 +156,9 @@ TEST(Antipodal, ProjectedTruthLandsOnTheRenderedObject) {
   ASSERT_FALSE(rectangles.empty());
   for (const auto& r : rectangles) {
     const Eigen::Vector2d c = r.centre();
-    EXPECT_GT(mask.at<uint8_t>(static_cast<int>(std::lround(c.y())), static_cast<int>(std::lround(c.x()))), 0)
+    EXPECT_GT(mask.at<uint8_t>(static_cast<int>(std::lround(c.y())),
+                               static_cast<int>(std::lround(c.x()))),
+              0)
         << "rectangle centre " << c.transpose() << " is off the object";
   }
 }
