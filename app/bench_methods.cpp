@@ -9,16 +9,16 @@
 #include <system_error>
 
 #include "app/progress.hpp"
+#include "app/run_options.hpp"
 #include "engine/assess/assessor.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/files.hpp"
 #include "engine/dataset/dataset.hpp"
 #include "engine/eval/rectangle_metric.hpp"
+#include "engine/explore/start_strategy.hpp"
 #include "engine/explore/viewpoints.hpp"
 #include "engine/gnet/processing.hpp"
 #include "engine/gnet/trainer.hpp"
-#include "app/run_options.hpp"
-#include "engine/explore/start_strategy.hpp"
 #include "sim/scenario/continual_runner.hpp"
 #include "sim/truth/antipodal.hpp"
 #include "sim/truth/dataset_generator.hpp"
@@ -92,8 +92,11 @@ ObjectOutcome FirstViewOutcome(const BenchEnvironment& env, const std::string& o
 
 GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit& unit,
                                     const GraspDetector& detector) {
+  const std::string labels = env.finetune_geometric_labels > 0
+                                 ? "_geom" + std::to_string(env.finetune_geometric_labels)
+                                 : "_checked";
   const std::string name = "finetune-gt_" + unit.setting + "_n" + std::to_string(unit.objects) +
-                           "_s" + std::to_string(unit.seed);
+                           "_s" + std::to_string(unit.seed) + labels;
   const fs::path cache = env.out / "cache";
   const fs::path weights = cache / (name + ".pt");
   std::error_code ec;
@@ -110,6 +113,7 @@ GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit
     settings.objects = TargetSequence(*env.catalogue, unit.objects);
     settings.count = unit.objects * env.finetune_views_per_object;
     settings.seed = 0x5eed0000ULL + unit.seed;
+    settings.geometric_labels = env.finetune_geometric_labels;
     ProgressBar bar("  finetune-gt data", settings.count, env.progress);
     const auto report = sim::GenerateDataset(*env.catalogue, *env.meshes, settings, data,
                                              [&](int done, int) { bar.Update(done); });

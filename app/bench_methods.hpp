@@ -27,6 +27,9 @@ struct BenchEnvironment {
   int finetune_views_per_object = 4;          // Finetune (GT): annotated views per target object
   int finetune_steps = 200;                   // Finetune (GT): Adam steps, batch 8
   double finetune_learning_rate = 1e-4;
+  // Finetune (GT) labels: > 0 = the best this many antipodal grasps on the mesh per view (dense,
+  // like the shipped weights' training data); 0 = only the physics-checked grasps (sparse).
+  int finetune_geometric_labels = 80;
   std::filesystem::path encoder_weights;  // ETA's knowledge module (ResNet encoder)
   bool progress = true;
 };

@@ -46,6 +46,13 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
   options.env.finetune_steps = args.Int("--finetune-steps", options.env.finetune_steps);
   options.env.finetune_views_per_object =
       args.Int("--finetune-views", options.env.finetune_views_per_object);
+  const std::string finetune_labels = args.ValueOr("--finetune-labels", "geometric");
+  if (finetune_labels == "checked") {
+    options.env.finetune_geometric_labels = 0;
+  } else if (finetune_labels != "geometric") {
+    Fail(ErrorKind::kInvalid, "--finetune-labels",
+         "expected geometric or checked; got '" + finetune_labels + "'");
+  }
   // The paper's opening range [W_max/10, W_max/4] (SPEC 5) is the default; "gripper" widens the
   // top to the whole gripper (W_max) — a documented deviation, reported beside the default.
   const std::string width_range = args.ValueOr("--width-range", "paper");
@@ -103,7 +110,8 @@ void CheckRunConfig(const BenchEnvironment& env) {
                            {"encoder", env.encoder_weights.filename().string()},
                            {"finetune_steps", env.finetune_steps},
                            {"finetune_views_per_object", env.finetune_views_per_object},
-                           {"finetune_learning_rate", env.finetune_learning_rate}};
+                           {"finetune_learning_rate", env.finetune_learning_rate},
+                           {"finetune_geometric_labels", env.finetune_geometric_labels}};
   const fs::path file = env.out / "config.json";
   std::error_code ec;
   if (fs::is_regular_file(file, ec)) {

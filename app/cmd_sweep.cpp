@@ -213,7 +213,8 @@ int RunSweep(Args& args) {
     return text;
   };
   std::string seeds;
-  for (const uint64_t s : seeds_list) seeds.append(seeds.empty() ? "" : ",").append(std::to_string(s));
+  for (const uint64_t s : seeds_list)
+    seeds.append(seeds.empty() ? "" : ",").append(std::to_string(s));
   if (ablation) {
     plan.request = AblationRequest(*ablation, settings_flag, seeds_list, objects, std::nullopt);
     plan.bench_args = {SelfExecutable().string(), "bench", "ablation", "--kind", *ablation};
@@ -226,15 +227,14 @@ int RunSweep(Args& args) {
     plan.bench_args = {SelfExecutable().string(), "bench", "table", "--methods",
                        join(plan.request.methods)};
   }
-  for (const auto& word :
-       std::vector<std::string>{"--out", plan.out.string(), "--setting", join(plan.request.settings),
-                                "--seed", seeds, "--objects", std::to_string(objects),
-                                "--no-progress"}) {
+  for (const auto& word : std::vector<std::string>{
+           "--out", plan.out.string(), "--setting", join(plan.request.settings), "--seed", seeds,
+           "--objects", std::to_string(objects), "--no-progress"}) {
     plan.bench_args.push_back(word);
   }
   // Flags passed through to every unit unchanged.
-  for (const char* flag :
-       {"--weights", "--same-domain-weights", "--finetune-steps", "--finetune-views"}) {
+  for (const char* flag : {"--weights", "--same-domain-weights", "--encoder", "--finetune-steps",
+                           "--finetune-views", "--finetune-labels", "--width-range", "--gripper"}) {
     if (const auto value = args.Value(flag)) {
       plan.bench_args.push_back(flag);
       plan.bench_args.push_back(*value);

@@ -69,7 +69,8 @@ const std::vector<Command>& AllCommands() {
        "--out DIR [--setting cross-domain|same-domain|both] [--objects 27] [--seed S|0-9] "
        "[--methods baseline,finetune-gt,...] [--shard I/N] [--weights W] "
        "[--same-domain-weights W] [--encoder E] [--width-range paper|gripper] "
-       "[--gripper 2f85|2f140] [--json]",
+       "[--gripper 2f85|2f140] [--finetune-steps 200] [--finetune-views 4] "
+       "[--finetune-labels geometric|checked] [--json]",
        "the paper's main tables in simulation: accuracy, delta over the baseline, grasp success",
        RunBenchTable},
       {"bench ablation",

@@ -31,6 +31,7 @@
 #include "engine/loop/exploration_loop.hpp"
 #include "engine/session/session.hpp"
 #include "sim/scenario/scenario.hpp"
+#include "sim/truth/scenario_truth.hpp"
 
 namespace eta::sim {
 
@@ -41,10 +42,10 @@ struct ContinualSettings {
   bool use_knowledge = true;  // retrieval + OPNet + pool updates
   double novelty_threshold = kDefaultNoveltyThreshold;
   OpNetSettings opnet;
-  AdaptSettings adapt;         // adapt.enabled = false: GNet stays as given
-  bool evaluate = true;        // ground truth for rect_correct (evaluation only)
-  int truth_max_checked = 16;  // antipodal candidates executed in physics per object
-  int truth_max_kept = 10;
+  AdaptSettings adapt;   // adapt.enabled = false: GNet stays as given
+  bool evaluate = true;  // ground truth for rect_correct (evaluation only)
+  int truth_max_checked = ScenarioTruthSettings{}.max_checked;  // physics checks per object
+  int truth_max_kept = ScenarioTruthSettings{}.max_kept;
   double position_jitter_m = 0.02;
   double gripper_max_opening_m = 0.085;
 };
