@@ -34,6 +34,8 @@ DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& mes
   if (settings.views_per_scene < 1)
     Fail(ErrorKind::kInvalid, "dataset", "views per scene must be >= 1");
   int total_rectangles = 0;
+  // samples.csv: which scene, object and view each sample shows (per-object evaluation).
+  std::string index = "sample,scene,object,view,rectangles\n";
   for (int i = 0; i < settings.count; ++i) {
     ScenarioSettings scenario_settings;
     scenario_settings.domain = settings.domain;
@@ -83,7 +85,8 @@ DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& mes
                                    settings.max_checked, settings.max_kept,
                                    &report.checks[scenario_settings.object]);
     bool wrote_any = false;
-    for (const CameraPose& camera : cameras) {
+    for (size_t view = 0; view < cameras.size(); ++view) {
+      const CameraPose& camera = cameras[view];
       if (held.empty()) break;
       static_cast<SimCamera&>(scenario.robot().camera()).set_pose(camera);
       const Frame frame = scenario.robot().camera().Capture();
@@ -94,6 +97,8 @@ DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& mes
       WriteRgbImage(out / (std::string(stem) + "r.png"), frame.rgb);
       WriteDepthTiff(out / (std::string(stem) + "d.tiff"), frame.depth);
       WriteCornellRectangles(out / (std::string(stem) + "cpos.txt"), rectangles);
+      index += std::string(stem) + "," + std::to_string(i) + "," + scenario_settings.object + "," +
+               std::to_string(view) + "," + std::to_string(rectangles.size()) + "\n";
       ++report.written;
       wrote_any = true;
       total_rectangles += static_cast<int>(rectangles.size());
@@ -101,6 +106,7 @@ DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& mes
     if (!wrote_any) ++report.skipped;
     if (progress) progress(i + 1, settings.count);
   }
+  WriteFileAtomic(out / "samples.csv", index);
   report.mean_rectangles =
       report.written > 0 ? static_cast<double>(total_rectangles) / report.written : 0.0;
   return report;

@@ -55,6 +55,30 @@ TEST(DatasetGenerator, GeometricLabelsAreDenserThanCheckedOnesAndSeeded) {
     EXPECT_GE(rectangles.size(), 1u);
     EXPECT_LE(rectangles.size(), static_cast<size_t>(checked.max_kept));
   }
+  // samples.csv names the scene, object and view of every sample, in order.
+  std::istringstream index(ReadAll(root / "checked" / "samples.csv"));
+  std::string line;
+  std::getline(index, line);
+  EXPECT_EQ(line, "sample,scene,object,view,rectangles");
+  int rows = 0;
+  while (std::getline(index, line)) {
+    char stem[32];
+    std::snprintf(stem, sizeof(stem), "pcd%04d,", rows);
+    EXPECT_EQ(line.rfind(stem, 0), 0u) << line;
+    EXPECT_TRUE(line.find(",cube_block,") != std::string::npos ||
+                line.find(",long_block,") != std::string::npos)
+        << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, checked_report.written);
+  // The physics checks are tallied per object: every kept grasp is one that held.
+  int held = 0;
+  for (const auto& [name, tally] : checked_report.checks) {
+    EXPECT_TRUE(name == "cube_block" || name == "long_block") << name;
+    EXPECT_LE(tally.held, tally.checked);
+    held += tally.held;
+  }
+  EXPECT_GT(held, 0);
 
   DatasetSettings geometric = SmallSet();
   geometric.geometric_labels = 40;
