@@ -2,14 +2,77 @@
 // of the ground truth itself, a check of labels, conventions and metric that must give 100 %.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 
 #include "app/commands.hpp"
 #include "engine/core/error.hpp"
+#include "engine/core/files.hpp"
 #include "engine/gnet/training.hpp"
 
 namespace eta::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Sample name -> object, from the samples.csv that `eta dataset generate` writes.
+std::map<std::string, std::string> ReadSampleObjects(const fs::path& dataset_dir) {
+  const fs::path file = dataset_dir / "samples.csv";
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    Fail(ErrorKind::kNotFound, file.string(),
+         "--by-object needs the samples.csv that `eta dataset generate` writes next to the "
+         "samples");
+  }
+  std::istringstream in(ReadFile(file));
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("sample,scene,object,", 0) != 0) {
+    Fail(ErrorKind::kParse, file.string(),
+         "expected the header 'sample,scene,object,view,rectangles', got '" + line + "'");
+  }
+  std::map<std::string, std::string> objects;
+  int row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    std::vector<std::string> fields;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) fields.push_back(cell);
+    if (fields.size() < 3 || fields[0].empty() || fields[2].empty()) {
+      Fail(ErrorKind::kParse, file.string() + ":" + std::to_string(row),
+           "expected sample,scene,object,view,rectangles; got '" + line + "'");
+    }
+    objects[fields[0]] = fields[2];
+  }
+  return objects;
+}
+
+struct ObjectScore {
+  int correct = 0;
+  int total = 0;
+};
+
+std::map<std::string, ObjectScore> ScoreByObject(const EvaluationReport& report,
+                                                 const std::map<std::string, std::string>& objects,
+                                                 const fs::path& dataset_dir) {
+  std::map<std::string, ObjectScore> scores;
+  for (const auto& s : report.samples) {
+    const auto it = objects.find(s.name);
+    if (it == objects.end()) {
+      Fail(ErrorKind::kInvalid, (dataset_dir / "samples.csv").string(),
+           "sample " + s.name + " is not listed (samples.csv from another dataset?)");
+    }
+    ObjectScore& score = scores[it->second];
+    ++score.total;
+    score.correct += s.correct ? 1 : 0;
+  }
+  return scores;
+}
+
+}  // namespace
 
 int RunEval(Args& args) {
   const std::string dataset_dir = args.Require("--dataset");
@@ -24,6 +87,7 @@ int RunEval(Args& args) {
   const int top = args.Int("--top", 1);
   const int threads = args.Int("--threads", 1);
   const bool json = args.Flag("--json");
+  const bool by_object = args.Flag("--by-object");
   args.Finish();
   if (weights.has_value() == oracle.has_value()) {
     Fail(ErrorKind::kInvalid, "eval",
@@ -33,6 +97,9 @@ int RunEval(Args& args) {
     Fail(ErrorKind::kInvalid, "--from/--to", "need 0 <= from < to <= 1");
   }
   if (top < 1) Fail(ErrorKind::kInvalid, "--top", "must be >= 1");
+  // Read before the evaluation runs, so a missing or corrupt index fails at once.
+  const auto sample_objects =
+      by_object ? ReadSampleObjects(dataset_dir) : std::map<std::string, std::string>{};
   const GraspDataset dataset = GraspDataset::Open(dataset_dir);
   size_t begin = static_cast<size_t>(std::floor(from * dataset.size()));
   size_t end = static_cast<size_t>(std::floor(to * dataset.size()));
@@ -56,6 +123,8 @@ int RunEval(Args& args) {
   }
   int without_peak = 0;
   for (const auto& s : report.samples) without_peak += s.grasps.empty() ? 1 : 0;
+  const auto scores = by_object ? ScoreByObject(report, sample_objects, dataset_dir)
+                                : std::map<std::string, ObjectScore>{};
   if (json) {
     nlohmann::json samples = nlohmann::json::array();
     for (const auto& s : report.samples) {
@@ -84,7 +153,15 @@ int RunEval(Args& args) {
                                 {"accuracy", report.accuracy},
                                 {"samples_without_peak", without_peak},
                                 {"samples", samples}};
-    std::printf("%s\n", out.dump(2).c_str());
+    nlohmann::json full = out;
+    if (by_object) {
+      nlohmann::json per_object = nlohmann::json::object();
+      for (const auto& [name, score] : scores) {
+        per_object[name] = {{"correct", score.correct}, {"total", score.total}};
+      }
+      full["by_object"] = per_object;
+    }
+    std::printf("%s\n", full.dump(2).c_str());
     return 0;
   }
   std::fprintf(stderr, "\n");
@@ -93,6 +170,10 @@ int RunEval(Args& args) {
       "%zu..%zu of %s, %s)\n",
       100.0 * report.accuracy, report.correct, report.total, top, without_peak, begin, end,
       dataset_dir.c_str(), what.c_str());
+  for (const auto& [name, score] : scores) {
+    std::printf("  %-20s %4d/%-4d %6.1f%%\n", name.c_str(), score.correct, score.total,
+                100.0 * score.correct / score.total);
+  }
   return 0;
 }
 

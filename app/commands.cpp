@@ -58,7 +58,7 @@ const std::vector<Command>& AllCommands() {
       {"eval",
        "--dataset DIR (--weights W | --oracle rectangles|targets) [--from 0] [--to 1] "
        "[--begin I --end J] [--top N] "
-       "[--threads 1] [--json]",
+       "[--threads 1] [--by-object] [--json]",
        "IoU accuracy of GNet weights (or of the ground truth itself) on a Cornell/Jacquard folder",
        RunEval},
       {"bench gnet",
