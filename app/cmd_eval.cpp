@@ -142,26 +142,24 @@ int RunEval(Args& args) {
                          {"max_quality", s.max_quality},
                          {"grasps", grasps}});
     }
-    const nlohmann::json out = {{"dataset", dataset_dir},
-                                {"weights", weights.value_or("")},
-                                {"oracle", oracle.value_or("")},
-                                {"samples_from", begin},
-                                {"samples_to", end},
-                                {"top", top},
-                                {"correct", report.correct},
-                                {"total", report.total},
-                                {"accuracy", report.accuracy},
-                                {"samples_without_peak", without_peak},
-                                {"samples", samples}};
-    nlohmann::json full = out;
+    nlohmann::json out = {{"dataset", dataset_dir},
+                          {"weights", weights.value_or("")},
+                          {"oracle", oracle.value_or("")},
+                          {"samples_from", begin},
+                          {"samples_to", end},
+                          {"top", top},
+                          {"correct", report.correct},
+                          {"total", report.total},
+                          {"accuracy", report.accuracy},
+                          {"samples_without_peak", without_peak},
+                          {"samples", samples}};
     if (by_object) {
-      nlohmann::json per_object = nlohmann::json::object();
+      out["by_object"] = nlohmann::json::object();
       for (const auto& [name, score] : scores) {
-        per_object[name] = {{"correct", score.correct}, {"total", score.total}};
+        out["by_object"][name] = {{"correct", score.correct}, {"total", score.total}};
       }
-      full["by_object"] = per_object;
     }
-    std::printf("%s\n", full.dump(2).c_str());
+    std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
   std::fprintf(stderr, "\n");

@@ -128,13 +128,22 @@ void WaitIdle(const SimWorker& worker, double seconds) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
 }
 
-TEST(WorkerBackend, RealRobotMotionsWaitForTheOperatorAndStopHalts) {
-  const auto catalogue = sim::ObjectCatalogue::Load(sim::DefaultCataloguePath());
-  auto built = std::make_shared<StandInRealRobot*>(nullptr);
-  WorkerOptions options = OptionsWithStandIn(catalogue, built);
-  if (options.weights.empty()) GTEST_SKIP() << "no GG-CNN weights";
+// A mug scene whose worker can switch to the stand-in real robot (`built` points at it once made).
+class WorkerBackend : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    options = OptionsWithStandIn(catalogue, built);
+    if (options.weights.empty()) GTEST_SKIP() << "no GG-CNN weights";
+    scenario.object = "mug";
+  }
+
+  const sim::ObjectCatalogue catalogue = sim::ObjectCatalogue::Load(sim::DefaultCataloguePath());
+  std::shared_ptr<StandInRealRobot*> built = std::make_shared<StandInRealRobot*>(nullptr);
+  WorkerOptions options;
   sim::ScenarioSettings scenario;
-  scenario.object = "mug";
+};
+
+TEST_F(WorkerBackend, RealRobotMotionsWaitForTheOperatorAndStopHalts) {
   SimWorker worker(catalogue, scenario, options);
   WaitIdle(worker, 120);
   ASSERT_TRUE(worker.Latest()->real_robot_available);
@@ -197,13 +206,7 @@ TEST(WorkerBackend, RealRobotMotionsWaitForTheOperatorAndStopHalts) {
   EXPECT_EQ((*built)->asked, asked_before_stop);
 }
 
-TEST(WorkerBackend, QuittingWhileAConfirmationIsPendingDoesNotHang) {
-  const auto catalogue = sim::ObjectCatalogue::Load(sim::DefaultCataloguePath());
-  auto built = std::make_shared<StandInRealRobot*>(nullptr);
-  WorkerOptions options = OptionsWithStandIn(catalogue, built);
-  if (options.weights.empty()) GTEST_SKIP() << "no GG-CNN weights";
-  sim::ScenarioSettings scenario;
-  scenario.object = "mug";
+TEST_F(WorkerBackend, QuittingWhileAConfirmationIsPendingDoesNotHang) {
   auto worker = std::make_unique<SimWorker>(catalogue, scenario, options);
   SwitchBackend(*worker, true);
   worker->Post(WorkerCommand::Of(WorkerCommand::Kind::kStep));
@@ -214,15 +217,11 @@ TEST(WorkerBackend, QuittingWhileAConfirmationIsPendingDoesNotHang) {
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 10.0);
 }
 
-TEST(WorkerBackend, FailingRealBackendLeavesTheSimulatedOneActive) {
-  const auto catalogue = sim::ObjectCatalogue::Load(sim::DefaultCataloguePath());
-  WorkerOptions options;
-  options.weights = testing::TestGgcnnWeights();
+TEST_F(WorkerBackend, FailingRealBackendLeavesTheSimulatedOneActive) {
+  // The real backend's builder fails instead of building the stand-in.
   options.real_robot = [](sim::Scenario&) -> RobotBinding {
     Fail(ErrorKind::kResource, "ROS master", "no rosmaster at http://localhost:11311");
   };
-  sim::ScenarioSettings scenario;
-  scenario.object = "mug";
   SimWorker worker(catalogue, scenario, options);
   SwitchBackend(worker, true);
   WaitIdle(worker, 120);
