@@ -60,9 +60,9 @@ Frame SimCamera::Capture() {
   RenderImages images = renderer_->Render(scene_.Drawables(), request);
   Frame frame;
   frame.rgb = std::move(images.rgb);
-  frame.depth = noise_.enabled
-                    ? ApplyDepthNoise(images.depth, noise_, MixSeed(seed_, static_cast<uint64_t>(sequence_)))
-                    : std::move(images.depth);
+  frame.depth = noise_.enabled ? ApplyDepthNoise(images.depth, noise_,
+                                                 MixSeed(seed_, static_cast<uint64_t>(sequence_)))
+                               : std::move(images.depth);
   frame.instance_ids = std::move(images.instance_ids);
   frame.intrinsics = intrinsics_;
   frame.pose = pose_;
@@ -75,7 +75,8 @@ SimRobot::SimRobot(SimScene& scene, const SimRobotSettings& settings)
     : scene_(scene), settings_(settings), camera_(scene, settings) {
   if (!(settings.gripper.max_opening_m > 0.01 && settings.gripper.max_opening_m < 0.5)) {
     Fail(ErrorKind::kInvalid, "gripper settings",
-         "max opening must be within 0.01..0.5 m, got " + std::to_string(settings.gripper.max_opening_m));
+         "max opening must be within 0.01..0.5 m, got " +
+             std::to_string(settings.gripper.max_opening_m));
   }
   arm_.set_base_to_world(settings.base_to_world);
   arm_.set_flange_to_tcp(Eigen::Isometry3d(Eigen::Translation3d(0, 0, settings.flange_to_tcp_m)));
@@ -84,8 +85,8 @@ SimRobot::SimRobot(SimScene& scene, const SimRobotSettings& settings)
   tcp_to_palm_ = Eigen::Translation3d(0, 0, kPalmCentreZ);
 
   palm_mesh_ = std::make_shared<TriangleMesh>(MakeBox(kPalmHalfExtents.cast<float>()));
-  finger_mesh_ = std::make_shared<TriangleMesh>(MakeBox(
-      Eigen::Vector3f(kFingerHalfThickness, kFingerHalfWidth, kFingerHalfLength)));
+  finger_mesh_ = std::make_shared<TriangleMesh>(
+      MakeBox(Eigen::Vector3f(kFingerHalfThickness, kFingerHalfWidth, kFingerHalfLength)));
   // Consecutive DH frame origins are rigidly connected: one box per link, sized once.
   const auto frames = arm_.FramesInBase(home_);
   Eigen::Vector3d previous = Eigen::Vector3d::Zero();
@@ -118,8 +119,7 @@ SimRobot::SimRobot(SimScene& scene, const SimRobotSettings& settings)
                                          Eigen::Isometry3d::Identity(), t, open);
   world.DriveJoint(left_joint_, 0.0, settings.gripper.finger_force_n);
   world.DriveJoint(right_joint_, 0.0, settings.gripper.finger_force_n);
-  camera_.set_pose(CameraPoseForFlange(arm_.Forward(home_) *
-                                       arm_.flange_to_tcp().inverse()));
+  camera_.set_pose(CameraPoseForFlange(arm_.Forward(home_) * arm_.flange_to_tcp().inverse()));
 }
 
 SimRobot::~SimRobot() = default;
@@ -149,7 +149,8 @@ Eigen::Isometry3d SimRobot::GraspTcpPose(const WorldGrasp& grasp) const {
   double lowest = std::numeric_limits<double>::infinity();
   for (double sx : {-half, half}) {
     for (double sy : {-kFingerHalfWidth, kFingerHalfWidth}) {
-      lowest = std::min(lowest, (tcp * Eigen::Vector3d(sx, sy, kFingerCentreZ + kFingerHalfLength)).z());
+      lowest =
+          std::min(lowest, (tcp * Eigen::Vector3d(sx, sy, kFingerCentreZ + kFingerHalfLength)).z());
     }
   }
   const double deficit = settings_.gripper.table_clearance_m - lowest;
@@ -193,8 +194,8 @@ MotionResult SimRobot::Home() {
 void SimRobot::PlaceGripper(const Eigen::Isometry3d& tcp, double opening_m) {
   PhysicsWorld& world = scene_.physics();
   const Eigen::Isometry3d palm = tcp * tcp_to_palm_;
-  const double half_gap = std::clamp(opening_m, 0.0, settings_.gripper.max_opening_m) / 2 +
-                          kFingerHalfThickness;
+  const double half_gap =
+      std::clamp(opening_m, 0.0, settings_.gripper.max_opening_m) / 2 + kFingerHalfThickness;
   const double finger_z = kFingerCentreZ - kPalmCentreZ;
   world.SetPose(palm_, palm);
   world.SetPose(left_finger_, palm * Eigen::Translation3d(-half_gap, 0, finger_z));
@@ -229,7 +230,8 @@ void SimRobot::StepGripper(const Eigen::Isometry3d& tcp, const FingerCommand& co
 
 void SimRobot::MovePalmLinear(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to,
                               double seconds, const FingerCommand& command) {
-  const int steps = std::max(1, static_cast<int>(std::lround(seconds / scene_.physics().time_step_s())));
+  const int steps =
+      std::max(1, static_cast<int>(std::lround(seconds / scene_.physics().time_step_s())));
   const Eigen::Quaterniond qa(from.linear()), qb(to.linear());
   for (int i = 1; i <= steps; ++i) {
     const double s = static_cast<double>(i) / steps;
@@ -280,16 +282,22 @@ GraspOutcome SimRobot::ExecuteGrasp(const WorldGrasp& grasp) {
   phase_ = "approach";
   MovePalmLinear(pre, tcp, 0.5, {false, approach_gap});
   phase_ = "close";
-  // Close with the force limit until the fingers stall (on the object) or meet.
-  double previous_gap = FingerGap();
+  // Close with the force limit until the fingers stall (on the object) or meet. Stalled = no
+  // closing progress of more than 0.1 mm for 0.1 s: fingers pressing on a light object chatter by
+  // a millimetre, which a per-step stillness test never sees as a stall.
+  double narrowest_gap = FingerGap();
   int stalled = 0;
   const int close_steps = static_cast<int>(std::lround(1.5 / scene_.physics().time_step_s()));
   const int stall_steps = static_cast<int>(std::lround(0.1 / scene_.physics().time_step_s()));
   for (int step = 0; step < close_steps && stalled < stall_steps; ++step) {
     StepGripper(tcp, {true, g.closing_speed_mps});
     const double gap = FingerGap();
-    stalled = std::abs(gap - previous_gap) < 2e-5 ? stalled + 1 : 0;
-    previous_gap = gap;
+    if (gap < narrowest_gap - 1e-4) {
+      narrowest_gap = gap;
+      stalled = 0;
+    } else {
+      ++stalled;
+    }
   }
   // Friction-limited hold. Bullet's contact friction between force-limited fingers and a light
   // convex hull slips or chatters depending on the step size, so instead: once both fingers press
@@ -362,8 +370,8 @@ std::vector<Drawable> SimRobot::Drawables() const {
     if (link_meshes_[i] && segment.norm() > 1e-6) {
       Drawable d;
       d.mesh = link_meshes_[i];
-      d.pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), segment)
-                            .toRotationMatrix();
+      d.pose.linear() =
+          Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), segment).toRotationMatrix();
       d.pose.translation() = 0.5 * (previous + next);
       d.colour = link_colour;
       items.push_back(d);
@@ -372,7 +380,8 @@ std::vector<Drawable> SimRobot::Drawables() const {
   }
   const PhysicsWorld& world = scene_.physics();
   const Eigen::Vector3f dark(0.15f, 0.15f, 0.15f);
-  items.push_back({palm_mesh_, world.Pose(palm_), {0.25f, 0.25f, 0.28f}, 0, SurfacePattern::kFlat, 0.05f});
+  items.push_back(
+      {palm_mesh_, world.Pose(palm_), {0.25f, 0.25f, 0.28f}, 0, SurfacePattern::kFlat, 0.05f});
   items.push_back({finger_mesh_, world.Pose(left_finger_), dark, 0, SurfacePattern::kFlat, 0.05f});
   items.push_back({finger_mesh_, world.Pose(right_finger_), dark, 0, SurfacePattern::kFlat, 0.05f});
   return items;

@@ -10,13 +10,21 @@
 namespace eta::sim {
 namespace {
 
-btVector3 ToBt(const Eigen::Vector3d& v) { return {btScalar(v.x()), btScalar(v.y()), btScalar(v.z())}; }
+btVector3 ToBt(const Eigen::Vector3d& v) {
+  return {btScalar(v.x()), btScalar(v.y()), btScalar(v.z())};
+}
 Eigen::Vector3d FromBt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+// Faces and edges for the separating-axis contact path (PhysicsSettings::polyhedral_contacts).
+void PreparePolyhedralContacts(btPolyhedralConvexShape& shape, const PhysicsSettings& settings) {
+  if (settings.polyhedral_contacts) shape.initializePolyhedralFeatures();
+}
 
 btTransform ToBt(const Eigen::Isometry3d& pose) {
   const Eigen::Quaterniond q(pose.linear());
-  return btTransform(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
-                     ToBt(pose.translation()));
+  return btTransform(
+      btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
+      ToBt(pose.translation()));
 }
 
 Eigen::Isometry3d FromBt(const btTransform& t) {
@@ -87,6 +95,7 @@ PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings) : impl_(std::make_un
   impl_->world.getSolverInfo().m_numIterations = settings.solver_iterations;
   // Deterministic solver order (no randomised constraint order).
   impl_->world.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+  impl_->world.getDispatchInfo().m_enableSatConvex = settings.polyhedral_contacts;
 }
 
 PhysicsWorld::~PhysicsWorld() {
@@ -108,6 +117,7 @@ int PhysicsWorld::AddBox(const Eigen::Vector3d& half_extents, double mass, doubl
   // btBoxShape keeps the margin inside its extents; the 4 cm default exceeds thin boxes (fingers,
   // the table top) and breaks their collisions.
   shape->setMargin(btScalar(impl_->settings.collision_margin_m));
+  PreparePolyhedralContacts(*shape, impl_->settings);
   return impl_->Add(std::move(shape), mass, friction, pose, Eigen::Vector3d::Zero());
 }
 
@@ -115,7 +125,8 @@ int PhysicsWorld::AddConvexMesh(const TriangleMesh& mesh, double mass, double fr
                                 const Eigen::Isometry3d& mesh_pose, const std::string& name) {
   mesh.Validate(name);
   if (!(mass > 0.0) || !std::isfinite(mass)) {
-    Fail(ErrorKind::kInvalid, name, "mass must be positive and finite, got " + std::to_string(mass));
+    Fail(ErrorKind::kInvalid, name,
+         "mass must be positive and finite, got " + std::to_string(mass));
   }
   // The body frame is at the vertex centroid of the hull so the inertia is about the right point.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -128,6 +139,7 @@ int PhysicsWorld::AddConvexMesh(const TriangleMesh& mesh, double mass, double fr
   shape->recalcLocalAabb();
   shape->optimizeConvexHull();
   shape->setMargin(btScalar(impl_->settings.collision_margin_m));
+  PreparePolyhedralContacts(*shape, impl_->settings);
   Eigen::Isometry3d body_pose = mesh_pose;
   body_pose.translation() = mesh_pose * centroid;
   return impl_->Add(std::move(shape), mass, friction, body_pose, centroid);
@@ -138,13 +150,15 @@ int PhysicsWorld::AddCompound(const std::vector<std::vector<Eigen::Vector3f>>& p
                               const std::string& name) {
   if (pieces.empty()) Fail(ErrorKind::kInvalid, name, "no collision pieces");
   if (!(mass > 0.0) || !std::isfinite(mass)) {
-    Fail(ErrorKind::kInvalid, name, "mass must be positive and finite, got " + std::to_string(mass));
+    Fail(ErrorKind::kInvalid, name,
+         "mass must be positive and finite, got " + std::to_string(mass));
   }
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   size_t count = 0;
   for (const auto& piece : pieces) {
     for (const auto& p : piece) {
-      if (!p.allFinite()) Fail(ErrorKind::kInvalid, name, "collision piece with a non-finite vertex");
+      if (!p.allFinite())
+        Fail(ErrorKind::kInvalid, name, "collision piece with a non-finite vertex");
       centroid += p.cast<double>();
       ++count;
     }
@@ -158,14 +172,17 @@ int PhysicsWorld::AddCompound(const std::vector<std::vector<Eigen::Vector3f>>& p
     bool is_box = piece.size() == 8;
     for (const auto& p : piece) {
       for (int axis = 0; axis < 3 && is_box; ++axis) {
-        is_box = std::abs(p[axis] - box.min()[axis]) < 1e-7f || std::abs(p[axis] - box.max()[axis]) < 1e-7f;
+        is_box = std::abs(p[axis] - box.min()[axis]) < 1e-7f ||
+                 std::abs(p[axis] - box.max()[axis]) < 1e-7f;
       }
     }
     btTransform local = btTransform::getIdentity();
     if (is_box) {
       const Eigen::Vector3d half = box.sizes().cast<double>() / 2.0;
       auto shape = std::make_unique<btBoxShape>(ToBt(half));
-      shape->setMargin(btScalar(std::min(impl_->settings.collision_margin_m, half.minCoeff() * 0.5)));
+      shape->setMargin(
+          btScalar(std::min(impl_->settings.collision_margin_m, half.minCoeff() * 0.5)));
+      PreparePolyhedralContacts(*shape, impl_->settings);
       local.setOrigin(ToBt(box.center().cast<double>() - centroid));
       compound->addChildShape(local, shape.get());
       children.push_back(std::move(shape));
@@ -174,6 +191,7 @@ int PhysicsWorld::AddCompound(const std::vector<std::vector<Eigen::Vector3f>>& p
       for (const auto& p : piece) shape->addPoint(ToBt(p.cast<double>() - centroid), false);
       shape->recalcLocalAabb();
       shape->setMargin(btScalar(impl_->settings.collision_margin_m));
+      PreparePolyhedralContacts(*shape, impl_->settings);
       compound->addChildShape(local, shape.get());
       children.push_back(std::move(shape));
     }
@@ -210,7 +228,8 @@ int PhysicsWorld::AddPrismaticJoint(int parent, int child, const Eigen::Isometry
   Eigen::Isometry3d in_a = frame_in_parent, in_b = frame_in_child;
   in_a.translation() -= a.com_offset;
   in_b.translation() -= b.com_offset;
-  auto joint = std::make_unique<btSliderConstraint>(*a.rigid, *b.rigid, ToBt(in_a), ToBt(in_b), true);
+  auto joint =
+      std::make_unique<btSliderConstraint>(*a.rigid, *b.rigid, ToBt(in_a), ToBt(in_b), true);
   joint->setLowerLinLimit(btScalar(lower_m));
   joint->setUpperLinLimit(btScalar(upper_m));
   joint->setLowerAngLimit(0.0f);
@@ -289,10 +308,14 @@ void PhysicsWorld::SetPose(int index, const Eigen::Isometry3d& mesh_pose) {
   const btTransform t = ToBt(body_pose);
   body.rigid->setWorldTransform(t);
   body.motion->setWorldTransform(t);
-  if (!body.rigid->isKinematicObject()) {
-    body.rigid->setLinearVelocity(btVector3(0, 0, 0));
-    body.rigid->setAngularVelocity(btVector3(0, 0, 0));
-  }
+  // A teleport, not a motion: Bullet derives a kinematic body's velocity for the next step from
+  // its interpolation transform, so leaving the old one there launched the palm from its previous
+  // pose at metres per second, and the finger joints dragged the fingers through the object.
+  body.rigid->setInterpolationWorldTransform(t);
+  body.rigid->setInterpolationLinearVelocity(btVector3(0, 0, 0));
+  body.rigid->setInterpolationAngularVelocity(btVector3(0, 0, 0));
+  body.rigid->setLinearVelocity(btVector3(0, 0, 0));
+  body.rigid->setAngularVelocity(btVector3(0, 0, 0));
   body.rigid->activate(true);
 }
 
@@ -370,7 +393,8 @@ int PhysicsWorld::AddWeld(int a, int b, double breaking_impulse) {
   btRigidBody& body_b = *impl_->Get(b).rigid;
   // Frames: the weld point is body b's origin, expressed in both bodies.
   const btTransform b_in_a = body_a.getWorldTransform().inverse() * body_b.getWorldTransform();
-  auto weld = std::make_unique<btFixedConstraint>(body_a, body_b, b_in_a, btTransform::getIdentity());
+  auto weld =
+      std::make_unique<btFixedConstraint>(body_a, body_b, b_in_a, btTransform::getIdentity());
   weld->setBreakingImpulseThreshold(btScalar(breaking_impulse));
   impl_->world.addConstraint(weld.get(), true);
   impl_->welds.push_back(std::move(weld));
@@ -378,7 +402,8 @@ int PhysicsWorld::AddWeld(int a, int b, double breaking_impulse) {
 }
 
 bool PhysicsWorld::WeldIntact(int weld) const {
-  if (weld < 0 || weld >= static_cast<int>(impl_->welds.size()) || !impl_->welds[weld]) return false;
+  if (weld < 0 || weld >= static_cast<int>(impl_->welds.size()) || !impl_->welds[weld])
+    return false;
   return impl_->welds[weld]->isEnabled();
 }
 

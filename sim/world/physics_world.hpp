@@ -15,6 +15,10 @@ struct PhysicsSettings {
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
   int solver_iterations = 50;
   double collision_margin_m = 0.001;  // Bullet's default 4 cm would float small objects visibly
+  // Separating-axis tests with face clipping between convex polyhedra (boxes, hulls). Bullet's
+  // default GJK path let a closing finger box sink 17 mm into a 44 mm egg hull before reporting
+  // any contact, and then squirted the egg out sideways: 0 of 6 top grasps held, 4 of 6 with this.
+  bool polyhedral_contacts = true;
 };
 
 struct BodyState {

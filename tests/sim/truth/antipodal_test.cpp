@@ -79,6 +79,44 @@ TEST(Antipodal, PhysicsKeepsOnlyGraspsThatHold) {
   EXPECT_EQ(sum.held, 2 * tally.held);
 }
 
+// Executes the best `count` candidates on `mesh` resting at `pose` and returns how many held.
+int HeldOfBest(const std::shared_ptr<TriangleMesh>& mesh, const Eigen::Isometry3d& pose,
+               double mass_kg, int count, int* checked) {
+  ObjectSpec spec{"object", "test", mesh, {0.8f, 0.8f, 0.8f}, mass_kg, 0.6, nullptr};
+  const auto candidates = SampleAntipodalGrasps(*mesh, pose, AntipodalSettings{});
+  PhysicsCheckTally tally;
+  const auto held = CheckGraspsInPhysics(candidates, spec, pose, TableSettings{},
+                                         SimRobotSettings{}, count, count, &tally);
+  *checked = tally.checked;
+  return static_cast<int>(held.size());
+}
+
+TEST(Antipodal, WellAlignedGraspsOfAnEggHold) {
+  // 58 x 44 mm egg lying down, 59 g. Bullet's default contact path let the fingers sink into the
+  // hull without contact and squirt the egg out (0 of the best 6 held); the separating-axis path
+  // and a stall test that tolerates finger chatter hold all of them.
+  auto egg = std::make_shared<TriangleMesh>(
+      MakeEllipsoid(Eigen::Vector3f(0.029f, 0.022f, 0.022f), 32, 16));
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation().z() = 0.022;
+  int checked = 0;
+  const int held = HeldOfBest(egg, pose, 0.059, 6, &checked);
+  EXPECT_EQ(checked, 6);
+  EXPECT_EQ(held, 6);
+}
+
+TEST(Antipodal, EveryFaceGraspOfALongBlockHolds) {
+  // 150 x 35 x 30 mm block: every candidate is face to face. A teleported palm used to fling the
+  // fingers through the block before the approach began (9 of 35 "closed on nothing").
+  auto block = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.075f, 0.0175f, 0.015f)));
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation().z() = 0.015;
+  int checked = 0;
+  const int held = HeldOfBest(block, pose, 0.095, 20, &checked);
+  EXPECT_EQ(checked, 20);
+  EXPECT_EQ(held, 20);
+}
+
 TEST(Antipodal, TopGraspsStayNearVerticalForARoundObject) {
   // GG-CNN's grasps are planar (4-DoF, approach along the view): on a sphere every axis through
   // the centre is antipodal, but only near-horizontal ones are kept as top grasps.

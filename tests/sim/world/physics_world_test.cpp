@@ -13,8 +13,8 @@ namespace {
 TEST(PhysicsWorld, BoxSettlesOnTheTable) {
   SimScene scene;
   auto box = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.03f, 0.02f, 0.015f)));
-  const uint32_t id = scene.AddObject({"box", "box", box, {1, 1, 1}, 0.1, 0.8, nullptr}, 0.05, -0.02,
-                                      Eigen::Matrix3d::Identity(), 0.05);
+  const uint32_t id = scene.AddObject({"box", "box", box, {1, 1, 1}, 0.1, 0.8, nullptr}, 0.05,
+                                      -0.02, Eigen::Matrix3d::Identity(), 0.05);
   const int steps = scene.Settle();
   EXPECT_LT(steps, 2400);
   const Eigen::Isometry3d pose = scene.ObjectPose(id);
@@ -27,10 +27,11 @@ TEST(PhysicsWorld, BoxSettlesOnTheTable) {
 Eigen::Isometry3d DropTiltedObject() {
   SimScene scene;
   auto box = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.05f, 0.01f, 0.02f)));
-  const Eigen::Matrix3d tilt =
-      (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()))
-          .toRotationMatrix();
-  const uint32_t id = scene.AddObject({"bar", "handle", box, {1, 1, 1}, 0.05, 0.6, nullptr}, 0, 0, tilt, 0.08);
+  const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitX()) *
+                                Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()))
+                                   .toRotationMatrix();
+  const uint32_t id =
+      scene.AddObject({"bar", "handle", box, {1, 1, 1}, 0.05, 0.6, nullptr}, 0, 0, tilt, 0.08);
   scene.Settle();
   return scene.ObjectPose(id);
 }
@@ -41,6 +42,31 @@ TEST(PhysicsWorld, SameCallsGiveBitIdenticalPoses) {
   EXPECT_EQ(a.matrix(), b.matrix());
   // It fell over onto a face: the lowest point is on the table.
   EXPECT_LT(a.translation().z(), 0.03);
+}
+
+TEST(PhysicsWorld, TeleportedKinematicBodyDoesNotDragItsJointChild) {
+  // A kinematic palm with a finger on a prismatic joint, both teleported 0.5 m: the next step must
+  // not treat the jump as a velocity (it used to fling the finger tens of centimetres).
+  PhysicsWorld world;
+  const Eigen::Isometry3d start(Eigen::Translation3d(0.3, 0.0, 0.4));
+  const int palm = world.AddBox(Eigen::Vector3d(0.05, 0.02, 0.02), 0.0, 0.8, start);
+  world.SetKinematic(palm, true);
+  const Eigen::Isometry3d finger_in_palm(Eigen::Translation3d(0.03, 0.0, -0.04));
+  const int finger =
+      world.AddBox(Eigen::Vector3d(0.006, 0.011, 0.022), 0.05, 1.2, start * finger_in_palm);
+  const int joint =
+      world.AddPrismaticJoint(palm, finger, Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.04)),
+                              Eigen::Isometry3d::Identity(), 0.006, 0.05);
+  world.DriveJoint(joint, 0.0, 40.0);
+  world.Step(10);
+  const Eigen::Isometry3d target(Eigen::Translation3d(-0.1, 0.2, 0.1));
+  world.SetPose(palm, target);
+  world.SetPose(finger, target * finger_in_palm);
+  world.MoveKinematic(palm, target);
+  world.Step();
+  EXPECT_LT((world.Pose(finger).translation() - (target * finger_in_palm).translation()).norm(),
+            0.002);
+  EXPECT_LT(world.State(palm).linear_velocity.norm(), 0.01);
 }
 
 TEST(PhysicsWorld, ConvexMeshCentreOfMassOffsetIsRespected) {
@@ -67,7 +93,8 @@ TEST(PhysicsWorld, BadBodiesAreRejectedWithContext) {
                                    Eigen::Isometry3d::Identity(), "neg"),
                Error);
   EXPECT_THROW(world.Pose(17), Error);
-  EXPECT_THROW(world.AddBox(Eigen::Vector3d(0, 1, 1), 0, 0.5, Eigen::Isometry3d::Identity()), Error);
+  EXPECT_THROW(world.AddBox(Eigen::Vector3d(0, 1, 1), 0, 0.5, Eigen::Isometry3d::Identity()),
+               Error);
 }
 
 }  // namespace
