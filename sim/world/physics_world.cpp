@@ -1,5 +1,7 @@
 #include "sim/world/physics_world.hpp"
 
+#include <limits>
+
 #include <btBulletDynamicsCommon.h>
 
 #include <cmath>
@@ -18,6 +20,36 @@ Eigen::Vector3d FromBt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 // Faces and edges for the separating-axis contact path (PhysicsSettings::polyhedral_contacts).
 void PreparePolyhedralContacts(btPolyhedralConvexShape& shape, const PhysicsSettings& settings) {
   if (settings.polyhedral_contacts) shape.initializePolyhedralFeatures();
+}
+
+// A convex hull shape from at most `max_points` of `points` (body frame), chosen by farthest-point
+// sampling from the point farthest from the origin: the separating-axis test costs faces x
+// vertices per contact pair and step, which a 2000-vertex egg made 4 times slower than the rest of
+// the simulation together. Deterministic: ties go to the lower index.
+std::unique_ptr<btConvexHullShape> MakeHullShape(const std::vector<Eigen::Vector3d>& points,
+                                                 int max_points) {
+  auto shape = std::make_unique<btConvexHullShape>();
+  const size_t n = points.size();
+  if (max_points <= 0 || n <= static_cast<size_t>(max_points)) {
+    for (const auto& p : points) shape->addPoint(ToBt(p), false);
+  } else {
+    std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
+    size_t next = 0;
+    for (size_t i = 1; i < n; ++i) {
+      if (points[i].squaredNorm() > points[next].squaredNorm()) next = i;
+    }
+    for (int chosen = 0; chosen < max_points; ++chosen) {
+      shape->addPoint(ToBt(points[next]), false);
+      size_t farthest = 0;
+      for (size_t i = 0; i < n; ++i) {
+        nearest[i] = std::min(nearest[i], (points[i] - points[next]).squaredNorm());
+        if (nearest[i] > nearest[farthest]) farthest = i;
+      }
+      next = farthest;
+    }
+  }
+  shape->recalcLocalAabb();
+  return shape;
 }
 
 btTransform ToBt(const Eigen::Isometry3d& pose) {
@@ -132,11 +164,10 @@ int PhysicsWorld::AddConvexMesh(const TriangleMesh& mesh, double mass, double fr
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& p : mesh.positions) centroid += p.cast<double>();
   centroid /= static_cast<double>(mesh.positions.size());
-  auto shape = std::make_unique<btConvexHullShape>();
-  for (const auto& p : mesh.positions) {
-    shape->addPoint(ToBt(p.cast<double>() - centroid), false);
-  }
-  shape->recalcLocalAabb();
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(mesh.positions.size());
+  for (const auto& p : mesh.positions) points.push_back(p.cast<double>() - centroid);
+  auto shape = MakeHullShape(points, impl_->settings.max_hull_vertices);
   shape->optimizeConvexHull();
   shape->setMargin(btScalar(impl_->settings.collision_margin_m));
   PreparePolyhedralContacts(*shape, impl_->settings);
@@ -187,9 +218,10 @@ int PhysicsWorld::AddCompound(const std::vector<std::vector<Eigen::Vector3f>>& p
       compound->addChildShape(local, shape.get());
       children.push_back(std::move(shape));
     } else {
-      auto shape = std::make_unique<btConvexHullShape>();
-      for (const auto& p : piece) shape->addPoint(ToBt(p.cast<double>() - centroid), false);
-      shape->recalcLocalAabb();
+      std::vector<Eigen::Vector3d> points;
+      points.reserve(piece.size());
+      for (const auto& p : piece) points.push_back(p.cast<double>() - centroid);
+      auto shape = MakeHullShape(points, impl_->settings.max_hull_vertices);
       shape->setMargin(btScalar(impl_->settings.collision_margin_m));
       PreparePolyhedralContacts(*shape, impl_->settings);
       compound->addChildShape(local, shape.get());

@@ -19,6 +19,10 @@ struct PhysicsSettings {
   // default GJK path let a closing finger box sink 17 mm into a 44 mm egg hull before reporting
   // any contact, and then squirted the egg out sideways: 0 of 6 top grasps held, 4 of 6 with this.
   bool polyhedral_contacts = true;
+  // Collision hulls keep at most this many vertices (farthest-point sampling; 0 = all): the
+  // separating-axis test costs faces x vertices per pair and step. Cross-domain baseline over 6
+  // objects: 50 s with all vertices, 19 s with 96, 16 s on the GJK path; 64 held fewer egg grasps.
+  int max_hull_vertices = 96;
 };
 
 struct BodyState {
@@ -49,11 +53,12 @@ class PhysicsWorld {
   void RemoveBody(int body);
 
   // A prismatic joint between two bodies sliding along the x axis of `frame_in_parent` (parent
-  // body frame, i.e. mesh frame for boxes). Position limits in metres. Linked bodies do not collide.
+  // body frame, i.e. mesh frame for boxes). Position limits in metres. Linked bodies do not
+  // collide.
   int AddPrismaticJoint(int parent, int child, const Eigen::Isometry3d& frame_in_parent,
                         const Eigen::Isometry3d& frame_in_child, double lower_m, double upper_m);
-  // Velocity motor with a force limit: the joint moves at `velocity_mps` unless that takes more than
-  // `max_force_n` (a force-limited gripper finger).
+  // Velocity motor with a force limit: the joint moves at `velocity_mps` unless that takes more
+  // than `max_force_n` (a force-limited gripper finger).
   void DriveJoint(int joint, double velocity_mps, double max_force_n);
   double JointPosition(int joint) const;
   // Body-level collision switch (e.g. fingers parked away from the scene).
@@ -67,8 +72,8 @@ class PhysicsWorld {
   Eigen::Isometry3d Pose(int body) const;  // mesh frame (or box centre) in the world
   // Teleports: pose set, velocities zeroed.
   void SetPose(int body, const Eigen::Isometry3d& pose);
-  // Drives a kinematic body to `pose` by the next step: Bullet derives its velocity from the motion,
-  // so contacts and joints see a moving body, not a teleport.
+  // Drives a kinematic body to `pose` by the next step: Bullet derives its velocity from the
+  // motion, so contacts and joints see a moving body, not a teleport.
   void MoveKinematic(int body, const Eigen::Isometry3d& pose);
   BodyState State(int body) const;
   Eigen::Vector3d CentreOfMassOffset(int body) const;  // mesh frame -> body (hull centroid)

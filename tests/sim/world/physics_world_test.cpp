@@ -5,6 +5,7 @@
 #include <random>
 
 #include "engine/core/error.hpp"
+#include "sim/assets/primitives.hpp"
 #include "sim/world/scene.hpp"
 
 namespace eta::sim {
@@ -67,6 +68,19 @@ TEST(PhysicsWorld, TeleportedKinematicBodyDoesNotDragItsJointChild) {
   EXPECT_LT((world.Pose(finger).translation() - (target * finger_in_palm).translation()).norm(),
             0.002);
   EXPECT_LT(world.State(palm).linear_velocity.norm(), 0.01);
+}
+
+TEST(PhysicsWorld, DenseHullIsCappedButKeepsItsShape) {
+  // 2048 vertices become at most 96 collision points; the ball still rests on its radius (the
+  // sampled hull lies inside the sphere: 0.6 mm low here).
+  SimScene scene;
+  auto ball =
+      std::make_shared<TriangleMesh>(MakeEllipsoid(Eigen::Vector3f(0.03f, 0.03f, 0.03f), 64, 32));
+  ASSERT_GT(ball->positions.size(), 1000u);
+  const uint32_t id = scene.AddObject({"ball", "round", ball, {1, 1, 1}, 0.1, 0.8, nullptr}, 0, 0,
+                                      Eigen::Matrix3d::Identity(), 0.05);
+  scene.Settle();
+  EXPECT_NEAR(scene.ObjectPose(id).translation().z(), 0.03, 0.001);
 }
 
 TEST(PhysicsWorld, ConvexMeshCentreOfMassOffsetIsRespected) {
