@@ -21,21 +21,19 @@ namespace {
 // checks.json: per object, how the physics checks of its antipodal candidates ended (held, or why
 // not), and a one-line summary: which objects' geometric grasps the gripper cannot hold.
 void WritePhysicsChecks(const sim::DatasetReport& report, const std::filesystem::path& out) {
+  const auto to_json = [](const sim::PhysicsCheckTally& tally) {
+    return nlohmann::json{{"checked", tally.checked},
+                          {"held", tally.held},
+                          {"unreachable", tally.unreachable},
+                          {"failures", tally.failures}};
+  };
   nlohmann::json objects = nlohmann::json::object();
   sim::PhysicsCheckTally total;
   for (const auto& [name, tally] : report.checks) {
     total.Add(tally);
-    objects[name] = {{"checked", tally.checked},
-                     {"held", tally.held},
-                     {"unreachable", tally.unreachable},
-                     {"failures", tally.failures}};
+    objects[name] = to_json(tally);
   }
-  const nlohmann::json doc = {{"objects", objects},
-                              {"total",
-                               {{"checked", total.checked},
-                                {"held", total.held},
-                                {"unreachable", total.unreachable},
-                                {"failures", total.failures}}}};
+  const nlohmann::json doc = {{"objects", objects}, {"total", to_json(total)}};
   WriteFileAtomic(out / "checks.json", doc.dump(2) + "\n");
   std::printf("physics checks: %d of %d held (%.1f %%), %d unreachable; per object in %s\n",
               total.held, total.checked, total.checked ? 100.0 * total.held / total.checked : 0.0,

@@ -1,10 +1,9 @@
 #include "sim/world/physics_world.hpp"
 
-#include <limits>
-
 #include <btBulletDynamicsCommon.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "engine/core/error.hpp"
@@ -30,7 +29,7 @@ std::unique_ptr<btConvexHullShape> MakeHullShape(const std::vector<Eigen::Vector
                                                  int max_points) {
   auto shape = std::make_unique<btConvexHullShape>();
   const size_t n = points.size();
-  if (max_points <= 0 || n <= static_cast<size_t>(max_points)) {
+  if (max_points == 0 || n <= static_cast<size_t>(max_points)) {
     for (const auto& p : points) shape->addPoint(ToBt(p), false);
   } else {
     std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
@@ -122,6 +121,12 @@ struct PhysicsWorld::Impl {
 };
 
 PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings) : impl_(std::make_unique<Impl>()) {
+  if (settings.max_hull_vertices < 0 ||
+      (settings.max_hull_vertices > 0 && settings.max_hull_vertices < 4)) {
+    Fail(ErrorKind::kInvalid, "physics settings",
+         "max_hull_vertices must be 0 (keep all) or at least 4, got " +
+             std::to_string(settings.max_hull_vertices));
+  }
   impl_->settings = settings;
   impl_->world.setGravity(ToBt(settings.gravity));
   impl_->world.getSolverInfo().m_numIterations = settings.solver_iterations;

@@ -17,11 +17,13 @@ struct PhysicsSettings {
   double collision_margin_m = 0.001;  // Bullet's default 4 cm would float small objects visibly
   // Separating-axis tests with face clipping between convex polyhedra (boxes, hulls). Bullet's
   // default GJK path let a closing finger box sink 17 mm into a 44 mm egg hull before reporting
-  // any contact, and then squirted the egg out sideways: 0 of 6 top grasps held, 4 of 6 with this.
+  // any contact, and then squirted the egg out sideways: 0 of its best 6 grasps held; 4 of 6 with
+  // this, 6 of 6 with SimRobot's chatter-tolerant stall test as well.
   bool polyhedral_contacts = true;
   // Collision hulls keep at most this many vertices (farthest-point sampling; 0 = all): the
   // separating-axis test costs faces x vertices per pair and step. Cross-domain baseline over 6
   // objects: 50 s with all vertices, 19 s with 96, 16 s on the GJK path; 64 held fewer egg grasps.
+  // A hull needs at least 4 points, so 1-3 are refused.
   int max_hull_vertices = 96;
 };
 

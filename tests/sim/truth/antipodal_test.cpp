@@ -79,42 +79,41 @@ TEST(Antipodal, PhysicsKeepsOnlyGraspsThatHold) {
   EXPECT_EQ(sum.held, 2 * tally.held);
 }
 
-// Executes the best `count` candidates on `mesh` resting at `pose` and returns how many held.
-int HeldOfBest(const std::shared_ptr<TriangleMesh>& mesh, const Eigen::Isometry3d& pose,
-               double mass_kg, int count, int* checked) {
-  ObjectSpec spec{"object", "test", mesh, {0.8f, 0.8f, 0.8f}, mass_kg, 0.6, nullptr};
-  const auto candidates = SampleAntipodalGrasps(*mesh, pose, AntipodalSettings{});
+struct CheckCounts {
+  int checked = 0;
+  int held = 0;
+};
+
+// Executes the best `count` candidates on `mesh` resting upright with its centre `rest_height_m`
+// above the table.
+CheckCounts CheckBest(TriangleMesh mesh, double rest_height_m, double mass_kg, int count) {
+  auto shared = std::make_shared<TriangleMesh>(std::move(mesh));
+  ObjectSpec spec{"object", "test", shared, {0.8f, 0.8f, 0.8f}, mass_kg, 0.6, nullptr};
+  const Eigen::Isometry3d pose(Eigen::Translation3d(0.0, 0.0, rest_height_m));
+  const auto candidates = SampleAntipodalGrasps(*shared, pose, AntipodalSettings{});
   PhysicsCheckTally tally;
   const auto held = CheckGraspsInPhysics(candidates, spec, pose, TableSettings{},
                                          SimRobotSettings{}, count, count, &tally);
-  *checked = tally.checked;
-  return static_cast<int>(held.size());
+  return {tally.checked, static_cast<int>(held.size())};
 }
 
 TEST(Antipodal, WellAlignedGraspsOfAnEggHold) {
   // 58 x 44 mm egg lying down, 59 g. Bullet's default contact path let the fingers sink into the
   // hull without contact and squirt the egg out (0 of the best 6 held); the separating-axis path
   // and a stall test that tolerates finger chatter hold all of them.
-  auto egg = std::make_shared<TriangleMesh>(
-      MakeEllipsoid(Eigen::Vector3f(0.029f, 0.022f, 0.022f), 32, 16));
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.translation().z() = 0.022;
-  int checked = 0;
-  const int held = HeldOfBest(egg, pose, 0.059, 6, &checked);
-  EXPECT_EQ(checked, 6);
-  EXPECT_EQ(held, 6);
+  const CheckCounts counts =
+      CheckBest(MakeEllipsoid(Eigen::Vector3f(0.029f, 0.022f, 0.022f), 32, 16), 0.022, 0.059, 6);
+  EXPECT_EQ(counts.checked, 6);
+  EXPECT_EQ(counts.held, 6);
 }
 
 TEST(Antipodal, EveryFaceGraspOfALongBlockHolds) {
   // 150 x 35 x 30 mm block: every candidate is face to face. A teleported palm used to fling the
-  // fingers through the block before the approach began (9 of 35 "closed on nothing").
-  auto block = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.075f, 0.0175f, 0.015f)));
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.translation().z() = 0.015;
-  int checked = 0;
-  const int held = HeldOfBest(block, pose, 0.095, 20, &checked);
-  EXPECT_EQ(checked, 20);
-  EXPECT_EQ(held, 20);
+  // fingers through the block before the approach began (15 of these 20 held).
+  const CheckCounts counts =
+      CheckBest(MakeBox(Eigen::Vector3f(0.075f, 0.0175f, 0.015f)), 0.015, 0.095, 20);
+  EXPECT_EQ(counts.checked, 20);
+  EXPECT_EQ(counts.held, 20);
 }
 
 TEST(Antipodal, TopGraspsStayNearVerticalForARoundObject) {

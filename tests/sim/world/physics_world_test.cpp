@@ -109,6 +109,14 @@ TEST(PhysicsWorld, BadBodiesAreRejectedWithContext) {
   EXPECT_THROW(world.Pose(17), Error);
   EXPECT_THROW(world.AddBox(Eigen::Vector3d(0, 1, 1), 0, 0.5, Eigen::Isometry3d::Identity()),
                Error);
+  PhysicsSettings too_few;
+  too_few.max_hull_vertices = 3;  // no hull has fewer than 4 points
+  try {
+    PhysicsWorld refused(too_few);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("max_hull_vertices"), std::string::npos);
+  }
 }
 
 }  // namespace
