@@ -74,39 +74,61 @@ std::vector<TruthGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh,
       r2 = 1.0 - r2;
     }
     const Eigen::Vector3d p = t.a + r1 * (t.b - t.a) + r2 * (t.c - t.a);
-    // Inward along the normal to the far side: the first hit beyond the start.
+    // Inward along the normal. Two contacts per line: the first surface beyond the start (a pinch
+    // of a wall: a tape roll's side, a washer's ring) and, when the start is on the outside along
+    // this line, the last surface (fingers closing from outside across a hollow: a pipe's
+    // diameter, a washer's rim to rim). Only the first was taken before, so a pipe lying down had
+    // no truth across its 40 mm diameter, the grasp a gripper makes of it.
     const Eigen::Vector3d inward = -t.normal;
     constexpr double kStartOffset = 1e-6;  // off the start surface, counted back into the width
     double nearest = std::numeric_limits<double>::infinity();
-    const WorldTriangle* hit = nullptr;
+    double farthest = -1.0;
+    const WorldTriangle* nearest_hit = nullptr;
+    const WorldTriangle* farthest_hit = nullptr;
+    bool outside_along_line = true;  // no surface behind the start, against the closing axis
     for (const auto& other : triangles) {
       if (&other == &t) continue;
       const double d = RayTriangle(p + inward * kStartOffset, inward, other);
-      if (d > 1e-5 && d + kStartOffset < nearest) {
-        nearest = d + kStartOffset;
-        hit = &other;
+      if (d > 1e-5) {
+        if (d + kStartOffset < nearest) {
+          nearest = d + kStartOffset;
+          nearest_hit = &other;
+        }
+        if (d + kStartOffset > farthest) {
+          farthest = d + kStartOffset;
+          farthest_hit = &other;
+        }
+      }
+      if (outside_along_line && RayTriangle(p - inward * kStartOffset, -inward, other) > 1e-5) {
+        outside_along_line = false;
       }
     }
-    if (hit == nullptr || nearest < s.min_width_m || nearest > s.max_width_m) continue;
     const Eigen::Vector3d axis = inward;  // contact 1 -> contact 2
-    // Friction cone at both contacts: each outward normal opposes the squeezing direction there.
-    const double cos1 = -t.normal.dot(axis);
-    const double cos2 = hit->normal.dot(axis);
-    if (cos1 < cone_cos || cos2 < cone_cos) continue;
-    TruthGrasp g;
-    g.centre = p + axis * (nearest / 2.0);
-    g.closing_axis = axis;
-    g.width_m = nearest;
-    g.quality = std::min(cos1, cos2);
-    // Approach: as close to straight down as the closing axis allows.
-    Eigen::Vector3d approach = -Eigen::Vector3d::UnitZ();
-    approach -= approach.dot(axis) * axis;
-    if (approach.norm() < 1e-6) continue;  // vertical closing axis: not a top grasp
-    approach.normalize();
-    if (-approach.z() < tilt_cos) continue;
-    g.approach = approach;
-    if (g.centre.z() < s.min_centre_height_m) continue;
-    found.push_back(g);
+    const auto add_candidate = [&](const WorldTriangle* hit, double width) {
+      if (hit == nullptr || width < s.min_width_m || width > s.max_width_m) return;
+      // Friction cone at both contacts: each outward normal opposes the squeezing direction.
+      const double cos1 = -t.normal.dot(axis);
+      const double cos2 = hit->normal.dot(axis);
+      if (cos1 < cone_cos || cos2 < cone_cos) return;
+      TruthGrasp g;
+      g.centre = p + axis * (width / 2.0);
+      g.closing_axis = axis;
+      g.width_m = width;
+      g.quality = std::min(cos1, cos2);
+      // Approach: as close to straight down as the closing axis allows.
+      Eigen::Vector3d approach = -Eigen::Vector3d::UnitZ();
+      approach -= approach.dot(axis) * axis;
+      if (approach.norm() < 1e-6) return;  // vertical closing axis: not a top grasp
+      approach.normalize();
+      if (-approach.z() < tilt_cos) return;
+      g.approach = approach;
+      if (g.centre.z() < s.min_centre_height_m) return;
+      found.push_back(g);
+    };
+    add_candidate(nearest_hit, nearest);
+    if (outside_along_line && farthest_hit != nearest_hit && farthest - nearest > 1e-6) {
+      add_candidate(farthest_hit, farthest);
+    }
   }
   std::stable_sort(found.begin(), found.end(),
                    [](const TruthGrasp& a, const TruthGrasp& b) { return a.quality > b.quality; });

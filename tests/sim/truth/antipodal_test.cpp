@@ -168,6 +168,33 @@ TEST(Antipodal, CatalogueTapeRollHasPhysicallyCheckedGrasps) {
   for (const auto& g : held) EXPECT_LT(g.width_m, 0.03);
 }
 
+TEST(Antipodal, HollowPipeHasGraspsAcrossItsDiameterThatHold) {
+  // Pipe lying down, 40 mm outside, 4 mm wall. Taking only the first surface along each line gave
+  // wall pinches alone; fingers closing from outside meet the far outer wall, 40 mm away.
+  const auto catalogue = ObjectCatalogue::Load(DefaultCataloguePath());
+  MeshLibrary meshes;
+  ScenarioSettings settings;
+  settings.domain = Domain::kSource;
+  settings.object = "pipe";
+  Scenario scenario(catalogue, meshes, settings);
+  const auto& object = scenario.scene().object(scenario.object_id());
+  const Eigen::Isometry3d pose = scenario.scene().ObjectPose(scenario.object_id());
+  const auto candidates = SampleAntipodalGrasps(*object.spec.mesh, pose, AntipodalSettings{});
+  std::vector<TruthGrasp> across;
+  int pinches = 0;
+  for (const auto& g : candidates) {
+    if (std::abs(g.width_m - 0.040) < 0.002) across.push_back(g);
+    if (g.width_m < 0.006) ++pinches;
+  }
+  EXPECT_GT(pinches, 0);  // the wall pinches are still candidates
+  ASSERT_GE(across.size(), 4u);
+  PhysicsCheckTally tally;
+  const auto held = CheckGraspsInPhysics(across, object.spec, pose, scenario.scene().table(),
+                                         SimRobotSettings{}, 4, 4, &tally);
+  EXPECT_EQ(tally.checked, 4);
+  EXPECT_GE(held.size(), 3u);
+}
+
 }  // namespace
 }  // namespace eta::sim
 
