@@ -105,7 +105,14 @@ std::vector<TruthGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh,
     }
     const Eigen::Vector3d axis = inward;  // contact 1 -> contact 2
     const auto add_candidate = [&](const WorldTriangle* hit, double width) {
-      if (hit == nullptr || width < s.min_width_m || width > s.max_width_m) return;
+      // Inclusive within float precision: a tray's or a pipe's 4 mm wall measures 3.9999998 mm
+      // on some faces and 4.0000002 on others, which dropped every pinch of the tray's short
+      // walls against the 4 mm minimum.
+      constexpr double kWidthTolerance = 1e-6;
+      if (hit == nullptr || width < s.min_width_m - kWidthTolerance ||
+          width > s.max_width_m + kWidthTolerance) {
+        return;
+      }
       // Friction cone at both contacts: each outward normal opposes the squeezing direction.
       const double cos1 = -t.normal.dot(axis);
       const double cos2 = hit->normal.dot(axis);

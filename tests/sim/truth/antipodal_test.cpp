@@ -168,6 +168,28 @@ TEST(Antipodal, CatalogueTapeRollHasPhysicallyCheckedGrasps) {
   for (const auto& g : held) EXPECT_LT(g.width_m, 0.03);
 }
 
+TEST(Antipodal, TrayWallsArePinchedOnAllFourSides) {
+  // 4 mm walls against a 4 mm minimum width: float rounding made the short walls 3.9999998 mm
+  // thick and dropped all their pinches, leaving only the long walls as truth.
+  const auto catalogue = ObjectCatalogue::Load(DefaultCataloguePath());
+  MeshLibrary meshes;
+  ScenarioSettings settings;
+  settings.domain = Domain::kSource;
+  settings.object = "tray";
+  Scenario scenario(catalogue, meshes, settings);
+  const auto& mesh = *scenario.scene().object(scenario.object_id()).spec.mesh;
+  AntipodalSettings antipodal;
+  ASSERT_DOUBLE_EQ(antipodal.min_width_m, 0.004);
+  int along_length = 0, along_width = 0;
+  for (const auto& g : SampleAntipodalGrasps(mesh, Eigen::Isometry3d::Identity(), antipodal)) {
+    EXPECT_NEAR(g.width_m, 0.004, 1e-5);
+    if (std::abs(g.closing_axis.x()) > 0.99) ++along_length;  // a short wall, pinched
+    if (std::abs(g.closing_axis.y()) > 0.99) ++along_width;   // a long wall
+  }
+  EXPECT_GT(along_length, 10);
+  EXPECT_GT(along_width, 10);
+}
+
 TEST(Antipodal, HollowPipeHasGraspsAcrossItsDiameterThatHold) {
   // Pipe lying down, 40 mm outside, 4 mm wall. Taking only the first surface along each line gave
   // wall pinches alone; fingers closing from outside meet the far outer wall, 40 mm away.
