@@ -148,21 +148,36 @@ TEST(Antipodal, ProjectionMatchesThePinholeModel) {
   EXPECT_TRUE(ProjectTruthGrasps({g}, k, away).empty());
 }
 
+// One catalogue object placed as the scenarios place it (scenario seed 0).
+class PlacedCatalogueObject {
+ public:
+  PlacedCatalogueObject(const std::string& name, Domain domain)
+      : catalogue_(ObjectCatalogue::Load(DefaultCataloguePath())),
+        scenario_(catalogue_, meshes_, Settings(name, domain)) {}
+  const ObjectSpec& spec() const { return scenario_.scene().object(scenario_.object_id()).spec; }
+  Eigen::Isometry3d pose() const { return scenario_.scene().ObjectPose(scenario_.object_id()); }
+  const TableSettings& table() const { return scenario_.scene().table(); }
+
+ private:
+  static ScenarioSettings Settings(const std::string& name, Domain domain) {
+    ScenarioSettings settings;
+    settings.domain = domain;
+    settings.object = name;
+    return settings;
+  }
+  ObjectCatalogue catalogue_;
+  MeshLibrary meshes_;
+  Scenario scenario_;
+};
+
 TEST(Antipodal, CatalogueTapeRollHasPhysicallyCheckedGrasps) {
-  const auto catalogue = ObjectCatalogue::Load(DefaultCataloguePath());
-  MeshLibrary meshes;
-  ScenarioSettings settings;
-  settings.object = "adhesive_tape";
-  Scenario scenario(catalogue, meshes, settings);
-  const auto& object = scenario.scene().object(scenario.object_id());
+  const PlacedCatalogueObject tape("adhesive_tape", Domain::kTarget);
   AntipodalSettings antipodal;
-  antipodal.friction = 1.2 * object.spec.friction;
-  const auto candidates = SampleAntipodalGrasps(
-      *object.spec.mesh, scenario.scene().ObjectPose(scenario.object_id()), antipodal);
+  antipodal.friction = 1.2 * tape.spec().friction;
+  const auto candidates = SampleAntipodalGrasps(*tape.spec().mesh, tape.pose(), antipodal);
   ASSERT_FALSE(candidates.empty());
-  const auto held = CheckGraspsInPhysics(candidates, object.spec,
-                                         scenario.scene().ObjectPose(scenario.object_id()),
-                                         scenario.scene().table(), SimRobotSettings{}, 12, 3);
+  const auto held = CheckGraspsInPhysics(candidates, tape.spec(), tape.pose(), tape.table(),
+                                         SimRobotSettings{}, 12, 3);
   EXPECT_FALSE(held.empty());
   // The tape's wall is thin: its grasps are narrow.
   for (const auto& g : held) EXPECT_LT(g.width_m, 0.03);
@@ -171,17 +186,12 @@ TEST(Antipodal, CatalogueTapeRollHasPhysicallyCheckedGrasps) {
 TEST(Antipodal, TrayWallsArePinchedOnAllFourSides) {
   // 4 mm walls against a 4 mm minimum width: float rounding made the short walls 3.9999998 mm
   // thick and dropped all their pinches, leaving only the long walls as truth.
-  const auto catalogue = ObjectCatalogue::Load(DefaultCataloguePath());
-  MeshLibrary meshes;
-  ScenarioSettings settings;
-  settings.domain = Domain::kSource;
-  settings.object = "tray";
-  Scenario scenario(catalogue, meshes, settings);
-  const auto& mesh = *scenario.scene().object(scenario.object_id()).spec.mesh;
+  const PlacedCatalogueObject tray("tray", Domain::kSource);
   AntipodalSettings antipodal;
   ASSERT_DOUBLE_EQ(antipodal.min_width_m, 0.004);
   int along_length = 0, along_width = 0;
-  for (const auto& g : SampleAntipodalGrasps(mesh, Eigen::Isometry3d::Identity(), antipodal)) {
+  for (const auto& g :
+       SampleAntipodalGrasps(*tray.spec().mesh, Eigen::Isometry3d::Identity(), antipodal)) {
     EXPECT_NEAR(g.width_m, 0.004, 1e-5);
     if (std::abs(g.closing_axis.x()) > 0.99) ++along_length;  // a short wall, pinched
     if (std::abs(g.closing_axis.y()) > 0.99) ++along_width;   // a long wall
@@ -193,15 +203,9 @@ TEST(Antipodal, TrayWallsArePinchedOnAllFourSides) {
 TEST(Antipodal, HollowPipeHasGraspsAcrossItsDiameterThatHold) {
   // Pipe lying down, 40 mm outside, 4 mm wall. Taking only the first surface along each line gave
   // wall pinches alone; fingers closing from outside meet the far outer wall, 40 mm away.
-  const auto catalogue = ObjectCatalogue::Load(DefaultCataloguePath());
-  MeshLibrary meshes;
-  ScenarioSettings settings;
-  settings.domain = Domain::kSource;
-  settings.object = "pipe";
-  Scenario scenario(catalogue, meshes, settings);
-  const auto& object = scenario.scene().object(scenario.object_id());
-  const Eigen::Isometry3d pose = scenario.scene().ObjectPose(scenario.object_id());
-  const auto candidates = SampleAntipodalGrasps(*object.spec.mesh, pose, AntipodalSettings{});
+  const PlacedCatalogueObject pipe("pipe", Domain::kSource);
+  const auto candidates =
+      SampleAntipodalGrasps(*pipe.spec().mesh, pipe.pose(), AntipodalSettings{});
   std::vector<TruthGrasp> across;
   int pinches = 0;
   for (const auto& g : candidates) {
@@ -211,7 +215,7 @@ TEST(Antipodal, HollowPipeHasGraspsAcrossItsDiameterThatHold) {
   EXPECT_GT(pinches, 0);  // the wall pinches are still candidates
   ASSERT_GE(across.size(), 4u);
   PhysicsCheckTally tally;
-  const auto held = CheckGraspsInPhysics(across, object.spec, pose, scenario.scene().table(),
+  const auto held = CheckGraspsInPhysics(across, pipe.spec(), pipe.pose(), pipe.table(),
                                          SimRobotSettings{}, 4, 4, &tally);
   EXPECT_EQ(tally.checked, 4);
   EXPECT_GE(held.size(), 3u);
