@@ -43,7 +43,9 @@ struct TruthGrasp {
 };
 
 // Geometric candidates for the mesh at `mesh_pose` (world), best antipodality first, duplicates
-// suppressed. Deterministic for a seed.
+// suppressed. Each surface sample pairs with the first surface behind it along its inward normal
+// (a wall pinch) and, when it faces outward along that line, also with the last one (fingers
+// closing from outside across a hollow). Deterministic for a seed.
 std::vector<TruthGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh,
                                               const Eigen::Isometry3d& mesh_pose,
                                               const AntipodalSettings& settings);
