@@ -2,43 +2,37 @@
 // oriented shapes that the GG-CNN file's 64 px receptive field cannot see across (a 110 x 65 mm
 // plate, a 50 mm cube), as assets/models/README.md reports for the held-out split.
 #include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "engine/core/files.hpp"
 #include "engine/core/paths.hpp"
+#include "tests/app/eta_command.hpp"
 
 namespace eta {
 namespace {
 namespace fs = std::filesystem;
 
-int Shell(const std::string& command) { return std::system(command.c_str()); }
-
 nlohmann::json Evaluate(const fs::path& data, const fs::path& weights, const fs::path& out) {
   const std::string command = std::string(ETA_BINARY) + " eval --dataset '" + data.string() +
                               "' --weights '" + weights.string() + "' --json > '" + out.string() +
                               "' 2>/dev/null";
-  EXPECT_EQ(Shell(command), 0) << command;
+  EXPECT_EQ(app_test::Shell(command), 0) << command;
   return nlohmann::json::parse(ReadFile(out));
 }
 
 TEST(ShippedWeights, Ggcnn2SourceWeightsGraspWideOrientedShapes) {
-  const fs::path root =
-      fs::temp_directory_path() / ("eta_shipped_weights_" + std::to_string(::getpid()));
-  fs::remove_all(root);
-  fs::create_directories(root);
+  const fs::path root = app_test::FreshTempFolder("eta_shipped_weights");
   const fs::path data = root / "data";
   // Seed 43: neither a training seed (21, 31) nor the held-out one (41).
-  ASSERT_EQ(Shell(std::string(ETA_BINARY) + " dataset generate --count 8 --views-per-scene 2 " +
-                  "--seed 43 --objects flat_plate,cube_block,wedge,ellipsoid --out '" +
-                  data.string() + "' > '" + (root / "generate.log").string() + "' 2>&1"),
-            0)
-      << ReadFile(root / "generate.log");
+  std::string log;
+  ASSERT_TRUE(
+      app_test::GenerateDataset("--count 8 --views-per-scene 2 --seed 43 "
+                                "--objects flat_plate,cube_block,wedge,ellipsoid",
+                                data, &log))
+      << log;
   const auto ggcnn = Evaluate(data, DefaultModelPath("ggcnn_source.pt"), root / "ggcnn.json");
   const auto ggcnn2 = Evaluate(data, DefaultModelPath("ggcnn2_source.pt"), root / "ggcnn2.json");
   const int total = ggcnn2["total"].get<int>();
