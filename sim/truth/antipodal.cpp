@@ -85,7 +85,6 @@ std::vector<TruthGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh,
     double farthest = -1.0;
     const WorldTriangle* nearest_hit = nullptr;
     const WorldTriangle* farthest_hit = nullptr;
-    bool outside_along_line = true;  // no surface behind the start, against the closing axis
     for (const auto& other : triangles) {
       if (&other == &t) continue;
       const double d = RayTriangle(p + inward * kStartOffset, inward, other);
@@ -99,10 +98,17 @@ std::vector<TruthGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh,
           farthest_hit = &other;
         }
       }
-      if (outside_along_line && RayTriangle(p - inward * kStartOffset, -inward, other) > 1e-5) {
-        outside_along_line = false;
-      }
     }
+    // No surface behind the start, against the closing axis. Only asked when the line crosses
+    // more than one surface (never on a convex object, where it would double the ray casts).
+    const auto outside_along_line = [&] {
+      for (const auto& other : triangles) {
+        if (&other != &t && RayTriangle(p - inward * kStartOffset, -inward, other) > 1e-5) {
+          return false;
+        }
+      }
+      return true;
+    };
     const Eigen::Vector3d axis = inward;  // contact 1 -> contact 2
     const auto add_candidate = [&](const WorldTriangle* hit, double width) {
       // Inclusive within float precision: a tray's or a pipe's 4 mm wall measures 3.9999998 mm
@@ -133,7 +139,7 @@ std::vector<TruthGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh,
       found.push_back(g);
     };
     add_candidate(nearest_hit, nearest);
-    if (outside_along_line && farthest_hit != nearest_hit && farthest - nearest > 1e-6) {
+    if (farthest - nearest > 1e-6 && outside_along_line()) {
       add_candidate(farthest_hit, farthest);
     }
   }

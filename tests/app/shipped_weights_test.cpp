@@ -2,6 +2,7 @@
 // oriented shapes that the GG-CNN file's 64 px receptive field cannot see across (a 110 x 65 mm
 // plate, a 50 mm cube), as assets/models/README.md reports for the held-out split.
 #include <gtest/gtest.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
