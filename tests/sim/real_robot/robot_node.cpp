@@ -20,10 +20,10 @@
 
 #include "engine/core/error.hpp"
 #include "sim/gl/context.hpp"
-#include "sim/ros/ros_config.hpp"
-#include "sim/ros/ros_node.hpp"
+#include "sim/real_robot/ros_config.hpp"
+#include "sim/real_robot/ros_node.hpp"
 #include "sim/scenario/scenario.hpp"
-#include "tests/ros/node_io.hpp"
+#include "tests/sim/real_robot/node_io.hpp"
 
 namespace eta::ros1::testing {
 namespace {

@@ -1,8 +1,8 @@
 #pragma once
 // The ROS side of the test robot node (robot_node.cpp), behind a header free of ROS includes:
-// Debian's message headers need C++17 (sim/ros/CMakeLists.txt), the simulation side is C++20.
-// Subscribes to what the backend sends (flange goals, gripper commands, STOP, speed scaling) and
-// publishes what a real cell would: flange pose or joint-state feedback, the camera's colour,
+// Debian's message headers need C++17 (sim/real_robot/CMakeLists.txt), the simulation side is
+// C++20. Subscribes to what the backend sends (flange goals, gripper commands, STOP, speed scaling)
+// and publishes what a real cell would: flange pose or joint-state feedback, the camera's colour,
 // aligned depth and camera info with one stamp, and the gripper's status registers.
 #include <Eigen/Geometry>
 #include <memory>
@@ -12,7 +12,7 @@
 
 #include "engine/kinematics/arm.hpp"
 #include "engine/perception/frame.hpp"
-#include "sim/ros/ros_config.hpp"
+#include "sim/real_robot/ros_config.hpp"
 
 namespace eta::ros1::testing {
 

@@ -1,4 +1,4 @@
-#include "sim/ros/msg_md5.hpp"
+#include "sim/real_robot/msg_md5.hpp"
 
 #include <array>
 #include <cmath>

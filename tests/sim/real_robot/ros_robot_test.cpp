@@ -1,6 +1,6 @@
 // The ROS 1 backend against a real master on loopback and the test robot node (robot_node.cpp),
 // which serves the backend's goals from the Bullet simulation and publishes its rendered camera.
-#include "sim/ros/ros_robot.hpp"
+#include "sim/real_robot/ros_robot.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -16,12 +16,13 @@
 #include "engine/core/error.hpp"
 #include "engine/gnet/detector.hpp"
 #include "engine/gnet/network.hpp"
-#include "engine/loop/exploration_loop.hpp"
+#include "engine/loop/episode.hpp"
+#include "engine/loop/step_recorder.hpp"
 #include "engine/perception/depth_plane_segmenter.hpp"
 #include "engine/session/session.hpp"
-#include "sim/ros/ros_node.hpp"
-#include "tests/ros/node_io.hpp"
-#include "tests/ros/ros_fixture.hpp"
+#include "sim/real_robot/ros_node.hpp"
+#include "tests/sim/real_robot/node_io.hpp"
+#include "tests/sim/real_robot/ros_fixture.hpp"
 #include "tests/support/golden.hpp"
 
 namespace eta::ros1 {
@@ -101,14 +102,14 @@ LoopSettings GraspingSettings() {
   return settings;
 }
 
-StepData ToStepData(const StepRecord& step) {
-  StepData data;
-  data.rgb = step.frame.rgb;
-  data.depth = step.frame.depth;
-  data.mask = step.mask;
-  data.meta = ToJson(step);
-  data.summary = {{"viewpoint", step.viewpoint}, {"message", step.message}};
-  return data;
+// The real-robot path runs the same engine episode as the simulator (no knowledge, no adaptation).
+EpisodeObject CellObject(const std::string& name, const std::string& category,
+                         const RosRobotConfig& config) {
+  EpisodeObject object;
+  object.name = name;
+  object.category = category;
+  object.target = config.target;
+  return object;
 }
 
 TEST(RosRobot, FullEpisodeOverRos) {
@@ -116,17 +117,20 @@ TEST(RosRobot, FullEpisodeOverRos) {
   RosRobot robot(cell.config);
   GraspDetector detector = MakeDetector();
   DepthPlaneSegmenter segmenter;
-  ExplorationLoop loop(robot, detector, segmenter,
-                       std::make_shared<IkReachability>(robot.gate().arm()), GraspingSettings());
-  loop.BeginObject("cube_block", "block", cell.config.target);
+  EpisodeSettings settings{GraspingSettings(), AdaptSettings{}};
+  settings.adapt.enabled = false;
+  Episode episode(robot, detector, segmenter, std::make_shared<IkReachability>(robot.gate().arm()),
+                  /*knowledge=*/nullptr, settings);
+  episode.Begin(CellObject("cube_block", "block", cell.config));
+  const ExplorationLoop& loop = episode.loop();
   SessionInfo info;
   info.name = "ros episode";
   SessionWriter session = SessionWriter::Create(cell.dir / "session", info);
+  StepRecorder recorder(session);
   int views = 0, masked = 0, grasps = 0, appended = 0;
-  while (!loop.done()) {
-    const StepRecord step = loop.Step();
-    if (!step.frame.rgb.empty()) {
-      session.AppendStep(ToStepData(step));
+  while (!episode.done()) {
+    const StepRecord& step = episode.Step();
+    if (recorder.Record(step, "cube_block", 0) >= 0) {
       ++appended;
     }
     if (step.kind == StepKind::kGrasp) {
@@ -225,12 +229,14 @@ TEST(RosRobot, NodeKilledMidEpisodeStopsTheLoopAndKeepsTheSession) {
   DepthPlaneSegmenter segmenter;
   LoopSettings settings;
   settings.assess.quality.epsilon = 1e9;  // never grasps: all twelve views, time to kill mid-way
-  ExplorationLoop loop(robot, detector, segmenter,
-                       std::make_shared<IkReachability>(robot.gate().arm()), settings);
-  loop.BeginObject("comb", "handle", cell.config.target);
+  Episode episode(robot, detector, segmenter, std::make_shared<IkReachability>(robot.gate().arm()),
+                  /*knowledge=*/nullptr, EpisodeSettings{settings, AdaptSettings{}});
+  episode.Begin(CellObject("comb", "handle", cell.config));
+  const ExplorationLoop& loop = episode.loop();
   SessionInfo info;
   info.name = "killed";
   SessionWriter session = SessionWriter::Create(cell.dir / "session", info);
+  StepRecorder recorder(session);
   int appended = 0;
   std::atomic<bool> killed{false};
   Clock::time_point kill_time;
@@ -238,13 +244,10 @@ TEST(RosRobot, NodeKilledMidEpisodeStopsTheLoopAndKeepsTheSession) {
   std::optional<Clock::time_point> stop_time;
   std::string stop_message;
   int64_t goals_at_stop = 0;
-  while (!loop.done()) {
+  while (!episode.done()) {
     try {
-      const StepRecord step = loop.Step();
-      if (!step.frame.rgb.empty()) {
-        session.AppendStep(ToStepData(step));
-        ++appended;
-      }
+      const StepRecord& step = episode.Step();
+      if (recorder.Record(step, "comb", 0) >= 0) ++appended;
       if (appended == 2 && !killer.joinable()) {
         killer = std::thread([&] {
           std::this_thread::sleep_for(std::chrono::milliseconds(30));  // inside the next step

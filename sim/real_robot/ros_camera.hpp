@@ -17,8 +17,8 @@
 #include <optional>
 
 #include "engine/robot.hpp"
-#include "sim/ros/interlock.hpp"
-#include "sim/ros/ros_config.hpp"
+#include "sim/real_robot/interlock.hpp"
+#include "sim/real_robot/ros_config.hpp"
 
 namespace eta::ros1 {
 

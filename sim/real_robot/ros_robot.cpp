@@ -1,13 +1,13 @@
-#include "sim/ros/ros_robot.hpp"
+#include "sim/real_robot/ros_robot.hpp"
 
 #include <ros/ros.h>
 
 #include <cstdio>
 
 #include "engine/core/error.hpp"
-#include "sim/ros/ros_arm.hpp"
-#include "sim/ros/ros_camera.hpp"
-#include "sim/ros/ros_gripper.hpp"
+#include "sim/real_robot/ros_arm.hpp"
+#include "sim/real_robot/ros_camera.hpp"
+#include "sim/real_robot/ros_gripper.hpp"
 
 namespace eta::ros1 {
 namespace {

@@ -2,8 +2,9 @@
 // The Robotiq 2F register messages of ros-industrial's robotiq_2f_gripper_control package, written
 // by hand (the package is not in Debian): plain structs with the ros::message_traits and the
 // Serializer gencpp would have generated. Their definitions are the .msg files next to this header
-// (sim/ros/msg), and their md5 sums are the standard ones, so they interoperate with the real
-// driver (Robotiq2FGripperRtuNode / TcpNode); tests/ros recomputes the sums from the .msg text.
+// (sim/real_robot/msg), and their md5 sums are the standard ones, so they interoperate with the
+// real driver (Robotiq2FGripperRtuNode / TcpNode); tests/sim/real_robot recomputes the sums from
+// the .msg text.
 #include <ros/message_traits.h>
 #include <ros/serialization.h>
 
@@ -36,13 +37,14 @@ struct Robotiq2FGripper_robot_input {
   using ConstPtr = boost::shared_ptr<const Robotiq2FGripper_robot_input>;
 };
 
-// The .msg texts exactly as in sim/ros/msg (the test compares them byte for byte).
+// The .msg texts exactly as in sim/real_robot/msg (the test compares them byte for byte).
 inline constexpr const char* kRobotOutputDefinition =
     "# robotiq_2f_gripper_control/Robotiq2FGripper_robot_output: the command registers of a "
     "Robotiq\n"
     "# 2F-85/140 (ros-industrial/robotiq). Carried here so the workbench speaks the driver's "
     "protocol\n"
-    "# without its package; md5 481503a99d995d0e403b7ee708c6862c (checked by tests/ros).\n"
+    "# without its package; md5 481503a99d995d0e403b7ee708c6862c (checked by "
+    "tests/sim/real_robot).\n"
     "uint8 rACT  # 1 = activate (0 resets the gripper)\n"
     "uint8 rGTO  # 1 = go to the requested position\n"
     "uint8 rATR  # 1 = automatic release (emergency)\n"
@@ -52,7 +54,7 @@ inline constexpr const char* kRobotOutputDefinition =
 inline constexpr const char* kRobotInputDefinition =
     "# robotiq_2f_gripper_control/Robotiq2FGripper_robot_input: the status registers of a Robotiq\n"
     "# 2F-85/140 (ros-industrial/robotiq); md5 17d49e32c00f4f2fb4fe664060553362 (checked by "
-    "tests/ros).\n"
+    "tests/sim/real_robot).\n"
     "uint8 gACT  # activation echo\n"
     "uint8 gGTO  # go-to echo\n"
     "uint8 gSTA  # 0 = reset, 1 = activating, 3 = activation complete\n"

@@ -10,7 +10,7 @@ function(eta_ros_test name)
     PROPERTIES LABELS ros ENVIRONMENT "ETA_SHARED_DIR=${ETA_SOURCE_ROOT}/../shared")
 endfunction()
 
-# No master needed; C++17 because it includes Debian's message headers (see sim/ros).
+# No master needed; C++17 because it includes Debian's message headers (see sim/real_robot).
 eta_ros_test(eta_ros_unit_tests SOURCES ros_unit_test.cpp DEPS eta_ros)
 set_target_properties(eta_ros_unit_tests PROPERTIES CXX_STANDARD 17)
 target_compile_definitions(eta_ros_unit_tests PRIVATE ETA_ROS_MSG_DIR="${ETA_ROS_MSG_DIR}")
@@ -26,7 +26,7 @@ add_executable(eta_test_robot_node robot_node.cpp)
 target_link_libraries(eta_test_robot_node PRIVATE eta_ros_test_io eta_scenario eta_gl eta_warnings)
 
 eta_ros_test(eta_ros_robot_tests SOURCES ros_robot_test.cpp
-             DEPS eta_ros_test_io eta_loop eta_session eta_perception eta_gnet eta_test_support)
+             DEPS eta_ros_test_io eta_episode eta_loop eta_session eta_perception eta_gnet eta_test_support)
 target_compile_definitions(eta_ros_robot_tests PRIVATE
   ETA_TEST_ROBOT_NODE="$<TARGET_FILE:eta_test_robot_node>" ETA_BINARY="$<TARGET_FILE:eta>")
 add_dependencies(eta_ros_robot_tests eta_test_robot_node eta)

@@ -1,4 +1,4 @@
-#include "sim/ros/ros_config.hpp"
+#include "sim/real_robot/ros_config.hpp"
 
 #include <cmath>
 #include <fstream>

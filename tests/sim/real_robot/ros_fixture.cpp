@@ -1,4 +1,4 @@
-#include "tests/ros/ros_fixture.hpp"
+#include "tests/sim/real_robot/ros_fixture.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>

@@ -1,4 +1,4 @@
-#include "tests/ros/node_io.hpp"
+#include "tests/sim/real_robot/node_io.hpp"
 
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/ros.h>
@@ -12,8 +12,8 @@
 #include <cstring>
 
 #include "engine/core/error.hpp"
-#include "sim/ros/robotiq_msgs.hpp"
-#include "sim/ros/ros_arm.hpp"
+#include "sim/real_robot/robotiq_msgs.hpp"
+#include "sim/real_robot/ros_arm.hpp"
 
 namespace eta::ros1::testing {
 

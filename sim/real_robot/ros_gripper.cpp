@@ -1,4 +1,4 @@
-#include "sim/ros/ros_gripper.hpp"
+#include "sim/real_robot/ros_gripper.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "engine/kinematics/arm.hpp"
-#include "sim/ros/ros_config.hpp"
+#include "sim/real_robot/ros_config.hpp"
 
 namespace eta::ros1 {
 

@@ -1,8 +1,8 @@
 #pragma once
 // --robot sim|ros for the commands that run the exploration loop: which Robot the loop drives.
 // sim (default): the scenario's Bullet robot, exact instance masks, the simulator's IK.
-// ros: the ROS 1 robot (sim/ros) configured by --config FILE (topics, tolerances, workspace box,
-// dry run, speed scaling; see docs in README "Real robot (ROS 1)"), model-free depth
+// ros: the ROS 1 robot (sim/real_robot) configured by --config FILE (topics, tolerances, workspace
+// box, dry run, speed scaling; see docs in README "Real robot (ROS 1)"), model-free depth
 // segmentation (a real camera has no instance ids), the configured arm's IK, the configured
 // target. Headless safety: dry-run previews are printed and confirmed on stdin (y / n / a = all
 // from now / q = STOP), or all at once with --confirm-all; SIGINT is STOP (a second one kills).
@@ -20,19 +20,17 @@ namespace eta::app {
 
 inline constexpr const char* kRobotFlagsUsage = "[--robot sim|ros [--config FILE] [--confirm-all]]";
 
-struct RobotBackendOptions {
+struct RobotBindingOptions {
   std::string kind = "sim";
   std::optional<std::filesystem::path> config;
   bool confirm_all = false;
 };
 
 // Reads --robot, --config, --confirm-all (call before Args::Finish).
-RobotBackendOptions ReadRobotBackendOptions(Args& args);
-
-using RobotBackend = RobotBinding;
+RobotBindingOptions ReadRobotBindingOptions(Args& args);
 
 // `simulated_reachability` is the scenario robot's; returned as is for --robot sim.
-RobotBackend MakeRobotBackend(const RobotBackendOptions& options, sim::Scenario& scenario,
+RobotBinding MakeRobotBinding(const RobotBindingOptions& options, sim::Scenario& scenario,
                               std::shared_ptr<const Reachability> simulated_reachability);
 
 // True when this build has the ROS 1 backend.

@@ -1,4 +1,4 @@
-#include "sim/ros/interlock.hpp"
+#include "sim/real_robot/interlock.hpp"
 
 #include "engine/core/error.hpp"
 

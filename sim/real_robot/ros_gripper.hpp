@@ -10,9 +10,9 @@
 #include <optional>
 #include <string>
 
-#include "sim/ros/interlock.hpp"
-#include "sim/ros/robotiq_msgs.hpp"
-#include "sim/ros/ros_config.hpp"
+#include "sim/real_robot/interlock.hpp"
+#include "sim/real_robot/robotiq_msgs.hpp"
+#include "sim/real_robot/ros_config.hpp"
 
 namespace eta::ros1 {
 

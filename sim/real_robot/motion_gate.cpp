@@ -1,4 +1,4 @@
-#include "sim/ros/motion_gate.hpp"
+#include "sim/real_robot/motion_gate.hpp"
 
 #include <cstdio>
 

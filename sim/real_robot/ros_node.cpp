@@ -1,4 +1,4 @@
-#include "sim/ros/ros_node.hpp"
+#include "sim/real_robot/ros_node.hpp"
 
 #include <ros/ros.h>
 

@@ -1,4 +1,4 @@
-#include "sim/ros/ros_arm.hpp"
+#include "sim/real_robot/ros_arm.hpp"
 
 #include <std_msgs/Empty.h>
 #include <std_msgs/Float64.h>

@@ -1,4 +1,4 @@
-#include "sim/ros/ros_camera.hpp"
+#include "sim/real_robot/ros_camera.hpp"
 
 #include <opencv2/imgproc.hpp>
 

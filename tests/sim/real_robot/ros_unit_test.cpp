@@ -1,7 +1,7 @@
 // The ROS backend's parts that need no master: the Robotiq message md5 sums (recomputed from the
 // .msg files with genmsg's rule and compared with the sums the real package publishes), the
 // serialisation layout, image and camera-info conversion, the config reader and the safety gate.
-// C++17 like sim/ros (Debian's message headers).
+// C++17 like sim/real_robot (Debian's message headers).
 #include <gtest/gtest.h>
 #include <ros/serialization.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -15,11 +15,11 @@
 #include <sstream>
 
 #include "engine/core/error.hpp"
-#include "sim/ros/motion_gate.hpp"
-#include "sim/ros/msg_md5.hpp"
-#include "sim/ros/robotiq_msgs.hpp"
-#include "sim/ros/ros_camera.hpp"
-#include "sim/ros/ros_config.hpp"
+#include "sim/real_robot/motion_gate.hpp"
+#include "sim/real_robot/msg_md5.hpp"
+#include "sim/real_robot/robotiq_msgs.hpp"
+#include "sim/real_robot/ros_camera.hpp"
+#include "sim/real_robot/ros_config.hpp"
 
 namespace eta::ros1 {
 namespace {

@@ -1,4 +1,4 @@
-#include "app/robot_backend.hpp"
+#include "app/robot_binding.hpp"
 
 #include <atomic>
 #include <csignal>
@@ -9,8 +9,8 @@
 #include "engine/perception/depth_plane_segmenter.hpp"
 
 #ifdef ETA_HAVE_ROS
-#include "sim/ros/ros_node.hpp"
-#include "sim/ros/ros_robot.hpp"
+#include "sim/real_robot/ros_node.hpp"
+#include "sim/real_robot/ros_robot.hpp"
 #endif
 
 namespace eta::app {
@@ -111,8 +111,8 @@ ros1::PreviewHook HeadlessPreview(bool confirm_all, ros1::RosRobot* robot) {
 
 }  // namespace
 
-RobotBackendOptions ReadRobotBackendOptions(Args& args) {
-  RobotBackendOptions options;
+RobotBindingOptions ReadRobotBindingOptions(Args& args) {
+  RobotBindingOptions options;
   options.kind = args.ValueOr("--robot", "sim");
   if (const auto config = args.Value("--config")) options.config = *config;
   options.confirm_all = args.Flag("--confirm-all");
@@ -126,9 +126,9 @@ RobotBackendOptions ReadRobotBackendOptions(Args& args) {
   return options;
 }
 
-RobotBackend MakeRobotBackend(const RobotBackendOptions& options, sim::Scenario& scenario,
+RobotBinding MakeRobotBinding(const RobotBindingOptions& options, sim::Scenario& scenario,
                               std::shared_ptr<const Reachability> simulated_reachability) {
-  RobotBackend backend;
+  RobotBinding backend;
   if (options.kind == "sim") {
     backend.robot = &scenario.robot();
     backend.reachability = std::move(simulated_reachability);

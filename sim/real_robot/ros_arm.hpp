@@ -14,9 +14,9 @@
 #include <optional>
 
 #include "engine/robot.hpp"
-#include "sim/ros/interlock.hpp"
-#include "sim/ros/motion_gate.hpp"
-#include "sim/ros/ros_config.hpp"
+#include "sim/real_robot/interlock.hpp"
+#include "sim/real_robot/motion_gate.hpp"
+#include "sim/real_robot/ros_config.hpp"
 
 namespace eta::ros1 {
 
