@@ -7,15 +7,15 @@
 #include <optional>
 
 #include "app/commands.hpp"
-#include "app/robot_backend.hpp"
+#include "app/robot_binding.hpp"
 #include "app/scene_options.hpp"
 #include "engine/adapt/adaptation.hpp"
 #include "engine/assess/reachability.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/paths.hpp"
 #include "engine/gnet/detector.hpp"
-#include "engine/loop/exploration_loop.hpp"
-#include "engine/loop/session_step.hpp"
+#include "engine/loop/episode.hpp"
+#include "engine/loop/step_recorder.hpp"
 #include "engine/perception/instance_segmenter.hpp"
 #include "engine/session/session.hpp"
 #include "sim/gl/context.hpp"
@@ -41,7 +41,7 @@ int RunExplore(Args& args) {
   const bool no_execute = args.Flag("--no-execute");
   const auto session_dir = args.Value("--session");
   const bool resume = args.Flag("--resume");
-  const RobotBackendOptions robot_options = ReadRobotBackendOptions(args);
+  const RobotBindingOptions robot_options = ReadRobotBindingOptions(args);
   const bool adapt = args.Flag("--adapt");
   AdaptSettings adapt_settings;
   adapt_settings.views = ParseAdaptViews(args.ValueOr("--views", "multi"));
@@ -66,13 +66,20 @@ int RunExplore(Args& args) {
   GraspDetector detector = GraspDetector::Load(weights);
   InstanceMaskSegmenter segmenter(static_cast<int32_t>(scenario.object_id()));
   auto reachability = std::make_shared<IkReachability>(scenario.robot().arm());
-  // --robot sim|ros: the loop below is the same for both (app/robot_backend.hpp).
-  RobotBackend backend = MakeRobotBackend(robot_options, scenario, reachability);
-  settings.assess.embodied.gripper_max_opening_m = backend.robot->max_opening_m();
-  ExplorationLoop loop(*backend.robot, detector, backend.segmenter ? *backend.segmenter : segmenter,
-                       backend.reachability, settings);
-  loop.BeginObject(scenario.object().name, scenario.object().category,
-                   backend.target.value_or(scenario.ObjectCentre()), knowledge_group);
+  // --robot sim|ros: the loop below is the same for both (app/robot_binding.hpp).
+  RobotBinding backend = MakeRobotBinding(robot_options, scenario, reachability);
+  EpisodeSettings episode_settings{settings, adapt_settings};
+  episode_settings.adapt.enabled = adapt;
+  Episode episode(*backend.robot, detector, backend.segmenter ? *backend.segmenter : segmenter,
+                  backend.reachability, /*knowledge=*/nullptr, episode_settings);
+  EpisodeObject object;
+  object.name = scenario.object().name;
+  object.category = scenario.object().category;
+  object.target = backend.target.value_or(scenario.ObjectCentre());
+  object.seed = scenario_settings.seed;
+  object.knowledge_group = knowledge_group;
+  episode.Begin(object);
+  const LoopSettings& loop_settings = episode.loop().settings();
 
   // Ground truth before anything touches the object: antipodal grasps that held in physics.
   const auto truth = !backend.simulated()
@@ -85,8 +92,8 @@ int RunExplore(Args& args) {
         "grasps\n",
         scenario.object().name.c_str(), scenario.object().category.c_str(),
         std::string(sim::ToString(scenario_settings.domain)).c_str(),
-        std::string(ToString(settings.strategy)).c_str(), settings.assess.quality.epsilon,
-        static_cast<unsigned long long>(settings.seed), truth.size());
+        std::string(ToString(loop_settings.strategy)).c_str(), loop_settings.assess.quality.epsilon,
+        static_cast<unsigned long long>(loop_settings.seed), truth.size());
     std::printf("%4s %5s %4s %5s %6s %5s %8s  %s\n", "step", "view", "obs", "cands", "kept",
                 "best S", "ms", "decision");
   }
@@ -94,7 +101,7 @@ int RunExplore(Args& args) {
   std::optional<SessionWriter> session;
   if (session_dir) {
     SessionInfo info;
-    info.settings = ToJson(settings);
+    info.settings = ToJson(loop_settings);
     info.seed = scenario_settings.seed;
     info.name = "explore " + scenario.object().name;
     info.models = {{"gnet", weights.filename().string()}};
@@ -102,33 +109,14 @@ int RunExplore(Args& args) {
                            : SessionWriter::Create(*session_dir, info));
   }
   // --resume: the loop is deterministic for a seed, so the steps already on disk are run again
-  // (not rewritten) to bring robot and loop to where the run stopped; each must equal its
-  // recorded step, otherwise the session came from other settings, weights or seed.
-  const int recorded_steps = session && resume ? session->next_step() : 0;
-  std::optional<SessionReader> recorded;
-  if (recorded_steps > 0) recorded.emplace(SessionReader::Open(*session_dir));
+  // (not rewritten) to bring robot and loop to where the run stopped, each checked against disk.
+  std::optional<StepRecorder> recorder;
+  if (session) recorder.emplace(*session, resume);
 
   std::vector<double> perception_ms;
-  std::vector<StepRecord> records;  // kept for adaptation after the object
-  int replayed = 0;                 // recorded steps run again under --resume
-  while (!loop.done()) {
-    records.push_back(loop.Step());
-    const StepRecord& step = records.back();
-    if (session && !step.frame.rgb.empty()) {
-      StepData data = SessionStepData(step, scenario.object().name);
-      if (replayed < recorded_steps) {
-        const StepData on_disk = recorded->LoadStep(replayed);
-        if (on_disk.summary != data.summary || on_disk.candidates != data.candidates) {
-          Fail(ErrorKind::kInvalid, *session_dir,
-               "--resume: step " + std::to_string(replayed) +
-                   " on disk differs from the same step run again; the session was recorded "
-                   "with other settings, weights or seed (nothing was written)");
-        }
-        ++replayed;
-      } else {
-        session->AppendStep(data);
-      }
-    }
+  while (!episode.done()) {
+    const StepRecord& step = episode.Step();
+    if (recorder) recorder->Record(step, scenario.object().name, 0);
     if (step.kind == StepKind::kView && step.reachable) {
       perception_ms.push_back(step.timings.perception_ms());
       int kept = 0;
@@ -152,14 +140,16 @@ int RunExplore(Args& args) {
                   step.message.c_str());
     }
   }
-  const EpisodeSummary& summary = loop.summary();
+  const bool rect_correct = sim::DecidedGraspMatchesTruth(truth, episode.steps());
+  // After the object, GNet (frozen while exploring) is fine-tuned on the accepted candidates
+  // when --adapt is given.
+  const EpisodeResult finished = episode.Finish();
+  const EpisodeSummary& summary = finished.summary;
   nlohmann::json result = ToJson(summary);
-  const bool rect_correct = sim::DecidedGraspMatchesTruth(truth, records);
   result["rect_correct"] = rect_correct;
   result["ground_truth_grasps"] = truth.size();
   if (adapt) {
-    // After the object, GNet (frozen while exploring) is fine-tuned on the accepted candidates.
-    const AdaptReport report = AdaptOnEpisode(detector.network(), records, {}, adapt_settings);
+    const AdaptReport& report = finished.adapt;
     result["adapt"] = ToJson(report);
     result["adapt_settings"] = ToJson(adapt_settings);
     if (session && report.attempted && !report.rolled_back) {

@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "app/commands.hpp"
-#include "app/robot_backend.hpp"
+#include "app/robot_binding.hpp"
 #include "app/run_options.hpp"
 #include "app/scene_options.hpp"
 #include "app/workbench_options.hpp"
@@ -60,11 +60,11 @@ ui::WorkbenchOptions ReadWorkbenchOptions(Args& args, const sim::ObjectCatalogue
   // --config FILE`; it connects only when the operator switches to it.
   const auto ros_config = args.Value("--ros-config");
   if (RosBackendBuilt()) {
-    RobotBackendOptions ros;
+    RobotBindingOptions ros;
     ros.kind = "ros";
     if (ros_config) ros.config = *ros_config;
     options.real_robot = [ros](sim::Scenario& scenario) {
-      return MakeRobotBackend(ros, scenario, nullptr);
+      return MakeRobotBinding(ros, scenario, nullptr);
     };
   } else if (ros_config) {
     Fail(ErrorKind::kUnsupported, "--ros-config",

@@ -1,7 +1,5 @@
 #include "ui/sim_worker.hpp"
 
-#include "engine/loop/session_step.hpp"
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,7 +11,6 @@
 #include "engine/perception/instance_segmenter.hpp"
 #include "sim/gl/context.hpp"
 #include "sim/render/visualize.hpp"
-#include "sim/scenario/continual_runner.hpp"
 #include "sim/truth/scenario_truth.hpp"
 
 namespace eta::ui {
@@ -250,11 +247,11 @@ void SimWorker::Run() {
             running_ = false;
           }
         } else if (command.kind == WorkerCommand::Kind::kRun) {
-          if (!loop_)
+          if (!episode_)
             Fail(ErrorKind::kRuntime, "workbench",
                  "the loop is unavailable: " + state.loop_unavailable_reason);
           std::lock_guard<std::mutex> lock(mutex_);
-          running_ = !loop_->done();
+          running_ = !episode_->done();
           run_started = std::chrono::steady_clock::now();
           run_steps = 0;
         } else {
@@ -277,7 +274,7 @@ void SimWorker::Run() {
   }
   // Camera renderers die with the scenario, while the context is still current.
   current_ = nullptr;
-  loop_.reset();
+  episode_.reset();
   real_.reset();
   scenario_.reset();
 }
@@ -289,7 +286,7 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
         std::lock_guard<std::mutex> lock(mutex_);
         running_ = false;
       }
-      loop_.reset();
+      episode_.reset();
       scenario_.reset();
       scenario_ = std::make_unique<sim::Scenario>(catalogue_, meshes_, command.scenario);
       // What survives a new object: the sequence's results, the log, the session.
@@ -356,12 +353,14 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       command.settings.assess.Validate();
       command.settings.viewpoints.Validate();
       options_.loop_settings = command.settings;
-      LoopSettings applied = command.settings;
-      applied.seed = state.scenario.seed;
-      if (scenario_)
-        applied.assess.embodied.gripper_max_opening_m = scenario_->robot().max_opening_m();
-      if (loop_) loop_->set_settings(applied);
-      state.settings = applied;
+      if (episode_) {
+        EpisodeSettings applied = episode_->settings();
+        applied.loop = command.settings;
+        episode_->set_settings(applied);
+        state.settings = episode_->loop().settings();
+      } else {
+        state.settings = command.settings;
+      }
       state.status = "settings applied (strategy and viewpoints from the next object)";
       break;
     }
@@ -377,6 +376,11 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
     case WorkerCommand::Kind::kSetAutoAdapt:
       options_.auto_adapt = command.flag;
       state.auto_adapt = command.flag;
+      if (episode_) {
+        EpisodeSettings settings = episode_->settings();
+        settings.adapt.enabled = command.flag;
+        episode_->set_settings(settings);
+      }
       state.status = command.flag ? "GNet adapts after every finished object"
                                   : "automatic adaptation off (use Adapt now)";
       break;
@@ -414,7 +418,7 @@ void SimWorker::LoadKnowledge(WorkbenchSnapshot& state) {
 }
 
 void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
-  loop_.reset();
+  episode_.reset();
   state.loop_available = false;
   if (options_.weights.empty() || !std::filesystem::exists(options_.weights)) {
     state.loop_unavailable_reason = options_.weights.empty()
@@ -435,38 +439,42 @@ void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
   Segmenter& segmenter = real && real_->segmenter ? *real_->segmenter : *segmenter_;
   const std::shared_ptr<const Reachability> reachability =
       real ? real_->reachability : std::make_shared<IkReachability>(scenario_->robot().arm());
-  LoopSettings settings = options_.loop_settings;
-  settings.seed = state.scenario.seed;
-  settings.assess.embodied.gripper_max_opening_m = robot.max_opening_m();
   if (real) {
-    state.viewpoints = MakeViewpoints(settings.viewpoints, target);
+    state.viewpoints = MakeViewpoints(options_.loop_settings.viewpoints, target);
     state.reachable.clear();
     for (const auto& v : state.viewpoints)
       state.reachable.push_back(robot.CameraPoseReachable(v.pose));
   }
-  episode_steps_.clear();
-  episode_embedding_.clear();
   episode_object_pose_ = scenario_->scene().ObjectPose(scenario_->object_id());
-  // Knowledge (when an encoder is available): I_t1 -> f_I -> top entry -> OPNet's start group.
+  // Knowledge (when an encoder is available) runs inside the episode: I_t1 -> f_I -> top entry
+  // -> OPNet's start group, which steers the loop under the knowledge strategy.
   LoadKnowledge(state);
-  state.retrieval = RetrievalResult{};
-  if (knowledge_) {
-    const cv::Mat first_rgb =
-        sim::CaptureFirstView(robot, MakeViewpoints(settings.viewpoints, target));
-    if (!first_rgb.empty()) {
-      // The retrieved start group steers the loop only under the knowledge strategy; the
-      // retrieval itself always runs, so the pool and the similarity plot stay live.
-      state.retrieval = knowledge_->Retrieve(first_rgb, episode_embedding_);
-    }
-    robot.Home();
-  }
-  loop_ = std::make_unique<ExplorationLoop>(robot, *detector_, segmenter, reachability, settings);
-  loop_->BeginObject(scenario_->object().name, scenario_->object().category, target,
-                     state.retrieval.predicted_group);
-  state.settings = settings;
+  EpisodeSettings settings{options_.loop_settings, options_.adapt};
+  settings.adapt.enabled = options_.auto_adapt;
+  EpisodeHooks hooks;
+  // Evaluation only, before GNet adapts: the decided grasp against physics-checked ground truth
+  // in its view (a real cell has no simulator truth).
+  const uint64_t truth_seed = state.scenario.seed;
+  hooks.before_adapt = [this, truth_seed](const std::vector<StepRecord>& steps) {
+    if (!options_.evaluate || !episode_->loop().summary().decided_grasp || real_active_) return;
+    const auto truth = sim::ScenarioTruthGrasps(*scenario_, truth_seed, episode_object_pose_);
+    pending_object_.rect_correct = sim::DecidedGraspMatchesTruth(truth, steps);
+    pending_object_.evaluated = true;
+  };
+  episode_ = std::make_unique<Episode>(robot, *detector_, segmenter, reachability, knowledge_.get(),
+                                       settings, hooks);
+  EpisodeObject object;
+  object.name = scenario_->object().name;
+  object.category = scenario_->object().category;
+  object.target = target;
+  object.seed = state.scenario.seed;
+  object.provenance = "workbench, seed " + std::to_string(state.scenario.seed);
+  episode_->Begin(object);
+  state.retrieval = episode_->retrieval();
+  state.settings = episode_->loop().settings();
   state.loop_available = true;
   state.episode_done = false;
-  state.order = loop_->order();
+  state.order = episode_->loop().order();
   state.visited.clear();
   state.step_scores.clear();
   state.has_decision = false;
@@ -485,29 +493,22 @@ void SimWorker::Record(const StepRecord& step, WorkbenchSnapshot& state) {
     session_.emplace(std::filesystem::exists(options_.record_session / "manifest.json")
                          ? SessionWriter::Resume(options_.record_session)
                          : SessionWriter::Create(options_.record_session, info));
+    recorder_.emplace(*session_);
     state.session_dir = session_->dir();
   }
-  StepData data = SessionStepData(step, state.scenario.object);
-  const nlohmann::json& meta = data.meta;
-  data.meta["episode"] = static_cast<int>(state.objects.size());
-  data.summary["object"] = state.scenario.object;
-  data.summary["decision"] =
-      meta.contains("decision") ? meta["decision"]["action"] : nlohmann::json("");
-  data.summary["best_score"] =
-      meta.contains("decision") ? meta["decision"]["best_score"] : nlohmann::json(nullptr);
-  state.session_step = session_->AppendStep(data);
+  state.session_step =
+      recorder_->Record(step, state.scenario.object, static_cast<int>(state.objects.size()));
 }
 
 void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
-  if (!loop_) {
+  if (!episode_) {
     Fail(ErrorKind::kRuntime, "workbench",
          "the loop is unavailable: " + state.loop_unavailable_reason);
   }
-  if (loop_->done()) {
+  if (episode_->done()) {
     Fail(ErrorKind::kRuntime, "workbench", "episode finished; reset or take the next object");
   }
-  const StepRecord step = loop_->Step();
-  episode_steps_.push_back(step);
+  const StepRecord& step = episode_->Step();
   ++state.loop_steps_total;
   Log(state, "step " + std::to_string(step.index) + ": " + step.message);
   if (step.kind == StepKind::kView && step.reachable) {
@@ -530,27 +531,23 @@ void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
     const CandidateRecord* best = step.decision.best_candidate();
     if (score.grasp && best != nullptr && best->camera_grasp) {
       // The decided grasp in the world, drawn in the 3D view before it is executed.
-      const auto& pose = step.frame.pose.camera_to_world;
-      WorldGrasp g;
-      g.centre = pose * best->camera_grasp->centre;
-      g.approach = pose.linear() * best->camera_grasp->approach;
-      g.closing_axis = pose.linear() * best->camera_grasp->closing_axis;
-      g.opening_m = best->camera_grasp->metric_width;
-      state.chosen_grasp = g;
+      state.chosen_grasp = CameraGraspInWorld(*best->camera_grasp, step.frame.pose);
     }
   } else if (step.kind == StepKind::kView) {
     state.visited.push_back(step.viewpoint);
   }
   if (step.grasp) state.chosen_grasp = *step.grasp;
   Record(step, state);
-  state.summary = loop_->summary();
-  state.episode_done = loop_->done();
+  state.summary = episode_->loop().summary();
+  state.episode_done = episode_->done();
   state.status = step.message;
   if (state.episode_done) FinishEpisode(state);
 }
 
 void SimWorker::FinishEpisode(WorkbenchSnapshot& state) {
-  ObjectResult result;
+  pending_object_ = FinishedObject{};
+  const EpisodeResult finished = episode_->Finish();  // evaluation hook, adaptation, knowledge
+  FinishedObject result = pending_object_;
   result.object = state.summary.object;
   result.category = state.summary.category;
   result.views_visited = state.summary.views_visited;
@@ -562,25 +559,8 @@ void SimWorker::FinishEpisode(WorkbenchSnapshot& state) {
     result.retrieval_matched = state.retrieval.matched;
     result.predicted_group = state.retrieval.predicted_group;
   }
-  // Evaluation only: the decided grasp against physics-checked ground truth in its view.
-  if (options_.evaluate && state.summary.decided_grasp && !real_active_) {
-    const auto truth =
-        sim::ScenarioTruthGrasps(*scenario_, state.scenario.seed, episode_object_pose_);
-    result.rect_correct = sim::DecidedGraspMatchesTruth(truth, episode_steps_);
-    result.evaluated = true;
-  }
-  // Knowledge update: (f_I, best group) into the pool, OPNet trained on the whole pool.
-  if (knowledge_ && !episode_embedding_.empty() && state.summary.decided_grasp &&
-      state.summary.best_group >= 0) {
-    KnowledgeEntry entry;
-    entry.embedding = episode_embedding_;
-    entry.best_group = state.summary.best_group;
-    entry.object = result.object;
-    entry.category = result.category;
-    entry.provenance = "workbench, seed " + std::to_string(state.scenario.seed);
-    result.l_know = knowledge_->Learn(std::move(entry));
-    state.pool_entries = knowledge_->pool().size();
-  }
+  if (finished.pool_added) result.l_know = finished.l_know;
+  if (knowledge_) state.pool_entries = knowledge_->pool().size();
   state.objects.push_back(result);
   if (session_) {
     session_objects_.push_back(ToJson(state.summary));
@@ -594,16 +574,17 @@ void SimWorker::FinishEpisode(WorkbenchSnapshot& state) {
                     : "not attempted");
   Log(state, text);
   state.status = text;
-  if (options_.auto_adapt) AdaptNow(state);
+  if (options_.auto_adapt) ReportAdaptation(finished.adapt, state);
 }
 
 void SimWorker::AdaptNow(WorkbenchSnapshot& state) {
-  if (!detector_) {
+  if (!episode_) {
     Fail(ErrorKind::kRuntime, "adapt", "the loop is unavailable: " + state.loop_unavailable_reason);
   }
-  AdaptSettings settings = options_.adapt;
-  settings.seed = state.scenario.seed;
-  const AdaptReport report = AdaptOnEpisode(detector_->network(), episode_steps_, {}, settings);
+  ReportAdaptation(episode_->Adapt(), state);
+}
+
+void SimWorker::ReportAdaptation(const AdaptReport& report, WorkbenchSnapshot& state) {
   state.last_adaptation = report;
   if (report.attempted) ++state.adaptations_total;
   // The adaptation belongs to the finished object, or to the next one while this one runs.

@@ -20,7 +20,8 @@
 #include "engine/eval/rectangle_metric.hpp"
 #include "engine/explore/viewpoints.hpp"
 #include "engine/knowledge/knowledge_module.hpp"
-#include "engine/loop/exploration_loop.hpp"
+#include "engine/loop/episode.hpp"
+#include "engine/loop/step_recorder.hpp"
 #include "engine/robot_binding.hpp"
 #include "engine/session/session.hpp"
 #include "sim/assets/catalogue.hpp"
@@ -38,7 +39,7 @@ struct StepScore {
 };
 
 // One finished object of the sequence (EE, accuracy, loss and retrieval plots).
-struct ObjectResult {
+struct FinishedObject {
   std::string object;
   std::string category;
   int views_visited = 0;
@@ -103,7 +104,7 @@ struct WorkbenchSnapshot {
   bool has_decision = false;
   std::optional<WorldGrasp> chosen_grasp;  // the grasp decided (and executed) this episode
   std::vector<StepScore> step_scores;
-  std::vector<ObjectResult> objects;  // finished episodes, in order
+  std::vector<FinishedObject> objects;  // finished episodes, in order
   // Knowledge and adaptation (ETA): what the current object retrieved, the pool, the last update.
   bool knowledge_available = false;
   std::string knowledge_unavailable_reason;
@@ -167,7 +168,7 @@ struct WorkerOptions {
   LoopSettings loop_settings;
   std::filesystem::path record_session;  // empty: steps are not recorded
   std::filesystem::path encoder;  // knowledge encoder; empty or missing: no retrieval / OPNet
-  AdaptSettings adapt;            // test-time adaptation of GNet (SPEC section 7)
+  AdaptSettings adapt;            // test-time adaptation of GNet (docs/method.md §7)
   bool auto_adapt = true;         // adapt after every finished episode, as the method does
   bool evaluate = true;  // ground truth per object (physics-checked, evaluation only) for accuracy
   // The real-robot backend, built on the worker thread when the operator switches to it (empty:
@@ -214,6 +215,7 @@ class SimWorker {
   bool AskOperator(const std::string& description);
   void FinishEpisode(WorkbenchSnapshot& state);
   void AdaptNow(WorkbenchSnapshot& state);
+  void ReportAdaptation(const AdaptReport& report, WorkbenchSnapshot& state);
 
   const sim::ObjectCatalogue catalogue_;
   WorkerOptions options_;
@@ -221,17 +223,17 @@ class SimWorker {
   std::unique_ptr<sim::Scenario> scenario_;
   std::unique_ptr<GraspDetector> detector_;
   std::unique_ptr<Segmenter> segmenter_;
-  std::unique_ptr<ExplorationLoop> loop_;
+  std::unique_ptr<Episode> episode_;  // the current object's ETA pipeline
   std::unique_ptr<KnowledgeModule> knowledge_;
   std::optional<RobotBinding> real_;  // built on first use, kept for the worker's life
   bool real_active_ = false;
   WorkbenchSnapshot* current_ = nullptr;  // the worker's state, for publishing from inside a step
   bool knowledge_tried_ = false;
-  // The current episode, for pseudo-labels, the knowledge update and the evaluation.
-  std::vector<StepRecord> episode_steps_;
-  std::vector<float> episode_embedding_;
+  // Where the object was when the episode began (the evaluation's ground truth is taken there).
   Eigen::Isometry3d episode_object_pose_ = Eigen::Isometry3d::Identity();
+  FinishedObject pending_object_;  // filled by the episode's evaluation hook
   std::optional<SessionWriter> session_;
+  std::optional<StepRecorder> recorder_;
   nlohmann::json session_objects_ = nlohmann::json::array();
 
   mutable std::mutex mutex_;

@@ -1,7 +1,5 @@
 #include "sim/scenario/continual_runner.hpp"
 
-#include "engine/loop/session_step.hpp"
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,13 +21,6 @@ double Ms(Clock::time_point a, Clock::time_point b) {
 
 nlohmann::json Finite(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-StepData ToStepData(const StepRecord& step, const std::string& object, int object_index) {
-  StepData data = SessionStepData(step, object);
-  data.meta["object_index"] = object_index;
-  data.summary["object"] = object_index;
-  return data;
 }
 
 // The detector's top-1 on a view: the candidate the network ranked first.
@@ -64,7 +55,7 @@ nlohmann::json ToJson(const ContinualSettings& s) {
           {"gripper_max_opening_m", s.gripper_max_opening_m}};
 }
 
-nlohmann::json ToJson(const ObjectResult& r) {
+nlohmann::json ToJson(const ObjectEpisode& r) {
   nlohmann::json retrieval = {{"queried", r.retrieval.queried},
                               {"matched", r.retrieval.matched},
                               {"entry", r.retrieval.entry},
@@ -107,13 +98,6 @@ nlohmann::json ToJson(const ObjectResult& r) {
             {"total", t.total_ms}}}};
 }
 
-cv::Mat CaptureFirstView(Robot& robot, const std::vector<Viewpoint>& viewpoints) {
-  for (const auto& viewpoint : viewpoints) {
-    if (robot.MoveCameraTo(viewpoint.pose).ok) return robot.camera().Capture().rgb;
-  }
-  return {};
-}
-
 ContinualRunner::ContinualRunner(const ObjectCatalogue& catalogue, MeshLibrary& meshes,
                                  GraspDetector detector, std::optional<ImageEncoder> encoder,
                                  ContinualSettings settings)
@@ -136,7 +120,9 @@ ContinualRunner::~ContinualRunner() = default;
 
 void ContinualRunner::AttachSession(SessionWriter* session) {
   session_ = session;
+  recorder_.reset();
   if (!session_) return;
+  recorder_.emplace(*session_);
   nlohmann::json settings = ToJson(settings_);
   session_->SetSettings(settings);
   nlohmann::json models = {{"gnet", detector_.network().info().origin},
@@ -151,10 +137,10 @@ void ContinualRunner::SetReplaySamples(std::vector<TrainingSample> samples) {
   replay_ = std::move(samples);
 }
 
-std::vector<ObjectResult> ContinualRunner::Run(
+std::vector<ObjectEpisode> ContinualRunner::Run(
     const std::vector<std::string>& objects,
-    const std::function<void(const ObjectResult&)>& on_object) {
-  std::vector<ObjectResult> out;
+    const std::function<void(const ObjectEpisode&)>& on_object) {
+  std::vector<ObjectEpisode> out;
   for (const auto& name : objects) {
     out.push_back(RunObject(name));
     if (on_object) on_object(out.back());
@@ -162,9 +148,9 @@ std::vector<ObjectResult> ContinualRunner::Run(
   return out;
 }
 
-ObjectResult ContinualRunner::RunObject(const std::string& object_name) {
+ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
   const auto t_start = Clock::now();
-  ObjectResult result;
+  ObjectEpisode result;
   result.index = static_cast<int>(results_.size());
   result.seed = ObjectSeed(settings_.seed, result.index);
 
@@ -178,49 +164,18 @@ ObjectResult ContinualRunner::RunObject(const std::string& object_name) {
   result.object = scenario.object().name;
   result.category = scenario.object().category;
   const Eigen::Isometry3d object_pose = scenario.scene().ObjectPose(scenario.object_id());
-  const Eigen::Vector3d centre = scenario.ObjectCentre();
-  auto t_scene = Clock::now();
-  result.timings.scene_ms = Ms(t_start, t_scene);
+  result.timings.scene_ms = Ms(t_start, Clock::now());
 
-  LoopSettings loop_settings = settings_.loop;
-  loop_settings.seed = result.seed;
-  loop_settings.assess.embodied.gripper_max_opening_m = scenario.robot().max_opening_m();
-
-  // Knowledge: encode the first viewpoint's image, retrieve, predict the start group.
-  std::vector<float> embedding;
-  if (settings_.use_knowledge) {
-    loop_settings.strategy = StartStrategy::kKnowledge;
-    const auto t0 = Clock::now();
-    const cv::Mat first_rgb =
-        CaptureFirstView(scenario.robot(), MakeViewpoints(loop_settings.viewpoints, centre));
-    const auto t1 = Clock::now();
-    if (!first_rgb.empty()) {
-      result.retrieval = knowledge_->Retrieve(first_rgb, embedding);
-      result.timings.encode_ms = result.retrieval.encode_ms;
-      result.timings.retrieve_ms = result.retrieval.retrieve_ms;
-    }
-    result.timings.scene_ms += Ms(t0, t1);  // the move to t_1 and its capture
-    scenario.robot().Home();
-  }
-
-  // Exploration with GNet frozen.
-  const auto t_explore = Clock::now();
-  InstanceMaskSegmenter segmenter(static_cast<int32_t>(scenario.object_id()));
-  auto reachability = std::make_shared<IkReachability>(scenario.robot().arm());
-  ExplorationLoop loop(scenario.robot(), detector_, segmenter, reachability, loop_settings);
-  loop.BeginObject(result.object, result.category, centre, result.retrieval.predicted_group);
-  std::vector<StepRecord> steps;
-  while (!loop.done()) {
-    steps.push_back(loop.Step());
-    if (session_ && !steps.back().frame.rgb.empty()) {
-      session_->AppendStep(ToStepData(steps.back(), result.object, result.index));
-    }
-  }
-  result.summary = loop.summary();
-  result.timings.explore_ms = Ms(t_explore, Clock::now());
-
-  // Evaluation only: physics-checked antipodal ground truth, projected into the views.
-  if (settings_.evaluate) {
+  EpisodeSettings episode_settings{settings_.loop, settings_.adapt};
+  if (settings_.use_knowledge) episode_settings.loop.strategy = StartStrategy::kKnowledge;
+  EpisodeHooks hooks;
+  hooks.on_step = [&](const StepRecord& step) {
+    if (recorder_) recorder_->Record(step, result.object, result.index);
+  };
+  // Evaluation only, before GNet adapts: physics-checked antipodal ground truth, projected into
+  // the views.
+  hooks.before_adapt = [&](const std::vector<StepRecord>& steps) {
+    if (!settings_.evaluate) return;
     const auto t0 = Clock::now();
     const auto truth = ScenarioTruthGrasps(scenario, result.seed, object_pose,
                                            {settings_.truth_max_checked, settings_.truth_max_kept});
@@ -238,41 +193,43 @@ ObjectResult ContinualRunner::RunObject(const std::string& object_name) {
     }
     result.rect_correct = DecidedGraspMatchesTruth(truth, steps);
     result.timings.truth_ms = Ms(t0, Clock::now());
-  }
+  };
+  InstanceMaskSegmenter segmenter(static_cast<int32_t>(scenario.object_id()));
+  Episode episode(scenario.robot(), detector_, segmenter,
+                  std::make_shared<IkReachability>(scenario.robot().arm()), knowledge_.get(),
+                  episode_settings, hooks);
+  EpisodeObject object;
+  object.name = result.object;
+  object.category = result.category;
+  object.target = scenario.ObjectCentre();
+  object.seed = result.seed;
+  object.provenance = "run seed " + std::to_string(settings_.seed) + ", object " +
+                      std::to_string(result.index) + " (" +
+                      std::string(ToString(settings_.domain)) + " domain)";
+  episode.Begin(object);
+  while (!episode.done()) episode.Step();
+  const EpisodeResult finished = episode.Finish(replay_);
 
-  // Test-time adaptation of GNet on the episode's pseudo-labels.
-  if (settings_.adapt.enabled) {
-    AdaptSettings adapt = settings_.adapt;
-    adapt.seed = result.seed;
-    result.adapt = AdaptOnEpisode(detector_.network(), steps, replay_, adapt);
-    result.l_act = KeptLoss(result.adapt);
-    result.timings.adapt_ms = result.adapt.ms;
-    if (session_ && result.adapt.attempted && !result.adapt.rolled_back) {
+  result.summary = finished.summary;
+  result.retrieval = finished.retrieval;
+  result.adapt = finished.adapt;
+  result.pool_added = finished.pool_added;
+  result.l_know = finished.l_know;
+  result.l_act = finished.l_act;
+  result.timings.scene_ms += finished.timings.first_view_ms;
+  result.timings.encode_ms = finished.timings.encode_ms;
+  result.timings.retrieve_ms = finished.timings.retrieve_ms;
+  result.timings.explore_ms = finished.timings.explore_ms;
+  result.timings.adapt_ms = finished.timings.adapt_ms;
+  result.timings.knowledge_ms = finished.timings.knowledge_ms;
+  if (session_) {
+    if (result.adapt.attempted && !result.adapt.rolled_back) {
       char name[96];
       std::snprintf(name, sizeof(name), "models/gnet_after_%03d_%s.pt", result.index,
                     result.object.c_str());
       session_->WriteAuxFile(name, GnetCheckpointBytes(detector_.network()));
     }
-  } else {
-    result.adapt.note = "adaptation disabled";
-  }
-
-  // Knowledge update: (f_I, best group) into the pool, OPNet trained on the whole pool.
-  if (settings_.use_knowledge && !embedding.empty() && result.summary.decided_grasp &&
-      result.summary.best_group >= 0) {
-    const auto t0 = Clock::now();
-    KnowledgeEntry entry;
-    entry.embedding = embedding;
-    entry.best_group = result.summary.best_group;
-    entry.object = result.object;
-    entry.category = result.category;
-    entry.provenance = "run seed " + std::to_string(settings_.seed) + ", object " +
-                       std::to_string(result.index) + " (" +
-                       std::string(ToString(settings_.domain)) + " domain)";
-    result.l_know = knowledge_->Learn(std::move(entry));
-    result.pool_added = true;
-    result.timings.knowledge_ms = Ms(t0, Clock::now());
-    if (session_) {
+    if (result.pool_added) {
       session_->WriteAuxFile("knowledge/pool.etapool", knowledge_->pool().Serialize());
       session_->WriteAuxFile("knowledge/opnet.pt", knowledge_->opnet().SerializeToBytes());
     }

@@ -1,19 +1,14 @@
 #pragma once
 // The continual ETA runner: a sequence of simulated objects, one after another, with the networks
-// carried over from object to object (SPEC sections 3, 7 and 8). `eta run`, `eta bench adapt` and
-// the experiment tables all drive this one class, so every figure comes from the same code path.
+// carried over from object to object (docs/method.md). `eta run`, `eta bench adapt` and the
+// experiment tables all drive this one class, so every figure comes from the same code path.
 //
-// Per object (index i, scenario seed ObjectSeed(seed, i)):
-//   1. set up the object in the domain (sim::Scenario);
-//   2. knowledge (when enabled): move to t_1, capture I_t1, f_I = encoder(I_t1), retrieve the top
-//      pool entry; similarity >= threshold -> OPNet(top entry's embedding) -> predicted group k,
-//      else k = 0 (new object); the loop uses the KR strategy with k;
-//   3. explore with GNet frozen (ExplorationLoop), execute the grasp in physics;
-//   4. evaluation only: antipodal ground truth checked in physics and projected into the grasp
-//      view and the first view (rect_correct, first_view_correct). Nothing below reads it;
-//   5. adapt GNet on the episode's pseudo-labels (single- or multi-view; rollback guard);
-//   6. when a grasp was decided: append (f_I, best group) to the pool and train OPNet (L_know).
-// With knowledge and adaptation disabled the same runner is the no-adaptation baseline.
+// Per object (index i, scenario seed ObjectSeed(seed, i)) it sets up the object in the domain
+// (sim::Scenario) and runs one engine Episode on the scenario's robot (knowledge -> exploration
+// with GNet frozen -> adaptation -> pool and OPNet update; the KR start when knowledge is on). Its
+// hooks record the steps into a session and, for evaluation only, score the episode against the
+// antipodal ground truth before GNet adapts (rect_correct, first_view_correct): the episode never
+// reads it. With knowledge and adaptation disabled the same runner is the no-adaptation baseline.
 //
 // Deterministic for a seed (same settings + seed -> same results). The caller must hold a current
 // GL context (sim::CreateHeadlessContext) on the calling thread for the runner's lifetime.
@@ -28,7 +23,8 @@
 #include "engine/adapt/adaptation.hpp"
 #include "engine/gnet/detector.hpp"
 #include "engine/knowledge/knowledge_module.hpp"
-#include "engine/loop/exploration_loop.hpp"
+#include "engine/loop/episode.hpp"
+#include "engine/loop/step_recorder.hpp"
 #include "engine/session/session.hpp"
 #include "sim/scenario/scenario.hpp"
 #include "sim/truth/scenario_truth.hpp"
@@ -60,7 +56,8 @@ struct ObjectTimings {
          knowledge_ms = 0, total_ms = 0;
 };
 
-struct ObjectResult {
+// One object's episode in a continual run.
+struct ObjectEpisode {
   int index = 0;
   std::string object, category;
   uint64_t seed = 0;
@@ -77,10 +74,7 @@ struct ObjectResult {
   ObjectTimings timings;
 };
 
-nlohmann::json ToJson(const ObjectResult& result);
-
-// The RGB image of the first reachable viewpoint (I_t1, the encoder's input); empty when none is.
-cv::Mat CaptureFirstView(Robot& robot, const std::vector<Viewpoint>& viewpoints);
+nlohmann::json ToJson(const ObjectEpisode& result);
 
 class ContinualRunner {
  public:
@@ -94,15 +88,15 @@ class ContinualRunner {
   // Source samples mixed into adaptation steps when settings.adapt.replay_samples > 0.
   void SetReplaySamples(std::vector<TrainingSample> samples);
 
-  ObjectResult RunObject(const std::string& object);
-  std::vector<ObjectResult> Run(const std::vector<std::string>& objects,
-                                const std::function<void(const ObjectResult&)>& on_object = {});
+  ObjectEpisode RunObject(const std::string& object);
+  std::vector<ObjectEpisode> Run(const std::vector<std::string>& objects,
+                                 const std::function<void(const ObjectEpisode&)>& on_object = {});
 
   GraspDetector& detector() { return detector_; }
   const KnowledgePool& pool() const { return knowledge_ ? knowledge_->pool() : no_pool_; }
   OpNet* opnet() { return knowledge_ ? &knowledge_->opnet() : nullptr; }
   ImageEncoder* encoder() { return knowledge_ ? &knowledge_->encoder() : nullptr; }
-  const std::vector<ObjectResult>& results() const { return results_; }
+  const std::vector<ObjectEpisode>& results() const { return results_; }
   const ContinualSettings& settings() const { return settings_; }
 
  private:
@@ -114,7 +108,8 @@ class ContinualRunner {
   const KnowledgePool no_pool_{1};
   std::vector<TrainingSample> replay_;
   SessionWriter* session_ = nullptr;
-  std::vector<ObjectResult> results_;
+  std::optional<StepRecorder> recorder_;
+  std::vector<ObjectEpisode> results_;
 };
 
 }  // namespace eta::sim

@@ -4,7 +4,7 @@
 //
 // The "real" robot here is a stand-in with the ROS backend's operator contract — ask before every
 // motion, refuse everything after STOP until resume — around a second simulated cell, so the
-// switch is tested without a ROS master; the ROS backend itself is tested in tests/ros.
+// switch is tested without a ROS master; the ROS backend itself is tested in tests/sim/real_robot.
 #include <gtest/gtest.h>
 
 #include <atomic>

@@ -61,7 +61,7 @@ TEST(WorkerKnowledge, EveryObjectIsRetrievedAndAdaptedAndReported) {
   }
   ASSERT_EQ(snapshot->objects.size(), 2u);
   size_t decided = 0;
-  for (const ObjectResult& o : snapshot->objects) {
+  for (const FinishedObject& o : snapshot->objects) {
     decided += o.decided_grasp ? 1 : 0;
     // One automatic adaptation per object: attempted exactly when the episode had pseudo-labels.
     ASSERT_EQ(o.adaptations.size(), 1u) << o.object;

@@ -111,7 +111,7 @@ void PlotsPanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
 
   // 2. EE per object.
   std::vector<float> ee;
-  for (const ObjectResult& o : snapshot.objects) ee.push_back(static_cast<float>(o.ee));
+  for (const FinishedObject& o : snapshot.objects) ee.push_back(static_cast<float>(o.ee));
   double mean_ee = 0.0;
   for (float v : ee) mean_ee += v;
   if (!ee.empty()) mean_ee /= static_cast<double>(ee.size());
@@ -122,7 +122,7 @@ void PlotsPanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
                        ee.empty() ? "no object finished" : nullptr, 0.0f, 1.0f, size);
   if (ImGui::IsItemHovered() && !snapshot.objects.empty()) {
     ImGui::BeginTooltip();
-    for (const ObjectResult& o : snapshot.objects) {
+    for (const FinishedObject& o : snapshot.objects) {
       ImGui::Text(
           "%-16s SG %2d  EE %.3f  %s%s", o.object.c_str(), o.views_visited, o.ee,
           o.grasp_success ? "grasped" : (o.decided_grasp ? "grasp failed" : "no grasp"),
@@ -168,7 +168,7 @@ void PlotsPanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
   DrawLineChart("##losses", {act}, 0.0f, loss_top, size, "no adaptation yet");
   if (ImGui::IsItemHovered() && !snapshot.objects.empty()) {
     ImGui::BeginTooltip();
-    for (const ObjectResult& o : snapshot.objects) {
+    for (const FinishedObject& o : snapshot.objects) {
       const AdaptReport* a = o.adaptations.empty() ? nullptr : &o.adaptations.back();
       const double l_act = a != nullptr ? KeptLoss(*a) : 0.0;
       const double l_know = std::isfinite(o.l_know) ? o.l_know : 0.0;
@@ -181,7 +181,7 @@ void PlotsPanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
 
   // 5. Retrieval similarity of each object's first view to the pool's top entry.
   Series similarity{{}, kGreen, nullptr};
-  for (const ObjectResult& o : snapshot.objects)
+  for (const FinishedObject& o : snapshot.objects)
     similarity.values.push_back(static_cast<float>(o.retrieval_similarity));
   ImGui::SameLine();
   ImGui::BeginGroup();
@@ -191,7 +191,7 @@ void PlotsPanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
                 static_cast<float>(kDefaultNoveltyThreshold));
   if (ImGui::IsItemHovered() && !snapshot.objects.empty()) {
     ImGui::BeginTooltip();
-    for (const ObjectResult& o : snapshot.objects) {
+    for (const FinishedObject& o : snapshot.objects) {
       if (std::isfinite(o.retrieval_similarity)) {
         ImGui::Text("%-16s %.3f %s", o.object.c_str(), o.retrieval_similarity,
                     o.retrieval_matched

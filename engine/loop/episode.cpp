@@ -1,0 +1,121 @@
+#include "engine/loop/episode.hpp"
+
+#include <chrono>
+
+#include "engine/core/error.hpp"
+
+namespace eta {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// The robot's own gripper bounds the width rule, whatever the settings said.
+EpisodeSettings ForRobot(EpisodeSettings settings, const Robot& robot) {
+  settings.loop.assess.embodied.gripper_max_opening_m = robot.max_opening_m();
+  return settings;
+}
+
+}  // namespace
+
+cv::Mat CaptureFirstView(Robot& robot, const std::vector<Viewpoint>& viewpoints) {
+  for (const auto& viewpoint : viewpoints) {
+    if (robot.MoveCameraTo(viewpoint.pose).ok) return robot.camera().Capture().rgb;
+  }
+  return {};
+}
+
+Episode::Episode(Robot& robot, GraspDetector& detector, Segmenter& segmenter,
+                 std::shared_ptr<const Reachability> reachability, KnowledgeModule* knowledge,
+                 EpisodeSettings settings, EpisodeHooks hooks)
+    : robot_(robot),
+      detector_(detector),
+      knowledge_(knowledge),
+      settings_(ForRobot(std::move(settings), robot)),
+      hooks_(std::move(hooks)),
+      loop_(robot, detector, segmenter, std::move(reachability), settings_.loop) {}
+
+void Episode::set_settings(const EpisodeSettings& settings) {
+  settings_ = ForRobot(settings, robot_);
+  LoopSettings loop = settings_.loop;
+  loop.seed = object_.seed;
+  loop_.set_settings(loop);
+}
+
+void Episode::Begin(const EpisodeObject& object) {
+  object_ = object;
+  steps_.clear();
+  embedding_.clear();
+  result_ = EpisodeResult{};
+  LoopSettings loop = settings_.loop;
+  loop.seed = object.seed;
+  loop_.set_settings(loop);
+  int start_group = object.knowledge_group;
+  if (knowledge_) {
+    // I_t1 -> f_I -> top entry -> OPNet's start group (docs/method.md §3); the strategy decides
+    // whether the start group steers the visiting order, the retrieval itself always runs.
+    const auto t0 = Clock::now();
+    const cv::Mat first_rgb =
+        CaptureFirstView(robot_, MakeViewpoints(loop.viewpoints, object.target));
+    result_.timings.first_view_ms = MsSince(t0);
+    if (!first_rgb.empty()) {
+      result_.retrieval = knowledge_->Retrieve(first_rgb, embedding_);
+      result_.timings.encode_ms = result_.retrieval.encode_ms;
+      result_.timings.retrieve_ms = result_.retrieval.retrieve_ms;
+    }
+    robot_.Home();
+    start_group = result_.retrieval.predicted_group;
+  }
+  loop_.BeginObject(object.name, object.category, object.target, start_group);
+}
+
+const StepRecord& Episode::Step() {
+  const auto t0 = Clock::now();
+  steps_.push_back(loop_.Step());
+  result_.timings.explore_ms += MsSince(t0);
+  if (hooks_.on_step) hooks_.on_step(steps_.back());
+  return steps_.back();
+}
+
+AdaptReport Episode::Adapt(const std::vector<TrainingSample>& replay) {
+  AdaptSettings adapt = settings_.adapt;
+  adapt.enabled = true;
+  adapt.seed = object_.seed;
+  return AdaptOnEpisode(detector_.network(), steps_, replay, adapt);
+}
+
+EpisodeResult Episode::Finish(const std::vector<TrainingSample>& replay) {
+  if (!loop_.done()) Fail(ErrorKind::kRuntime, "episode", "Finish before the loop is done");
+  result_.summary = loop_.summary();
+  if (hooks_.before_adapt) hooks_.before_adapt(steps_);
+
+  // Test-time adaptation of GNet on the episode's pseudo-labels (docs/method.md §7).
+  if (settings_.adapt.enabled) {
+    result_.adapt = Adapt(replay);
+    result_.l_act = KeptLoss(result_.adapt);
+    result_.timings.adapt_ms = result_.adapt.ms;
+  } else {
+    result_.adapt = AdaptReport{};
+    result_.adapt.note = "adaptation disabled";
+  }
+
+  // Knowledge update: (f_I, best group) into the pool, OPNet trained on the whole pool.
+  const EpisodeSummary& summary = result_.summary;
+  if (knowledge_ && !embedding_.empty() && summary.decided_grasp && summary.best_group >= 0) {
+    const auto t0 = Clock::now();
+    KnowledgeEntry entry;
+    entry.embedding = embedding_;
+    entry.best_group = summary.best_group;
+    entry.object = object_.name;
+    entry.category = object_.category;
+    entry.provenance = object_.provenance;
+    result_.l_know = knowledge_->Learn(std::move(entry));
+    result_.pool_added = true;
+    result_.timings.knowledge_ms = MsSince(t0);
+  }
+  return result_;
+}
+
+}  // namespace eta
