@@ -1,5 +1,5 @@
 #pragma once
-// GNet: the GG-CNN and GG-CNN2 grasp networks (SPEC section 2), torch-free interface.
+// GNet: the GG-CNN and GG-CNN2 grasp networks (docs/method.md §2), torch-free interface.
 //
 // Both map a 300x300 input (1 channel: preprocessed depth; 4 channels: depth + normalised RGB) to
 // four 300x300 maps: grasp quality, cos(2 phi), sin(2 phi) and width / 150 px. Parameters carry

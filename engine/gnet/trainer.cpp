@@ -185,27 +185,37 @@ LossTerms GnetTrainer::Evaluate(const std::vector<const TrainingSample*>& batch)
   return impl_->Run(batch, /*backward=*/false);
 }
 
-std::vector<double> GnetTrainer::Fit(const std::vector<TrainingSample>& samples, int steps) {
-  if (samples.empty()) Fail(ErrorKind::kInvalid, "GnetTrainer", "no training samples");
+std::vector<double> GnetTrainer::Fit(size_t count, int steps, const SampleSource& sample,
+                                     const StepCallback& on_step) {
+  if (count == 0) Fail(ErrorKind::kInvalid, "GnetTrainer", "no training samples");
   std::vector<double> losses;
-  std::vector<size_t> order;
-  size_t next = 0;
-  const size_t batch_size =
-      std::min(samples.size(), static_cast<size_t>(impl_->settings.batch_size));
+  std::vector<size_t> order(count);
+  std::iota(order.begin(), order.end(), size_t{0});
+  size_t next = count;  // shuffle before the first batch
+  const size_t batch_size = std::min(count, static_cast<size_t>(impl_->settings.batch_size));
   for (int step = 0; step < steps; ++step) {
-    std::vector<const TrainingSample*> batch;
+    std::vector<TrainingSample> batch;
     while (batch.size() < batch_size) {
-      if (next >= order.size()) {
-        order.resize(samples.size());
-        std::iota(order.begin(), order.end(), size_t{0});
+      if (next == count) {
         std::shuffle(order.begin(), order.end(), impl_->rng);
         next = 0;
       }
-      batch.push_back(&samples[order[next++]]);
+      batch.push_back(sample(order[next++]));
     }
-    losses.push_back(Step(batch).total);
+    std::vector<const TrainingSample*> pointers;
+    for (const auto& s : batch) pointers.push_back(&s);
+    const LossTerms loss = Step(pointers);
+    losses.push_back(loss.total);
+    if (on_step && !on_step(step, loss)) break;
   }
   return losses;
+}
+
+std::vector<double> GnetTrainer::Fit(const std::vector<TrainingSample>& samples, int steps,
+                                     const StepCallback& on_step) {
+  // TrainingSample holds cv::Mat headers: the copies share the pixels.
+  return Fit(
+      samples.size(), steps, [&](size_t i) { return samples[i]; }, on_step);
 }
 
 int64_t GnetTrainer::TrainableParameterCount() const {

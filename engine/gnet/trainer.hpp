@@ -1,8 +1,9 @@
 #pragma once
-// GNet training steps (SPEC sections 2 and 7): Adam on the Smooth L1 loss summed over the four
+// GNet training steps (docs/method.md §2, §7): Adam on the Smooth L1 loss summed over the four
 // output maps (the paper's Eq. 1 / Eq. 14), over (input, target maps) samples. Pretraining
 // (engine/gnet/training.hpp) and test-time adaptation both drive this. Torch-free header.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -57,9 +58,19 @@ class GnetTrainer {
 
   // One Adam step on exactly these samples (any count >= 1). Returns the loss before the step.
   LossTerms Step(const std::vector<const TrainingSample*>& batch);
-  // `steps` steps on mini-batches of settings.batch_size drawn from `samples` (reshuffled, seeded,
-  // each epoch over the samples). Returns the loss of every step.
-  std::vector<double> Fit(const std::vector<TrainingSample>& samples, int steps);
+
+  // Builds sample `index` of the training set when a batch needs it (loaded, augmented ...).
+  using SampleSource = std::function<TrainingSample(size_t index)>;
+  // After every step: its 0-based number and loss. Returning false stops the fit there.
+  using StepCallback = std::function<bool(int step, const LossTerms& loss)>;
+  // The one training loop (pretraining, fine-tuning on ground truth): `steps` steps on
+  // mini-batches of min(batch_size, count) samples. The order is a seeded permutation of the
+  // `count` samples, shuffled again (in place) whenever it is used up; a batch may span two
+  // permutations. Returns the loss of every step taken.
+  std::vector<double> Fit(size_t count, int steps, const SampleSource& sample,
+                          const StepCallback& on_step = {});
+  std::vector<double> Fit(const std::vector<TrainingSample>& samples, int steps,
+                          const StepCallback& on_step = {});
   // Loss without updating (no gradients).
   LossTerms Evaluate(const std::vector<const TrainingSample*>& batch) const;
 

@@ -75,8 +75,7 @@ PretrainResult PretrainGnet(const GraspDataset& dataset, const PretrainSettings&
   trainer_settings.learning_rate = settings.learning_rate;
   trainer_settings.batch_size = settings.batch_size;
   trainer_settings.seed = settings.seed + 1;
-  std::mt19937_64 order_rng(settings.seed + 1);
-  std::mt19937_64 augment_rng(settings.seed + 2);
+  std::mt19937_64 augment_rng(settings.seed + 2);  // the order comes from the trainer's seed
   std::uniform_int_distribution<int> turns(0, 3);
   std::uniform_real_distribution<double> zoom(0.5, 1.0);
 
@@ -86,37 +85,23 @@ PretrainResult PretrainGnet(const GraspDataset& dataset, const PretrainSettings&
           : static_cast<int>((split + settings.batch_size - 1) / settings.batch_size);
   PretrainResult result{network.Clone(), 0, {}};
   double best_accuracy = -1.0;
-  std::vector<size_t> order;
-  size_t next = 0;
   GnetTrainer trainer(network, trainer_settings);  // one Adam state for the whole run
-  for (int epoch = 1; epoch <= settings.epochs; ++epoch) {
-    const auto start = std::chrono::steady_clock::now();
-    double loss_sum = 0.0;
-    {
-      for (int b = 0; b < batches; ++b) {
-        std::vector<TrainingSample> batch;
-        while (batch.size() < static_cast<size_t>(settings.batch_size) && batch.size() < split) {
-          if (next >= order.size()) {
-            order.resize(split);
-            std::iota(order.begin(), order.end(), size_t{0});
-            std::shuffle(order.begin(), order.end(), order_rng);
-            next = 0;
-          }
-          Augmentation augmentation;
-          if (settings.augment) {
-            augmentation.quarter_turns = turns(augment_rng);
-            augmentation.zoom = zoom(augment_rng);
-          }
-          batch.push_back(
-              LoadTrainingSample(dataset, order[next++], settings.input_channels, augmentation));
-        }
-        std::vector<const TrainingSample*> pointers;
-        for (const auto& s : batch) pointers.push_back(&s);
-        const double loss = trainer.Step(pointers).total;
-        loss_sum += loss;
-        if (on_batch) on_batch({epoch, b + 1, batches, loss});
-      }
+  const auto load = [&](size_t index) {
+    Augmentation augmentation;
+    if (settings.augment) {
+      augmentation.quarter_turns = turns(augment_rng);
+      augmentation.zoom = zoom(augment_rng);
     }
+    return LoadTrainingSample(dataset, index, settings.input_channels, augmentation);
+  };
+  auto epoch_start = std::chrono::steady_clock::now();
+  double loss_sum = 0.0;
+  const auto on_step = [&](int step, const LossTerms& loss) {
+    const int epoch = step / batches + 1;
+    const int batch = step % batches + 1;
+    loss_sum += loss.total;
+    if (on_batch) on_batch({epoch, batch, batches, loss.total});
+    if (batch < batches) return true;
     EpochReport report;
     report.epoch = epoch;
     report.mean_loss = loss_sum / batches;
@@ -127,7 +112,7 @@ PretrainResult PretrainGnet(const GraspDataset& dataset, const PretrainSettings&
       report.validation_accuracy = validation.accuracy;
     }
     report.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_start).count();
     network.mutable_info().epochs = epoch;
     // Keep the best validation epoch (the reference saves on every IoU improvement; on a tie the
     // later, longer-trained epoch wins).
@@ -139,7 +124,11 @@ PretrainResult PretrainGnet(const GraspDataset& dataset, const PretrainSettings&
     }
     result.epochs.push_back(report);
     if (on_epoch) on_epoch(report);
-  }
+    loss_sum = 0.0;
+    epoch_start = std::chrono::steady_clock::now();
+    return true;
+  };
+  trainer.Fit(split, settings.epochs * batches, load, on_step);
   return result;
 }
 
