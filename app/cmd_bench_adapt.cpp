@@ -49,7 +49,7 @@ int RunBenchAdapt(Args& args) {
   auto& s = options.settings;
   s.evaluate = false;
   s.adapt.enabled = true;
-  auto encoder = LoadEncoderFor(s, options.encoder);
+  auto encoder = sim::LoadEncoderFor(s.use_knowledge, options.encoder);
   const int dim = encoder ? encoder->embedding_dim() : 512;
 
   // Encoder: median of single encodings of a camera-sized image.
@@ -98,12 +98,12 @@ int RunBenchAdapt(Args& args) {
   }
   auto context = sim::CreateHeadlessContext();
   sim::MeshLibrary meshes;
-  sim::ContinualRunner runner(catalogue, meshes, LoadDetectorOrFail(options.weights),
+  sim::ContinualRunner runner(catalogue, meshes, sim::LoadDetectorOrFail(options.weights),
                               std::move(encoder), s);
   std::vector<double> adapt_ms;
   int rolled_back = 0;
   for (const auto& name : objects) {
-    const sim::ObjectResult r = runner.RunObject(name);
+    const sim::ObjectEpisode r = runner.RunObject(name);
     if (r.adapt.attempted) {
       adapt_ms.push_back(r.adapt.ms);
       rolled_back += r.adapt.rolled_back ? 1 : 0;

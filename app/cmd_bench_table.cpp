@@ -1,29 +1,27 @@
-// eta bench table / eta bench ablation / eta bench merge: the paper's experiments (SPEC section
-// 8) as independent units whose results are files; tables, CSV, JSON and plots come from the
-// files alone, so a sharded run (--shard I/N) merges into the same bytes as a local run.
+// eta bench table / eta bench ablation / eta bench merge: the flags of the paper's experiments
+// (docs/method.md §8). The units, shards and outputs are engine/experiment's, the protocol of one
+// unit is sim/experiment's; this file only reads flags and prints.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "app/bench_methods.hpp"
-#include "app/bench_units.hpp"
 #include "app/commands.hpp"
-#include "app/progress.hpp"
+#include "app/run_options.hpp"
 #include "app/scene_options.hpp"
 #include "engine/core/error.hpp"
-#include "engine/core/files.hpp"
 #include "engine/core/paths.hpp"
+#include "engine/experiment/units.hpp"
+#include "sim/experiment/methods.hpp"
 #include "sim/gl/context.hpp"
-#include "sim/scenario/continual_runner.hpp"
 
 namespace eta::app {
 namespace {
 namespace fs = std::filesystem;
 
 struct RunOptions {
-  BenchEnvironment env;
+  sim::BenchEnvironment env;
   Shard shard;
   bool json = false;
 };
@@ -53,8 +51,9 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
     Fail(ErrorKind::kInvalid, "--finetune-labels",
          "expected geometric or checked; got '" + finetune_labels + "'");
   }
-  // The paper's opening range [W_max/10, W_max/4] (SPEC 5) is the default; "gripper" widens the
-  // top to the whole gripper (W_max) — a documented deviation, reported beside the default.
+  // The paper's opening range [W_max/10, W_max/4] (docs/method.md §5) is the default; "gripper"
+  // widens the top to the whole gripper (W_max) — a documented deviation, reported beside the
+  // default.
   const std::string width_range = args.ValueOr("--width-range", "paper");
   if (width_range == "gripper") {
     options.env.loop.assess.embodied.width_max_fraction = 1.0;
@@ -62,73 +61,12 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
     Fail(ErrorKind::kInvalid, "--width-range",
          "expected paper or gripper; got '" + width_range + "'");
   }
-  // W_max (SPEC 5 leaves it configurable): the Robotiq 2F-85 by default, or the 2F-140.
+  // W_max (docs/method.md §5: configurable): the Robotiq 2F-85 by default, or the 2F-140.
   options.env.loop.assess.embodied.gripper_max_opening_m = ReadGripperOpening(args);
   options.env.progress = !args.Flag("--no-progress");
   if (const auto shard = args.Value("--shard")) options.shard = ParseShard(*shard);
   options.json = args.Flag("--json");
   return options;
-}
-
-UnitResult RunUnit(const BenchEnvironment& env, const BenchUnit& unit, int number, int total) {
-  const auto start = std::chrono::steady_clock::now();
-  const auto objects = TargetSequence(*env.catalogue, unit.objects);
-  std::fprintf(stderr, "unit %d/%d %s\n", number, total, unit.id().c_str());
-  UnitResult result;
-  result.unit = unit;
-  if (unit.method == "baseline" || unit.method == "finetune-gt") {
-    GraspDetector pretrained = GraspDetector::Load(PretrainedWeights(env, unit.setting));
-    GraspDetector detector = unit.method == "baseline"
-                                 ? std::move(pretrained)
-                                 : FinetuneOnGroundTruth(env, unit, pretrained);
-    ProgressBar bar("  " + unit.method, static_cast<int>(objects.size()), env.progress);
-    for (size_t i = 0; i < objects.size(); ++i) {
-      result.objects.push_back(FirstViewOutcome(
-          env, objects[i], sim::ObjectSeed(unit.seed, static_cast<int>(i)), detector));
-      bar.Update(static_cast<int>(i + 1), objects[i]);
-    }
-  } else if (unit.method == "eta-single" || unit.method == "eta-multi") {
-    const std::string views = unit.method == "eta-single" ? "single" : "multi";
-    std::vector<std::string> sequence = objects;
-    if (unit.kind == "revisit") sequence.insert(sequence.end(), objects.begin(), objects.end());
-    const std::string strategy = unit.kind == "strategies" ? unit.value : "";
-    const double epsilon = unit.kind == "epsilon" ? std::stod(unit.value) : -1.0;
-    result.objects = EtaOutcomes(env, unit.setting, unit.seed, sequence, views, strategy, epsilon);
-  } else {
-    Fail(ErrorKind::kInvalid, unit.method, "unknown method");
-  }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
-}
-
-// Every unit in a folder must come from the same settings: the first run records them in
-// DIR/config.json, later runs (resumes, shards, sweeps) must match it.
-void CheckRunConfig(const BenchEnvironment& env) {
-  nlohmann::json config = {{"loop", ToJson(env.loop)},
-                           {"source_weights", env.source_weights.filename().string()},
-                           {"same_domain_weights", env.same_domain_weights.filename().string()},
-                           {"encoder", env.encoder_weights.filename().string()},
-                           {"finetune_steps", env.finetune_steps},
-                           {"finetune_views_per_object", env.finetune_views_per_object},
-                           {"finetune_learning_rate", env.finetune_learning_rate},
-                           {"finetune_geometric_labels", env.finetune_geometric_labels}};
-  const fs::path file = env.out / "config.json";
-  std::error_code ec;
-  if (fs::is_regular_file(file, ec)) {
-    nlohmann::json recorded;
-    try {
-      recorded = nlohmann::json::parse(ReadFile(file));
-    } catch (const nlohmann::json::exception& e) {
-      Fail(ErrorKind::kParse, file.string(), std::string("corrupt run configuration: ") + e.what());
-    }
-    if (recorded != config) {
-      Fail(ErrorKind::kInvalid, file.string(),
-           "this folder holds results of a run with other settings (weights, loop, finetune); "
-           "use another --out");
-    }
-    return;
-  }
-  WriteFileAtomic(file, config.dump(1) + "\n");
 }
 
 int Finish(const std::vector<UnitResult>& results, const RunOptions& options) {
@@ -148,11 +86,11 @@ int Finish(const std::vector<UnitResult>& results, const RunOptions& options) {
 
 // Runs this shard's unfinished units headless, then writes the outputs (unless sharded).
 int RunAndFinish(const std::vector<BenchUnit>& units, const RunOptions& options) {
-  CheckRunConfig(options.env);
+  sim::CheckRunConfig(options.env);
   auto context = sim::CreateHeadlessContext();
   auto results = RunUnits(units, options.shard, options.env.out,
                           [&](const BenchUnit& unit, int number, int total) {
-                            return RunUnit(options.env, unit, number, total);
+                            return sim::RunUnit(options.env, unit, number, total);
                           });
   return Finish(results, options);
 }
@@ -166,14 +104,8 @@ int RunBenchTable(Args& args) {
   const auto settings = ParseSettingList(args.ValueOr("--setting", "cross-domain"));
   const int objects = args.Int("--objects", 27);
   const auto seeds = ParseSeeds(args.ValueOr("--seed", "0"), "--seed");
-  auto methods = SplitList(args.ValueOr("--methods", ""));
-  if (methods.empty()) methods = TableMethods();
+  const auto methods = ParseMethodList(args.ValueOr("--methods", ""), "--methods");
   args.Finish();
-  for (const auto& m : methods) {
-    if (std::find(TableMethods().begin(), TableMethods().end(), m) == TableMethods().end()) {
-      Fail(ErrorKind::kInvalid, "--methods", "unknown method '" + m + "'");
-    }
-  }
   UnitRequest request;
   request.settings = settings;
   request.seeds = seeds;

@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
 #include "app/commands.hpp"
 #include "app/run_options.hpp"
@@ -16,16 +15,6 @@
 #include "sim/scenario/continual_runner.hpp"
 
 namespace eta::app {
-
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
 
 ContinualOptions ReadContinualOptions(Args& args) {
   ContinualOptions o;
@@ -51,26 +40,6 @@ ContinualOptions ReadContinualOptions(Args& args) {
   return o;
 }
 
-GraspDetector LoadDetectorOrFail(const std::filesystem::path& weights) {
-  if (!std::filesystem::exists(weights)) {
-    Fail(ErrorKind::kNotFound, weights.string(),
-         "GG-CNN weights not found; pass --weights FILE (a project checkpoint or a PyTorch state "
-         "dict)");
-  }
-  return GraspDetector::Load(weights);
-}
-
-std::optional<ImageEncoder> LoadEncoderFor(const sim::ContinualSettings& settings,
-                                           const std::filesystem::path& path) {
-  if (!settings.use_knowledge) return std::nullopt;
-  if (!std::filesystem::exists(path)) {
-    Fail(ErrorKind::kNotFound, path.string(),
-         "encoder weights not found; pass --encoder FILE (a project checkpoint or a torchvision "
-         "ResNet-18/34 state dict) or --no-knowledge");
-  }
-  return ImageEncoder::Load(path);
-}
-
 int RunRun(Args& args) {
   const auto catalogue = LoadCatalogue(args);
   const std::string objects_text = args.Require("--objects");
@@ -84,8 +53,9 @@ int RunRun(Args& args) {
 
   auto context = sim::CreateHeadlessContext();
   sim::MeshLibrary meshes;
-  sim::ContinualRunner runner(catalogue, meshes, LoadDetectorOrFail(options.weights),
-                              LoadEncoderFor(options.settings, options.encoder), options.settings);
+  sim::ContinualRunner runner(catalogue, meshes, sim::LoadDetectorOrFail(options.weights),
+                              sim::LoadEncoderFor(options.settings.use_knowledge, options.encoder),
+                              options.settings);
   std::optional<SessionWriter> session;
   if (session_dir) {
     SessionInfo info;
@@ -109,7 +79,7 @@ int RunRun(Args& args) {
   int correct = 0, success = 0;
   double ee_sum = 0;
   nlohmann::json per_object = nlohmann::json::array();
-  runner.Run(objects, [&](const sim::ObjectResult& r) {
+  runner.Run(objects, [&](const sim::ObjectEpisode& r) {
     correct += r.rect_correct ? 1 : 0;
     success += r.summary.grasp_success ? 1 : 0;
     ee_sum += r.summary.ee();

@@ -12,11 +12,12 @@
 #include <string>
 #include <vector>
 
-#include "app/bench_units.hpp"
 #include "app/commands.hpp"
+#include "app/run_options.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/files.hpp"
 #include "engine/core/paths.hpp"
+#include "engine/experiment/units.hpp"
 
 extern char** environ;
 
@@ -207,9 +208,9 @@ int RunSweep(Args& args) {
   const auto settings_flag = args.Value("--settings");
   const int objects = args.Int("--objects", 27);
   const auto ablation = args.Value("--ablation");
-  auto join = [](const std::vector<std::string>& items) {
+  auto join = [](const auto& items) {
     std::string text;
-    for (const auto& i : items) text.append(text.empty() ? "" : ",").append(i);
+    for (const auto& i : items) text.append(text.empty() ? "" : ",").append(ToString(i));
     return text;
   };
   std::string seeds;
@@ -221,8 +222,7 @@ int RunSweep(Args& args) {
   } else {
     plan.request.seeds = seeds_list;
     plan.request.settings = ParseSettingList(settings_flag.value_or("cross-domain"));
-    plan.request.methods = SplitList(args.ValueOr("--methods", ""));
-    if (plan.request.methods.empty()) plan.request.methods = TableMethods();
+    plan.request.methods = ParseMethodList(args.ValueOr("--methods", ""), "--methods");
     plan.request.objects = objects;
     plan.bench_args = {SelfExecutable().string(), "bench", "table", "--methods",
                        join(plan.request.methods)};

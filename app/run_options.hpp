@@ -7,8 +7,10 @@
 #include <vector>
 
 #include "app/args.hpp"
+#include "engine/core/strings.hpp"  // SplitList
 #include "engine/gnet/detector.hpp"
 #include "engine/knowledge/encoder.hpp"
+#include "sim/experiment/methods.hpp"  // LoadDetectorOrFail, LoadEncoderFor
 #include "sim/scenario/continual_runner.hpp"
 
 namespace eta::app {
@@ -28,10 +30,5 @@ struct ContinualOptions {
 };
 
 ContinualOptions ReadContinualOptions(Args& args);
-std::vector<std::string> SplitList(const std::string& text);
-GraspDetector LoadDetectorOrFail(const std::filesystem::path& weights);
-// Empty when knowledge is off; kNotFound naming the file when it is on and the file is absent.
-std::optional<ImageEncoder> LoadEncoderFor(const sim::ContinualSettings& settings,
-                                           const std::filesystem::path& path);
 
 }  // namespace eta::app

@@ -1,7 +1,7 @@
 #pragma once
 // The only way the method reaches the world: a robot that moves its wrist camera and executes
-// grasps, and a camera that captures frames. sim/ (Bullet) and real/ (ROS 1) implement these;
-// the exploration loop, scoring, adaptation and sessions never know which one they drive.
+// grasps, and a camera that captures frames. sim/ (Bullet) and sim/real_robot (ROS 1) implement
+// these; the exploration loop, scoring, adaptation and sessions never know which one they drive.
 #include <Eigen/Geometry>
 #include <string>
 
@@ -24,7 +24,7 @@ struct WorldGrasp {
   double opening_m = 0.0;                                   // finger separation needed
 };
 
-// A camera-frame grasp (SPEC section 1) seen from `camera`, in the world frame.
+// A camera-frame grasp (docs/method.md §1) seen from `camera`, in the world frame.
 inline WorldGrasp CameraGraspInWorld(const CameraGrasp& grasp, const CameraPose& camera) {
   WorldGrasp world;
   const Eigen::Matrix3d r = camera.camera_to_world.linear();

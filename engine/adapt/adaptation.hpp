@@ -1,5 +1,5 @@
 #pragma once
-// Test-time adaptation of GNet (SPEC section 7, the paper's Eq. 14).
+// Test-time adaptation of GNet (docs/method.md §7, the paper's Eq. 14).
 //
 // Pseudo-labels: the *accepted* candidates of a view, i.e. those that passed every embodied
 // constraint and primary criterion (CandidateRecord::kept) with S >= epsilon — the set Algorithm 1

@@ -1,6 +1,6 @@
 #pragma once
-// Embodied constraints (SPEC section 5) and quality assessment (SPEC section 6, paper Eqs. 12-16)
-// of the grasp candidates of one view, producing records meant to be saved and displayed.
+// Embodied constraints (docs/method.md §5) and quality assessment (docs/method.md §6, paper Eqs.
+// 12-16) of the grasp candidates of one view, producing records meant to be saved and displayed.
 //
 // Per candidate, in this order (Algorithm 1 drops constraint failures before scoring, but every
 // criterion is still evaluated and recorded so the GUI can show why):

@@ -1,5 +1,5 @@
 #pragma once
-// "Is this grasp pose within the arm's reach?" (SPEC section 5, third constraint), answered by
+// "Is this grasp pose within the arm's reach?" (docs/method.md §5, third constraint), answered by
 // whoever owns the arm: the simulated UR5e's analytic IK, or the real robot's own solver.
 //
 // The pose asked about is the gripper TCP in the world: z = approach direction (into the

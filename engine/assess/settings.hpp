@@ -1,6 +1,6 @@
 #pragma once
-// Every parameter of the embodied constraints (SPEC section 5) and the quality assessment
-// (SPEC section 6) in one structure, with the paper's defaults, read from and written to JSON.
+// Every parameter of the embodied constraints (docs/method.md §5) and the quality assessment
+// (docs/method.md §6) in one structure, with the paper's defaults, read from and written to JSON.
 #include <nlohmann/json_fwd.hpp>
 
 #include "engine/perception/hull.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// The rectangle metric of the grasp-detection literature (SPEC section 8): a predicted grasp is
+// The rectangle metric of the grasp-detection literature (docs/method.md §8): a predicted grasp is
 // correct when some ground-truth rectangle differs in angle by less than 30 degrees (angles are
 // pi-periodic) and overlaps it with Jaccard index (IoU) above 0.25.
 //

@@ -1,6 +1,7 @@
 #include "engine/experiment/experiment.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -50,10 +51,65 @@ double Mean(const std::vector<double>& values) {
 
 constexpr int kResultFormatVersion = 1;
 
+template <typename Enum, size_t N>
+Enum ParseName(const std::string& text, const std::string& what,
+               const std::array<std::pair<Enum, const char*>, N>& names) {
+  std::string expected;
+  for (const auto& [value, name] : names) {
+    if (text == name) return value;
+    expected += (expected.empty() ? "" : ", ") + std::string(name);
+  }
+  Fail(ErrorKind::kInvalid, what, "expected one of " + expected + "; got '" + text + "'");
+}
+
+template <typename Enum, size_t N>
+const char* NameOf(Enum value, const std::array<std::pair<Enum, const char*>, N>& names) {
+  for (const auto& [v, name] : names) {
+    if (v == value) return name;
+  }
+  return "?";
+}
+
+constexpr std::array<std::pair<ExperimentKind, const char*>, 4> kKindNames = {{
+    {ExperimentKind::kTable, "table"},
+    {ExperimentKind::kStrategies, "strategies"},
+    {ExperimentKind::kEpsilon, "epsilon"},
+    {ExperimentKind::kRevisit, "revisit"},
+}};
+constexpr std::array<std::pair<DomainSetting, const char*>, 2> kSettingNames = {{
+    {DomainSetting::kCrossDomain, "cross-domain"},
+    {DomainSetting::kSameDomain, "same-domain"},
+}};
+constexpr std::array<std::pair<Method, const char*>, 4> kMethodNames = {{
+    {Method::kBaseline, "baseline"},
+    {Method::kFinetuneGt, "finetune-gt"},
+    {Method::kEtaSingle, "eta-single"},
+    {Method::kEtaMulti, "eta-multi"},
+}};
+
 }  // namespace
 
+const char* ToString(ExperimentKind kind) { return NameOf(kind, kKindNames); }
+const char* ToString(DomainSetting setting) { return NameOf(setting, kSettingNames); }
+const char* ToString(Method method) { return NameOf(method, kMethodNames); }
+ExperimentKind ParseExperimentKind(const std::string& text, const std::string& what) {
+  return ParseName(text, what, kKindNames);
+}
+DomainSetting ParseDomainSetting(const std::string& text, const std::string& what) {
+  return ParseName(text, what, kSettingNames);
+}
+Method ParseMethod(const std::string& text, const std::string& what) {
+  return ParseName(text, what, kMethodNames);
+}
+
+const std::vector<Method>& TableMethods() {
+  static const std::vector<Method> methods = {Method::kBaseline, Method::kFinetuneGt,
+                                              Method::kEtaSingle, Method::kEtaMulti};
+  return methods;
+}
+
 std::string BenchUnit::id() const {
-  std::string id = kind + "_" + setting + "_" + method;
+  std::string id = std::string(ToString(kind)) + "_" + ToString(setting) + "_" + ToString(method);
   if (!value.empty()) id += "_" + value;
   id += "_s" + std::to_string(seed);
   for (char& c : id) {
@@ -63,15 +119,20 @@ std::string BenchUnit::id() const {
 }
 
 nlohmann::json ToJson(const BenchUnit& unit) {
-  return {{"kind", unit.kind},   {"setting", unit.setting}, {"method", unit.method},
-          {"value", unit.value}, {"seed", unit.seed},       {"objects", unit.objects}};
+  return {{"kind", ToString(unit.kind)},
+          {"setting", ToString(unit.setting)},
+          {"method", ToString(unit.method)},
+          {"value", unit.value},
+          {"seed", unit.seed},
+          {"objects", unit.objects}};
 }
 
 BenchUnit BenchUnitFromJson(const nlohmann::json& json, const std::string& context) {
   BenchUnit unit;
-  unit.kind = Field<std::string>(json, "kind", context);
-  unit.setting = Field<std::string>(json, "setting", context);
-  unit.method = Field<std::string>(json, "method", context);
+  unit.kind = ParseExperimentKind(Field<std::string>(json, "kind", context), context + ": kind");
+  unit.setting =
+      ParseDomainSetting(Field<std::string>(json, "setting", context), context + ": setting");
+  unit.method = ParseMethod(Field<std::string>(json, "method", context), context + ": method");
   unit.value = FieldOr<std::string>(json, "value", "", context);
   unit.seed = Field<uint64_t>(json, "seed", context);
   unit.objects = Field<int>(json, "objects", context);
@@ -237,21 +298,6 @@ double StdDev(const std::vector<double>& values) {
 
 namespace {
 
-int KindRank(const std::string& kind) {
-  static const std::vector<std::string> order = {"table", "strategies", "epsilon", "revisit"};
-  const auto it = std::find(order.begin(), order.end(), kind);
-  return it == order.end() ? static_cast<int>(order.size()) : static_cast<int>(it - order.begin());
-}
-
-int SettingRank(const std::string& setting) { return setting == "cross-domain" ? 0 : 1; }
-
-int MethodRank(const std::string& method) {
-  static const std::vector<std::string> order = {"baseline", "finetune-gt", "eta-single",
-                                                 "eta-multi"};
-  const auto it = std::find(order.begin(), order.end(), method);
-  return it == order.end() ? static_cast<int>(order.size()) : static_cast<int>(it - order.begin());
-}
-
 int ValueRank(const std::string& value) {
   static const std::vector<std::string> order = {"SE", "RV", "RO", "SO", "KR"};
   const auto it = std::find(order.begin(), order.end(), value);
@@ -261,13 +307,12 @@ int ValueRank(const std::string& value) {
 }  // namespace
 
 std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
-  using Key = std::tuple<int, int, int, int, std::string, std::string>;
+  // Rows ordered by kind, setting and method as the enums list them, then by ablation value.
+  using Key = std::tuple<ExperimentKind, DomainSetting, Method, int, std::string>;
   std::map<Key, std::vector<const UnitResult*>> groups;
   for (const auto& r : results) {
     const auto& u = r.unit;
-    groups[{KindRank(u.kind), SettingRank(u.setting), MethodRank(u.method), ValueRank(u.value),
-            u.method + "|" + u.value, u.kind + "|" + u.setting}]
-        .push_back(&r);
+    groups[{u.kind, u.setting, u.method, ValueRank(u.value), u.value}].push_back(&r);
   }
   std::vector<SummaryRow> rows;
   for (const auto& [key, members] : groups) {
@@ -317,9 +362,10 @@ std::string UnitsCsv(const std::vector<UnitResult>& results) {
   std::string csv = "kind,setting,method,value,seed,objects,accuracy,success,ee\n";
   for (const UnitResult* r : sorted) {
     const auto& u = r->unit;
-    csv += u.kind + "," + u.setting + "," + u.method + "," + u.value + "," +
-           std::to_string(u.seed) + "," + std::to_string(r->objects.size()) + "," +
-           Fixed(r->accuracy()) + "," + Fixed(r->success()) + "," + Fixed(r->mean_ee()) + "\n";
+    csv += std::string(ToString(u.kind)) + "," + ToString(u.setting) + "," + ToString(u.method) +
+           "," + u.value + "," + std::to_string(u.seed) + "," + std::to_string(r->objects.size()) +
+           "," + Fixed(r->accuracy()) + "," + Fixed(r->success()) + "," + Fixed(r->mean_ee()) +
+           "\n";
   }
   return csv;
 }
@@ -350,8 +396,8 @@ std::string SummaryCsv(const std::vector<SummaryRow>& rows) {
       "kind,setting,method,value,seeds,objects,accuracy_mean,accuracy_std,success_mean,"
       "success_std,ee_mean,ee_std,first_visit_accuracy,second_visit_accuracy\n";
   for (const auto& r : rows) {
-    csv += r.kind + "," + r.setting + "," + r.method + "," + r.value + "," +
-           std::to_string(r.seeds) + "," + std::to_string(r.objects) + "," +
+    csv += std::string(ToString(r.kind)) + "," + ToString(r.setting) + "," + ToString(r.method) +
+           "," + r.value + "," + std::to_string(r.seeds) + "," + std::to_string(r.objects) + "," +
            Fixed(r.accuracy_mean) + "," + Fixed(r.accuracy_std) + "," + Fixed(r.success_mean) +
            "," + Fixed(r.success_std) + "," + Fixed(r.ee_mean) + "," + Fixed(r.ee_std) + "," +
            Fixed(r.first_visit_accuracy) + "," + Fixed(r.second_visit_accuracy) + "\n";
@@ -359,12 +405,14 @@ std::string SummaryCsv(const std::vector<SummaryRow>& rows) {
   return csv;
 }
 
-std::optional<double> PaperAccuracy(const std::string& setting, const std::string& method) {
-  static const std::map<std::pair<std::string, std::string>, double> paper = {
-      {{"cross-domain", "baseline"}, 0.1852},   {{"cross-domain", "finetune-gt"}, 0.7037},
-      {{"cross-domain", "eta-single"}, 0.3333}, {{"cross-domain", "eta-multi"}, 0.5926},
-      {{"same-domain", "baseline"}, 0.3704},    {{"same-domain", "finetune-gt"}, 0.7778},
-      {{"same-domain", "eta-single"}, 0.5556},  {{"same-domain", "eta-multi"}, 0.6290},
+std::optional<double> PaperAccuracy(DomainSetting setting, Method method) {
+  using enum DomainSetting;
+  using enum Method;
+  static const std::map<std::pair<DomainSetting, Method>, double> paper = {
+      {{kCrossDomain, kBaseline}, 0.1852},  {{kCrossDomain, kFinetuneGt}, 0.7037},
+      {{kCrossDomain, kEtaSingle}, 0.3333}, {{kCrossDomain, kEtaMulti}, 0.5926},
+      {{kSameDomain, kBaseline}, 0.3704},   {{kSameDomain, kFinetuneGt}, 0.7778},
+      {{kSameDomain, kEtaSingle}, 0.5556},  {{kSameDomain, kEtaMulti}, 0.6290},
   };
   const auto it = paper.find({setting, method});
   if (it == paper.end()) return std::nullopt;
@@ -384,13 +432,14 @@ std::string MeanStd(double mean, double std, int seeds, bool percent) {
 std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
   std::string md;
   // Main tables.
-  std::map<std::string, double> baseline;  // per setting
+  std::map<DomainSetting, double> baseline;
   for (const auto& r : rows) {
-    if (r.kind == "table" && r.method == "baseline") baseline[r.setting] = r.accuracy_mean;
+    if (r.kind == ExperimentKind::kTable && r.method == Method::kBaseline)
+      baseline[r.setting] = r.accuracy_mean;
   }
   bool header = false;
   for (const auto& r : rows) {
-    if (r.kind != "table") continue;
+    if (r.kind != ExperimentKind::kTable) continue;
     if (!header) {
       md +=
           "| setting | method | accuracy | Δ vs baseline | grasp success | paper accuracy | "
@@ -400,11 +449,11 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
     const auto paper = PaperAccuracy(r.setting, r.method);
     const auto base = baseline.find(r.setting);
     std::string delta = "—";
-    if (base != baseline.end() && r.method != "baseline") {
+    if (base != baseline.end() && r.method != Method::kBaseline) {
       delta = std::string(r.accuracy_mean >= base->second ? "+" : "");
       delta.append(Fixed(100.0 * (r.accuracy_mean - base->second), 2)).append(" pt");
     }
-    md += "| " + r.setting + " | " + r.method + " | " +
+    md += std::string("| ") + ToString(r.setting) + " | " + ToString(r.method) + " | " +
           MeanStd(r.accuracy_mean, r.accuracy_std, r.seeds, true) + " | " + delta + " | " +
           MeanStd(r.success_mean, r.success_std, r.seeds, true) + " | " +
           (paper ? Percent(*paper) : std::string("—")) + " | " + std::to_string(r.objects) + " x " +
@@ -414,7 +463,7 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
   header = false;
   const std::vector<std::string> named = {"adhesive_tape", "fuji_apple", "comb", "knife"};
   for (const auto& r : rows) {
-    if (r.kind != "strategies") continue;
+    if (r.kind != ExperimentKind::kStrategies) continue;
     if (!header) {
       md.append(md.empty() ? "" : "\n")
           .append("| setting | strategy | accuracy | EE | grasp success |");
@@ -422,7 +471,7 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
       md += "\n|---|---|---|---|---|---|---|---|---|\n";
       header = true;
     }
-    md += "| " + r.setting + " | " + r.value + " | " +
+    md += std::string("| ") + ToString(r.setting) + " | " + r.value + " | " +
           MeanStd(r.accuracy_mean, r.accuracy_std, r.seeds, true) + " | " +
           MeanStd(r.ee_mean, r.ee_std, r.seeds, false) + " | " +
           MeanStd(r.success_mean, r.success_std, r.seeds, true) + " |";
@@ -439,14 +488,14 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
   header = false;
   std::map<std::string, std::vector<double>> by_epsilon;
   for (const auto& r : rows) {
-    if (r.kind != "epsilon") continue;
+    if (r.kind != ExperimentKind::kEpsilon) continue;
     if (!header) {
       md += std::string(md.empty() ? "" : "\n") +
             "| setting | epsilon | accuracy | EE |\n|---|---|---|---|\n";
       header = true;
     }
     by_epsilon[r.value].push_back(r.accuracy_mean);
-    md += "| " + r.setting + " | " + r.value + " | " +
+    md += std::string("| ") + ToString(r.setting) + " | " + r.value + " | " +
           MeanStd(r.accuracy_mean, r.accuracy_std, r.seeds, true) + " | " +
           MeanStd(r.ee_mean, r.ee_std, r.seeds, false) + " |\n";
   }
@@ -456,14 +505,14 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
   // Revisit ablation.
   header = false;
   for (const auto& r : rows) {
-    if (r.kind != "revisit") continue;
+    if (r.kind != ExperimentKind::kRevisit) continue;
     if (!header) {
       md += std::string(md.empty() ? "" : "\n") +
             "| setting | method | first visit | second visit |\n|---|---|---|---|\n";
       header = true;
     }
-    md += "| " + r.setting + " | " + r.method + " | " + Percent(r.first_visit_accuracy) + " | " +
-          Percent(r.second_visit_accuracy) + " |\n";
+    md += std::string("| ") + ToString(r.setting) + " | " + ToString(r.method) + " | " +
+          Percent(r.first_visit_accuracy) + " | " + Percent(r.second_visit_accuracy) + " |\n";
   }
   return md;
 }

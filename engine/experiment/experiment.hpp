@@ -1,5 +1,5 @@
 #pragma once
-// The paper's experiments as data (SPEC section 8). A benchmark run is a list of independent
+// The paper's experiments as data (docs/method.md §8). A benchmark run is a list of independent
 // units — (kind, setting, method, ablation value, seed) — each running its whole object sequence
 // (the method is continual over objects, so a sequence is never split). Every unit's result is a
 // file of its own; tables, CSV, JSON and plots are computed from those files alone, so a run
@@ -14,12 +14,29 @@
 
 namespace eta {
 
-// "table" (the main tables), "strategies", "epsilon", "revisit" (the ablations).
+// What a unit measures: the main tables or one of the paper's ablations.
+enum class ExperimentKind { kTable, kStrategies, kEpsilon, kRevisit };
+// Which network the method starts from (docs/method.md, "Domains").
+enum class DomainSetting { kCrossDomain, kSameDomain };
+// The paper's rows, in its column order.
+enum class Method { kBaseline, kFinetuneGt, kEtaSingle, kEtaMulti };
+
+// "table" | "strategies" | "epsilon" | "revisit"; "cross-domain" | "same-domain"; "baseline" |
+// "finetune-gt" | "eta-single" | "eta-multi". The parsers throw Error(kInvalid) naming `what`.
+const char* ToString(ExperimentKind kind);
+const char* ToString(DomainSetting setting);
+const char* ToString(Method method);
+ExperimentKind ParseExperimentKind(const std::string& text, const std::string& what);
+DomainSetting ParseDomainSetting(const std::string& text, const std::string& what);
+Method ParseMethod(const std::string& text, const std::string& what);
+// The methods of the main tables, in the paper's column order.
+const std::vector<Method>& TableMethods();
+
 struct BenchUnit {
-  std::string kind = "table";
-  std::string setting = "cross-domain";  // cross-domain | same-domain
-  std::string method = "baseline";       // baseline | finetune-gt | eta-single | eta-multi | ...
-  std::string value;                     // ablation value ("SE", "4", ...); empty for tables
+  ExperimentKind kind = ExperimentKind::kTable;
+  DomainSetting setting = DomainSetting::kCrossDomain;
+  Method method = Method::kBaseline;
+  std::string value;  // ablation value ("SE", "4", ...); empty for tables
   uint64_t seed = 0;
   int objects = 27;  // the first N objects of the target sequence
 
@@ -76,7 +93,10 @@ std::vector<UnitResult> ReadAllUnitResults(const std::filesystem::path& dir);
 
 // Aggregate over seeds of one (kind, setting, method, value) row.
 struct SummaryRow {
-  std::string kind, setting, method, value;
+  ExperimentKind kind = ExperimentKind::kTable;
+  DomainSetting setting = DomainSetting::kCrossDomain;
+  Method method = Method::kBaseline;
+  std::string value;
   int seeds = 0;
   int objects = 0;  // per seed
   double accuracy_mean = 0, accuracy_std = 0;
@@ -96,8 +116,8 @@ std::string UnitsCsv(const std::vector<UnitResult>& results);
 std::string ObjectsCsv(const std::vector<UnitResult>& results);
 std::string SummaryCsv(const std::vector<SummaryRow>& rows);
 
-// The paper's numbers for the two main tables (SPEC section 8), for side-by-side printing.
-std::optional<double> PaperAccuracy(const std::string& setting, const std::string& method);
+// The paper's numbers for the two main tables (docs/method.md §8), for side-by-side printing.
+std::optional<double> PaperAccuracy(DomainSetting setting, Method method);
 
 // Markdown tables shaped like the paper's: main table (accuracy, delta over the baseline, success,
 // paper accuracy), strategies (accuracy and EE), epsilon (per setting and average), revisit.

@@ -1,5 +1,5 @@
 #pragma once
-// Start-view strategies (SPEC section 8 ablation): the order in which the V = G * m viewpoints
+// Start-view strategies (docs/method.md §8 ablation): the order in which the V = G * m viewpoints
 // are visited. Orders are 0-based viewpoint indices; every order visits every viewpoint exactly
 // once, so "explore until a grasp" can always run to the end of the trajectory.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The pre-distributed viewpoint trajectory (SPEC section 4, paper Algorithm 1): V = G * m
+// The pre-distributed viewpoint trajectory (docs/method.md §4, paper Algorithm 1): V = G * m
 // fine-grained viewpoints t_1..t_V on a spherical cap around the object, grouped into G coarse
 // observation positions o_1..o_G of m consecutive viewpoints each (defaults G = 4, m = 3).
 //

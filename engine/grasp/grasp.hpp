@@ -1,5 +1,5 @@
 #pragma once
-// Grasp representations (SPEC section 1), in the GG-CNN reference convention so that rectangles,
+// Grasp representations (docs/method.md §1), in the GG-CNN reference convention so that rectangles,
 // angles and files agree with the published code:
 // - image coordinates are (x = column, y = row from the top), pixel centres at integers;
 // - `angle` is in [-pi/2, pi/2), measured counter-clockwise as seen in the image (row axis
@@ -45,8 +45,8 @@ double GraspAngleDistance(double a, double b);
 GraspRectangle ToRectangle(const ImageGrasp& grasp);
 ImageGrasp FromRectangle(const GraspRectangle& rectangle, double quality = 1.0);
 
-// A grasp in the camera frame (SPEC section 1): centre de-projected from depth, approach along the
-// optical axis, rotated by `angle` about it, metric opening = width * z / fx.
+// A grasp in the camera frame (docs/method.md §1): centre de-projected from depth, approach along
+// the optical axis, rotated by `angle` about it, metric opening = width * z / fx.
 struct CameraGrasp {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // camera frame, metres
   Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();

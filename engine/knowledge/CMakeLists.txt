@@ -1,4 +1,4 @@
-# Knowledge infusion (SPEC section 3): the ResNet encoder, the knowledge pool (exact cosine top-1,
+# Knowledge infusion (docs/method.md §3): the ResNet encoder, the knowledge pool (exact cosine top-1,
 # 0.95 novelty threshold) and OPNet. libtorch only inside encoder.cpp, encoder_training.cpp and
 # opnet.cpp; every header is torch-free except encoder_torch.hpp.
 eta_library(eta_knowledge

@@ -1,6 +1,6 @@
 #pragma once
-// The knowledge encoder (SPEC section 3): a ResNet mapping the RGB image of the first viewpoint to
-// an embedding f_I in R^D (the global-average-pooled output of layer4, D = 8 * base width).
+// The knowledge encoder (docs/method.md §3): a ResNet mapping the RGB image of the first viewpoint
+// to an embedding f_I in R^D (the global-average-pooled output of layer4, D = 8 * base width).
 //
 // Parameters and buffers carry torchvision's names (conv1, bn1, layer1.0.conv1, ...,
 // layer4.1.downsample.0, fc), so a torchvision ResNet-18/34 state dict loads directly (its `fc.*`

@@ -1,5 +1,5 @@
 #pragma once
-// The knowledge half of ETA for one object at a time (SPEC section 3): encode the first view,
+// The knowledge half of ETA for one object at a time (docs/method.md §3): encode the first view,
 // retrieve the top pool entry, let OPNet predict the start observation when the entry is similar
 // enough, and after a grasped object add (f_I, best group) to the pool and train OPNet (L_know).
 // The continual runner (headless tables, `eta run`) and the GUI worker both drive this class, so

@@ -1,5 +1,5 @@
 #pragma once
-// The knowledge pool (SPEC section 3): one entry per grasped object — its first-view embedding
+// The knowledge pool (docs/method.md §3): one entry per grasped object — its first-view embedding
 // ResNet(I_t1), the observation group whose best score won, the object's name and category, and
 // where the entry came from. Retrieval is the exact brute-force cosine top-1:
 //

@@ -1,5 +1,5 @@
 #pragma once
-// OPNet (SPEC section 3): two fully connected layers with ReLU mapping a knowledge embedding to
+// OPNet (docs/method.md §3): two fully connected layers with ReLU mapping a knowledge embedding to
 // logits over the O observation positions; k = argmax. Trained with cross-entropy L_know on
 // (embedding -> index of the observation group that produced the accepted grasp) after each
 // object, continuing from its current weights (continual). Inputs are L2-normalised first, so the

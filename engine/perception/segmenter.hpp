@@ -1,5 +1,5 @@
 #pragma once
-// Object segmentation per view (SPEC section 6, paper Eq. 11): one binary mask of the object to
+// Object segmentation per view (docs/method.md §6, paper Eq. 11): one binary mask of the object to
 // grasp. Backends: the simulator's exact instance ids, a model-free depth segmentation for real
 // images (table plane + connected components), and a SAM-family ONNX model.
 #include <opencv2/core.hpp>

@@ -1,7 +1,7 @@
 #pragma once
-// Ground-truth grasps in simulation (SPEC section 8): antipodal grasps computed on the object mesh
-// (two surface points whose normals oppose each other within the friction cone, opening within the
-// gripper's range), each checked by executing it in Bullet with the simulated gripper, and
+// Ground-truth grasps in simulation (docs/method.md §8): antipodal grasps computed on the object
+// mesh (two surface points whose normals oppose each other within the friction cone, opening within
+// the gripper's range), each checked by executing it in Bullet with the simulated gripper, and
 // projected into any view as Cornell-style rectangles for the rectangle metric.
 #include <Eigen/Geometry>
 #include <cstdint>

@@ -21,7 +21,7 @@ fs::path TempDir(const std::string& name) {
   return dir;
 }
 
-UnitResult MakeResult(const std::string& method, uint64_t seed, std::vector<bool> correct) {
+UnitResult MakeResult(Method method, uint64_t seed, std::vector<bool> correct) {
   UnitResult r;
   r.unit.method = method;
   r.unit.seed = seed;
@@ -48,8 +48,22 @@ TEST(Experiment, UnitIdsAreFileSafeAndDistinct) {
   EXPECT_EQ(b.id().find('/'), std::string::npos);
 }
 
+TEST(Experiment, NamesRoundTripAndUnknownNamesAreRefused) {
+  for (Method m : TableMethods()) EXPECT_EQ(ParseMethod(ToString(m), "m"), m);
+  EXPECT_EQ(ParseExperimentKind("revisit", "k"), ExperimentKind::kRevisit);
+  EXPECT_EQ(ParseDomainSetting("same-domain", "s"), DomainSetting::kSameDomain);
+  try {
+    ParseMethod("eta-triple", "--methods");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalid);
+    EXPECT_NE(std::string(e.what()).find("--methods"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("eta-multi"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Experiment, AccuracySuccessAndEeFromObjects) {
-  const UnitResult r = MakeResult("baseline", 0, {true, false, true, true});
+  const UnitResult r = MakeResult(Method::kBaseline, 0, {true, false, true, true});
   EXPECT_DOUBLE_EQ(r.accuracy(), 0.75);
   EXPECT_DOUBLE_EQ(r.success(), 0.5);
   EXPECT_NEAR(r.mean_ee(), (1.0 + 0.5 + 1.0 / 3 + 0.25) / 4, 1e-12);
@@ -57,10 +71,10 @@ TEST(Experiment, AccuracySuccessAndEeFromObjects) {
 
 TEST(Experiment, MergedFilesGiveTheSameCsvAsInMemoryResults) {
   const fs::path dir = TempDir("merge");
-  std::vector<UnitResult> local = {MakeResult("eta-multi", 1, {true, true, false}),
-                                   MakeResult("baseline", 0, {false, true, false}),
-                                   MakeResult("baseline", 1, {true, true, false}),
-                                   MakeResult("eta-multi", 0, {true, false, false})};
+  std::vector<UnitResult> local = {MakeResult(Method::kEtaMulti, 1, {true, true, false}),
+                                   MakeResult(Method::kBaseline, 0, {false, true, false}),
+                                   MakeResult(Method::kBaseline, 1, {true, true, false}),
+                                   MakeResult(Method::kEtaMulti, 0, {true, false, false})};
   // Written in another order (as shards finish), with different wall times.
   for (size_t i = local.size(); i-- > 0;) {
     UnitResult copy = local[i];
@@ -76,15 +90,15 @@ TEST(Experiment, MergedFilesGiveTheSameCsvAsInMemoryResults) {
 }
 
 TEST(Experiment, SummaryAveragesSeedsInPaperOrder) {
-  const auto rows =
-      Summarise({MakeResult("eta-multi", 0, {true, true}), MakeResult("baseline", 0, {true, false}),
-                 MakeResult("baseline", 1, {false, false})});
+  const auto rows = Summarise({MakeResult(Method::kEtaMulti, 0, {true, true}),
+                               MakeResult(Method::kBaseline, 0, {true, false}),
+                               MakeResult(Method::kBaseline, 1, {false, false})});
   ASSERT_EQ(rows.size(), 2u);
-  EXPECT_EQ(rows[0].method, "baseline");
+  EXPECT_EQ(rows[0].method, Method::kBaseline);
   EXPECT_EQ(rows[0].seeds, 2);
   EXPECT_DOUBLE_EQ(rows[0].accuracy_mean, 0.25);
   EXPECT_DOUBLE_EQ(rows[0].accuracy_std, 0.25);
-  EXPECT_EQ(rows[1].method, "eta-multi");
+  EXPECT_EQ(rows[1].method, Method::kEtaMulti);
   const std::string md = MarkdownTables(rows);
   EXPECT_NE(md.find("+75.00 pt"), std::string::npos) << md;
   EXPECT_NE(md.find("18.52 %"), std::string::npos) << md;  // the paper's baseline beside ours

@@ -1,11 +1,11 @@
-#include "app/progress.hpp"
+#include "engine/core/progress.hpp"
 
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 
-namespace eta::app {
+namespace eta {
 
 ProgressBar::ProgressBar(std::string label, int total, bool enabled)
     : label_(std::move(label)),
@@ -41,4 +41,4 @@ void ProgressBar::Update(int done, const std::string& note) {
                total_, 100 * done / total_, elapsed, left, note.c_str());
 }
 
-}  // namespace eta::app
+}  // namespace eta

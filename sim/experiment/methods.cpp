@@ -1,18 +1,17 @@
-#include "app/bench_methods.hpp"
+#include "sim/experiment/methods.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <numeric>
-#include <random>
+#include <nlohmann/json.hpp>
 #include <system_error>
 
-#include "app/progress.hpp"
-#include "app/run_options.hpp"
 #include "engine/assess/assessor.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/files.hpp"
+#include "engine/core/progress.hpp"
 #include "engine/dataset/dataset.hpp"
 #include "engine/eval/rectangle_metric.hpp"
 #include "engine/explore/start_strategy.hpp"
@@ -24,12 +23,12 @@
 #include "sim/truth/dataset_generator.hpp"
 #include "sim/truth/scenario_truth.hpp"
 
-namespace eta::app {
+namespace eta::sim {
 namespace fs = std::filesystem;
 
-std::vector<std::string> TargetSequence(const sim::ObjectCatalogue& catalogue, int count) {
+std::vector<std::string> TargetSequence(const ObjectCatalogue& catalogue, int count) {
   std::vector<std::string> names;
-  for (const auto& entry : catalogue.InSet(sim::ObjectSet::kTarget)) names.push_back(entry.name);
+  for (const auto& entry : catalogue.InSet(ObjectSet::kTarget)) names.push_back(entry.name);
   if (count < 1 || static_cast<size_t>(count) > names.size()) {
     Fail(ErrorKind::kInvalid, "--objects",
          "the catalogue has " + std::to_string(names.size()) + " target objects; asked for " +
@@ -39,12 +38,8 @@ std::vector<std::string> TargetSequence(const sim::ObjectCatalogue& catalogue, i
   return names;
 }
 
-fs::path PretrainedWeights(const BenchEnvironment& env, const std::string& setting) {
-  const bool cross = setting == "cross-domain";
-  if (!cross && setting != "same-domain") {
-    Fail(ErrorKind::kInvalid, "--setting",
-         "expected cross-domain or same-domain; got '" + setting + "'");
-  }
+fs::path PretrainedWeights(const BenchEnvironment& env, DomainSetting setting) {
+  const bool cross = setting == DomainSetting::kCrossDomain;
   const fs::path weights = cross ? env.source_weights : env.same_domain_weights;
   std::error_code ec;
   if (!fs::is_regular_file(weights, ec)) {
@@ -57,18 +52,37 @@ fs::path PretrainedWeights(const BenchEnvironment& env, const std::string& setti
   return weights;
 }
 
+GraspDetector LoadDetectorOrFail(const fs::path& weights) {
+  if (!fs::exists(weights)) {
+    Fail(ErrorKind::kNotFound, weights.string(),
+         "GG-CNN weights not found; pass --weights FILE (a project checkpoint or a PyTorch state "
+         "dict)");
+  }
+  return GraspDetector::Load(weights);
+}
+
+std::optional<ImageEncoder> LoadEncoderFor(bool use_knowledge, const fs::path& path) {
+  if (!use_knowledge) return std::nullopt;
+  if (!fs::exists(path)) {
+    Fail(ErrorKind::kNotFound, path.string(),
+         "encoder weights not found; pass --encoder FILE (a project checkpoint or a torchvision "
+         "ResNet-18/34 state dict) or --no-knowledge");
+  }
+  return ImageEncoder::Load(path);
+}
+
 ObjectOutcome FirstViewOutcome(const BenchEnvironment& env, const std::string& object,
                                uint64_t scenario_seed, GraspDetector& detector) {
-  sim::ScenarioSettings settings;
-  settings.domain = sim::Domain::kTarget;
+  ScenarioSettings settings;
+  settings.domain = Domain::kTarget;
   settings.object = object;
   settings.seed = scenario_seed;
   settings.gripper_max_opening_m = env.loop.assess.embodied.gripper_max_opening_m;
-  sim::Scenario scenario(*env.catalogue, *env.meshes, settings);
+  Scenario scenario(*env.catalogue, *env.meshes, settings);
   ObjectOutcome outcome;
   outcome.object = object;
   outcome.category = scenario.object().category;
-  const auto truth = sim::ScenarioTruthGrasps(scenario, scenario_seed);
+  const auto truth = ScenarioTruthGrasps(scenario, scenario_seed);
   const auto viewpoints = MakeViewpoints(env.loop.viewpoints, scenario.ObjectCentre());
   Robot& robot = scenario.robot();
   if (viewpoints.empty() || !robot.MoveCameraTo(viewpoints.front().pose).ok) return outcome;
@@ -78,7 +92,7 @@ ObjectOutcome FirstViewOutcome(const BenchEnvironment& env, const std::string& o
   if (grasps.empty()) return outcome;  // no peak above the threshold: wrong, nothing to execute
   outcome.decided = true;
   outcome.ee = 1.0;
-  const auto rectangles = sim::ProjectTruthGrasps(truth, frame.intrinsics, frame.pose);
+  const auto rectangles = ProjectTruthGrasps(truth, frame.intrinsics, frame.pose);
   outcome.rect_correct = MatchGrasp(grasps.front(), rectangles).correct;
   const double depth =
       DepthAtPixel(frame.depth, grasps.front().centre(), env.loop.assess.quality.depth_window_px);
@@ -95,8 +109,8 @@ GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit
   const std::string labels = env.finetune_geometric_labels > 0
                                  ? "_geom" + std::to_string(env.finetune_geometric_labels)
                                  : "_checked";
-  const std::string name = "finetune-gt_" + unit.setting + "_n" + std::to_string(unit.objects) +
-                           "_s" + std::to_string(unit.seed) + labels;
+  const std::string name = std::string("finetune-gt_") + ToString(unit.setting) + "_n" +
+                           std::to_string(unit.objects) + "_s" + std::to_string(unit.seed) + labels;
   const fs::path cache = env.out / "cache";
   const fs::path weights = cache / (name + ".pt");
   std::error_code ec;
@@ -108,15 +122,15 @@ GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit
   const fs::path data = cache / name;
   if (!fs::is_regular_file(data / "complete", ec)) {
     fs::remove_all(data, ec);
-    sim::DatasetSettings settings;
-    settings.domain = sim::Domain::kTarget;
+    DatasetSettings settings;
+    settings.domain = Domain::kTarget;
     settings.objects = TargetSequence(*env.catalogue, unit.objects);
     settings.count = unit.objects * env.finetune_views_per_object;
     settings.seed = 0x5eed0000ULL + unit.seed;
     settings.geometric_labels = env.finetune_geometric_labels;
     ProgressBar bar("  finetune-gt data", settings.count, env.progress);
-    const auto report = sim::GenerateDataset(*env.catalogue, *env.meshes, settings, data,
-                                             [&](int done, int) { bar.Update(done); });
+    const auto report = GenerateDataset(*env.catalogue, *env.meshes, settings, data,
+                                        [&](int done, int) { bar.Update(done); });
     if (report.written == 0) {
       Fail(ErrorKind::kRuntime, data.string(), "no ground-truth sample could be generated");
     }
@@ -137,55 +151,40 @@ GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit
   trainer_settings.learning_rate = env.finetune_learning_rate;
   trainer_settings.seed = unit.seed;
   GnetTrainer trainer(tuned.network(), trainer_settings);
-  // Seeded epochs over the samples, batch by batch (so the progress bar can follow).
   ProgressBar bar("  finetune-gt training", env.finetune_steps, env.progress);
-  std::mt19937_64 rng(unit.seed);
-  std::vector<size_t> order(samples.size());
-  std::iota(order.begin(), order.end(), size_t{0});
-  size_t cursor = order.size();
-  for (int step = 0; step < env.finetune_steps; ++step) {
-    std::vector<const TrainingSample*> batch;
-    while (batch.size() < static_cast<size_t>(trainer_settings.batch_size)) {
-      if (cursor == order.size()) {
-        std::shuffle(order.begin(), order.end(), rng);
-        cursor = 0;
-      }
-      batch.push_back(&samples[order[cursor++]]);
-    }
-    const double loss = trainer.Step(batch).total;
-    if (!std::isfinite(loss)) Fail(ErrorKind::kRuntime, name, "fine-tuning diverged (loss NaN)");
+  trainer.Fit(samples, env.finetune_steps, [&](int step, const LossTerms& loss) {
     char note[64];
-    std::snprintf(note, sizeof(note), "loss %.4f", loss);
+    std::snprintf(note, sizeof(note), "loss %.4f", loss.total);
     bar.Update(step + 1, note);
-  }
+    return true;
+  });
   auto& info = tuned.network().mutable_info();
   info.training_data = info.training_data + " + finetune on " + data.string();
   tuned.network().Save(weights);
   return tuned;
 }
 
-std::vector<ObjectOutcome> EtaOutcomes(const BenchEnvironment& env, const std::string& setting,
+std::vector<ObjectOutcome> EtaOutcomes(const BenchEnvironment& env, DomainSetting setting,
                                        uint64_t seed, const std::vector<std::string>& objects,
-                                       const std::string& views, const std::string& strategy,
-                                       double epsilon) {
-  sim::ContinualSettings settings;
-  settings.domain = sim::Domain::kTarget;
+                                       AdaptViews views, StartStrategy strategy, double epsilon) {
+  ContinualSettings settings;
+  settings.domain = Domain::kTarget;
   settings.seed = seed;
   settings.loop = env.loop;
   if (epsilon >= 0) settings.loop.assess.quality.epsilon = epsilon;
-  settings.use_knowledge = strategy.empty() || strategy == "KR";
-  if (!settings.use_knowledge) settings.loop.strategy = ParseStartStrategy(strategy);
-  settings.adapt.views = ParseAdaptViews(views);
+  settings.use_knowledge = strategy == StartStrategy::kKnowledge;
+  if (!settings.use_knowledge) settings.loop.strategy = strategy;
+  settings.adapt.views = views;
   settings.adapt.seed = seed;
   settings.gripper_max_opening_m = env.loop.assess.embodied.gripper_max_opening_m;
-  sim::ContinualRunner runner(*env.catalogue, *env.meshes,
-                              GraspDetector::Load(PretrainedWeights(env, setting)),
-                              LoadEncoderFor(settings, env.encoder_weights), settings);
-  ProgressBar bar("  eta " + views + (strategy.empty() ? "" : " " + strategy),
+  ContinualRunner runner(*env.catalogue, *env.meshes,
+                         GraspDetector::Load(PretrainedWeights(env, setting)),
+                         LoadEncoderFor(settings.use_knowledge, env.encoder_weights), settings);
+  ProgressBar bar(std::string("  eta ") + ToString(views) + " " + std::string(ToString(strategy)),
                   static_cast<int>(objects.size()), env.progress);
   std::vector<ObjectOutcome> outcomes;
   std::map<std::string, int> visits;
-  runner.Run(objects, [&](const sim::ObjectResult& r) {
+  runner.Run(objects, [&](const ObjectEpisode& r) {
     ObjectOutcome o;
     o.object = r.object;
     o.category = r.category;
@@ -209,4 +208,75 @@ std::vector<ObjectOutcome> EtaOutcomes(const BenchEnvironment& env, const std::s
   return outcomes;
 }
 
-}  // namespace eta::app
+UnitResult RunUnit(const BenchEnvironment& env, const BenchUnit& unit, int number, int total) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto objects = TargetSequence(*env.catalogue, unit.objects);
+  std::fprintf(stderr, "unit %d/%d %s\n", number, total, unit.id().c_str());
+  UnitResult result;
+  result.unit = unit;
+  switch (unit.method) {
+    case Method::kBaseline:
+    case Method::kFinetuneGt: {
+      GraspDetector pretrained = GraspDetector::Load(PretrainedWeights(env, unit.setting));
+      GraspDetector detector = unit.method == Method::kBaseline
+                                   ? std::move(pretrained)
+                                   : FinetuneOnGroundTruth(env, unit, pretrained);
+      ProgressBar bar(std::string("  ") + ToString(unit.method), static_cast<int>(objects.size()),
+                      env.progress);
+      for (size_t i = 0; i < objects.size(); ++i) {
+        result.objects.push_back(FirstViewOutcome(
+            env, objects[i], ObjectSeed(unit.seed, static_cast<int>(i)), detector));
+        bar.Update(static_cast<int>(i + 1), objects[i]);
+      }
+      break;
+    }
+    case Method::kEtaSingle:
+    case Method::kEtaMulti: {
+      const AdaptViews views =
+          unit.method == Method::kEtaSingle ? AdaptViews::kSingle : AdaptViews::kMulti;
+      std::vector<std::string> sequence = objects;
+      if (unit.kind == ExperimentKind::kRevisit) {
+        sequence.insert(sequence.end(), objects.begin(), objects.end());
+      }
+      const StartStrategy strategy = unit.kind == ExperimentKind::kStrategies
+                                         ? ParseStartStrategy(unit.value)
+                                         : StartStrategy::kKnowledge;
+      const double epsilon = unit.kind == ExperimentKind::kEpsilon ? std::stod(unit.value) : -1.0;
+      result.objects =
+          EtaOutcomes(env, unit.setting, unit.seed, sequence, views, strategy, epsilon);
+      break;
+    }
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+void CheckRunConfig(const BenchEnvironment& env) {
+  nlohmann::json config = {{"loop", ToJson(env.loop)},
+                           {"source_weights", env.source_weights.filename().string()},
+                           {"same_domain_weights", env.same_domain_weights.filename().string()},
+                           {"encoder", env.encoder_weights.filename().string()},
+                           {"finetune_steps", env.finetune_steps},
+                           {"finetune_views_per_object", env.finetune_views_per_object},
+                           {"finetune_learning_rate", env.finetune_learning_rate},
+                           {"finetune_geometric_labels", env.finetune_geometric_labels}};
+  const fs::path file = env.out / "config.json";
+  std::error_code ec;
+  if (fs::is_regular_file(file, ec)) {
+    nlohmann::json recorded;
+    try {
+      recorded = nlohmann::json::parse(ReadFile(file));
+    } catch (const nlohmann::json::exception& e) {
+      Fail(ErrorKind::kParse, file.string(), std::string("corrupt run configuration: ") + e.what());
+    }
+    if (recorded != config) {
+      Fail(ErrorKind::kInvalid, file.string(),
+           "this folder holds results of a run with other settings (weights, loop, finetune); "
+           "use another --out");
+    }
+    return;
+  }
+  WriteFileAtomic(file, config.dump(1) + "\n");
+}
+
+}  // namespace eta::sim

@@ -1,4 +1,4 @@
-#include "app/bench_units.hpp"
+#include "engine/experiment/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,10 @@
 
 #include "engine/core/error.hpp"
 #include "engine/core/files.hpp"
+#include "engine/core/strings.hpp"
 #include "engine/experiment/bar_chart.hpp"
 
-namespace eta::app {
+namespace eta {
 namespace fs = std::filesystem;
 
 std::vector<uint64_t> ParseSeeds(const std::string& text, const std::string& flag) {
@@ -41,23 +42,24 @@ std::vector<uint64_t> ParseSeeds(const std::string& text, const std::string& fla
   return seeds;
 }
 
-std::vector<std::string> ParseSettingList(const std::string& text) {
-  if (text == "both") return {"cross-domain", "same-domain"};
-  auto settings = SplitList(text);
-  for (const auto& s : settings) {
+std::vector<DomainSetting> ParseSettingList(const std::string& text) {
+  if (text == "both") return {DomainSetting::kCrossDomain, DomainSetting::kSameDomain};
+  std::vector<DomainSetting> settings;
+  for (const auto& s : SplitList(text)) {
     if (s != "cross-domain" && s != "same-domain") {
       Fail(ErrorKind::kInvalid, "--setting",
            "expected cross-domain, same-domain or both; got '" + s + "'");
     }
+    settings.push_back(ParseDomainSetting(s, "--setting"));
   }
   if (settings.empty()) Fail(ErrorKind::kInvalid, "--setting", "no setting given");
   return settings;
 }
 
-const std::vector<std::string>& TableMethods() {
-  static const std::vector<std::string> methods = {"baseline", "finetune-gt", "eta-single",
-                                                  "eta-multi"};
-  return methods;
+std::vector<Method> ParseMethodList(const std::string& text, const std::string& flag) {
+  std::vector<Method> methods;
+  for (const auto& m : SplitList(text)) methods.push_back(ParseMethod(m, flag));
+  return methods.empty() ? TableMethods() : methods;
 }
 
 std::vector<BenchUnit> ExpandUnits(const UnitRequest& request) {
@@ -87,23 +89,26 @@ UnitRequest AblationRequest(const std::string& kind, const std::optional<std::st
                             const std::vector<uint64_t>& seeds, int objects,
                             const std::optional<std::string>& values) {
   UnitRequest request;
-  request.kind = kind;
   request.seeds = seeds;
   request.objects = objects;
-  if (kind == "strategies") {
-    request.settings = ParseSettingList(settings.value_or("cross-domain"));
-    request.methods = {"eta-multi"};
-    request.values = {"SE", "RV", "RO", "SO", "KR"};
-  } else if (kind == "epsilon") {
-    request.settings = ParseSettingList(settings.value_or("both"));
-    request.methods = {"eta-multi"};
-    request.values = {"3", "4", "5"};
-  } else if (kind == "revisit") {
-    request.settings = ParseSettingList(settings.value_or("both"));
-    request.methods = {"eta-single", "eta-multi"};
-  } else {
-    Fail(ErrorKind::kInvalid, "--kind",
-         "expected strategies, epsilon or revisit; got '" + kind + "'");
+  request.kind = ParseExperimentKind(kind, "--kind");
+  switch (request.kind) {
+    case ExperimentKind::kStrategies:
+      request.settings = ParseSettingList(settings.value_or("cross-domain"));
+      request.methods = {Method::kEtaMulti};
+      request.values = {"SE", "RV", "RO", "SO", "KR"};
+      break;
+    case ExperimentKind::kEpsilon:
+      request.settings = ParseSettingList(settings.value_or("both"));
+      request.methods = {Method::kEtaMulti};
+      request.values = {"3", "4", "5"};
+      break;
+    case ExperimentKind::kRevisit:
+      request.settings = ParseSettingList(settings.value_or("both"));
+      request.methods = {Method::kEtaSingle, Method::kEtaMulti};
+      break;
+    case ExperimentKind::kTable:
+      Fail(ErrorKind::kInvalid, "--kind", "expected strategies, epsilon or revisit; got 'table'");
   }
   if (values) request.values = SplitList(*values);
   return request;
@@ -156,17 +161,20 @@ std::vector<UnitResult> RunUnits(const std::vector<BenchUnit>& units, const Shar
 
 namespace {
 
-std::string Label(const SummaryRow& row) { return row.value.empty() ? row.method : row.value; }
+std::string Label(const SummaryRow& row) {
+  return row.value.empty() ? ToString(row.method) : row.value;
+}
 
 void PlotMainTable(const std::vector<SummaryRow>& rows, const fs::path& out) {
   BarChart chart;
   chart.title = "Rectangle-metric accuracy by method and setting";
   chart.y_label = "accuracy";
-  std::vector<std::string> methods;
+  std::vector<Method> methods;
   for (const auto& r : rows) {
-    if (r.kind != "table") continue;
-    if (std::find(chart.groups.begin(), chart.groups.end(), r.setting) == chart.groups.end()) {
-      chart.groups.push_back(r.setting);
+    if (r.kind != ExperimentKind::kTable) continue;
+    if (std::find(chart.groups.begin(), chart.groups.end(), ToString(r.setting)) ==
+        chart.groups.end()) {
+      chart.groups.push_back(ToString(r.setting));
     }
     if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) {
       methods.push_back(r.method);
@@ -174,27 +182,27 @@ void PlotMainTable(const std::vector<SummaryRow>& rows, const fs::path& out) {
   }
   if (chart.groups.empty()) return;
   for (const auto& m : methods) {
-    chart.series.push_back(m);
+    chart.series.push_back(ToString(m));
     chart.values.emplace_back(chart.groups.size(), NAN);
     chart.errors.emplace_back(chart.groups.size(), 0.0);
   }
   for (const auto& r : rows) {
-    if (r.kind != "table") continue;
+    if (r.kind != ExperimentKind::kTable) continue;
     const size_t s = std::find(methods.begin(), methods.end(), r.method) - methods.begin();
-    const size_t g =
-        std::find(chart.groups.begin(), chart.groups.end(), r.setting) - chart.groups.begin();
+    const size_t g = std::find(chart.groups.begin(), chart.groups.end(), ToString(r.setting)) -
+                     chart.groups.begin();
     chart.values[s][g] = r.accuracy_mean;
     chart.errors[s][g] = r.accuracy_std;
   }
   WriteBarChart(chart, out / "methods.png");
 }
 
-void PlotAblation(const std::vector<SummaryRow>& rows, const std::string& kind,
+void PlotAblation(const std::vector<SummaryRow>& rows, ExperimentKind kind,
                   const std::string& title, bool ee, const fs::path& png) {
   BarChart chart;
   chart.title = title;
   chart.y_label = ee ? "execution efficiency (1/SG)" : "accuracy";
-  std::vector<std::string> settings;
+  std::vector<DomainSetting> settings;
   for (const auto& r : rows) {
     if (r.kind != kind) continue;
     if (std::find(chart.groups.begin(), chart.groups.end(), Label(r)) == chart.groups.end()) {
@@ -207,7 +215,7 @@ void PlotAblation(const std::vector<SummaryRow>& rows, const std::string& kind,
   if (chart.groups.empty()) return;
   chart.percent = !ee;
   for (const auto& s : settings) {
-    chart.series.push_back(s);
+    chart.series.push_back(ToString(s));
     chart.values.emplace_back(chart.groups.size(), NAN);
     chart.errors.emplace_back(chart.groups.size(), 0.0);
   }
@@ -229,8 +237,8 @@ void PlotRevisit(const std::vector<SummaryRow>& rows, const fs::path& png) {
   chart.series = {"first visit", "second visit"};
   chart.values.resize(2);
   for (const auto& r : rows) {
-    if (r.kind != "revisit") continue;
-    chart.groups.push_back(r.setting + " " + r.method);
+    if (r.kind != ExperimentKind::kRevisit) continue;
+    chart.groups.push_back(std::string(ToString(r.setting)) + " " + ToString(r.method));
     chart.values[0].push_back(r.first_visit_accuracy);
     chart.values[1].push_back(r.second_visit_accuracy);
   }
@@ -251,11 +259,12 @@ std::string WriteOutputs(const std::vector<UnitResult>& results, const fs::path&
   for (const auto& r : results) json.push_back(ToJson(r));
   WriteFileAtomic(out / "results.json", json.dump(1) + "\n");
   PlotMainTable(rows, out);
-  PlotAblation(rows, "strategies", "Accuracy per start strategy", false,
+  PlotAblation(rows, ExperimentKind::kStrategies, "Accuracy per start strategy", false,
                out / "strategies_accuracy.png");
-  PlotAblation(rows, "strategies", "Execution efficiency per start strategy", true,
+  PlotAblation(rows, ExperimentKind::kStrategies, "Execution efficiency per start strategy", true,
                out / "strategies_ee.png");
-  PlotAblation(rows, "epsilon", "Accuracy per threshold epsilon", false, out / "epsilon.png");
+  PlotAblation(rows, ExperimentKind::kEpsilon, "Accuracy per threshold epsilon", false,
+               out / "epsilon.png");
   PlotRevisit(rows, out / "revisit.png");
   return md;
 }
@@ -263,12 +272,14 @@ std::string WriteOutputs(const std::vector<UnitResult>& results, const fs::path&
 std::string JsonSummaryLine(const std::vector<UnitResult>& results) {
   nlohmann::json json = nlohmann::json::object();
   for (const auto& r : Summarise(results)) {
-    const std::string key = r.kind == "table" ? r.setting : r.kind + ":" + r.setting;
+    const std::string key = r.kind == ExperimentKind::kTable
+                                ? std::string(ToString(r.setting))
+                                : std::string(ToString(r.kind)) + ":" + ToString(r.setting);
     json[key][Label(r)] = {{"accuracy", std::round(r.accuracy_mean * 1e4) / 1e4},
                            {"success", std::round(r.success_mean * 1e4) / 1e4},
                            {"ee", std::round(r.ee_mean * 1e4) / 1e4},
                            {"seeds", r.seeds}};
-    if (r.kind == "revisit") {
+    if (r.kind == ExperimentKind::kRevisit) {
       json[key][Label(r)]["first_visit"] = r.first_visit_accuracy;
       json[key][Label(r)]["second_visit"] = r.second_visit_accuracy;
     }
@@ -276,4 +287,4 @@ std::string JsonSummaryLine(const std::vector<UnitResult>& results) {
   return json.dump();
 }
 
-}  // namespace eta::app
+}  // namespace eta

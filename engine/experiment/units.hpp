@@ -1,7 +1,8 @@
 #pragma once
-// What `eta bench table`, `eta bench ablation` and `eta bench merge` share: the list of units a
-// run consists of, sharding, running the units that are not finished yet, and writing the tables,
-// CSV, JSON and plots from the unit files alone (so a sharded run merges byte-identically).
+// What every experiment run shares (`eta bench table`, `eta bench ablation`, `eta bench merge`,
+// `eta sweep`): the list of units a run consists of, sharding, running the units that are not
+// finished yet, and writing the tables, CSV, JSON and plots from the unit files alone (so a
+// sharded run merges byte-identically). How one unit is measured lives in sim/experiment.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -9,11 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "app/args.hpp"
-#include "app/run_options.hpp"  // SplitList
 #include "engine/experiment/experiment.hpp"
 
-namespace eta::app {
+namespace eta {
 
 // "0", "0-9" or "0,3,5" -> seeds. Throws Error(kInvalid) naming the flag.
 std::vector<uint64_t> ParseSeeds(const std::string& text, const std::string& flag);
@@ -21,11 +20,11 @@ std::vector<uint64_t> ParseSeeds(const std::string& text, const std::string& fla
 // The units of a run, in a fixed order (setting, seed, method or ablation value): every process
 // that expands the same request gets the same list, so unit I of N is the same everywhere.
 struct UnitRequest {
-  std::string kind = "table";
-  std::vector<std::string> settings = {"cross-domain"};
+  ExperimentKind kind = ExperimentKind::kTable;
+  std::vector<DomainSetting> settings = {DomainSetting::kCrossDomain};
   std::vector<uint64_t> seeds = {0};
-  std::vector<std::string> methods;  // table: the methods; ablations: the method they run
-  std::vector<std::string> values;   // ablations: the values swept; empty for tables
+  std::vector<Method> methods;      // table: the methods; ablations: the method they run
+  std::vector<std::string> values;  // ablations: the values swept; empty for tables
   int objects = 27;
 };
 std::vector<BenchUnit> ExpandUnits(const UnitRequest& request);
@@ -38,10 +37,9 @@ UnitRequest AblationRequest(const std::string& kind, const std::optional<std::st
                             const std::optional<std::string>& values);
 
 // "cross-domain", "same-domain", "both" or a comma list; Error(kInvalid) otherwise.
-std::vector<std::string> ParseSettingList(const std::string& text);
-// The methods of the main tables, in the paper's column order.
-const std::vector<std::string>& TableMethods();
-
+std::vector<DomainSetting> ParseSettingList(const std::string& text);
+// A comma list of methods (empty: the main tables' four); Error(kInvalid) naming `flag`.
+std::vector<Method> ParseMethodList(const std::string& text, const std::string& flag);
 
 // "I/N" with 0 <= I < N. Throws Error(kInvalid).
 struct Shard {
@@ -68,4 +66,4 @@ std::string WriteOutputs(const std::vector<UnitResult>& results, const std::file
 // success, ee}}} per kind.
 std::string JsonSummaryLine(const std::vector<UnitResult>& results);
 
-}  // namespace eta::app
+}  // namespace eta

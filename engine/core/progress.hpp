@@ -4,7 +4,7 @@
 #include <chrono>
 #include <string>
 
-namespace eta::app {
+namespace eta {
 
 class ProgressBar {
  public:
@@ -25,4 +25,4 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_;
 };
 
-}  // namespace eta::app
+}  // namespace eta
