@@ -1,5 +1,5 @@
 # robotiq_2f_gripper_control/Robotiq2FGripper_robot_input: the status registers of a Robotiq
-# 2F-85/140 (ros-industrial/robotiq); md5 17d49e32c00f4f2fb4fe664060553362 (checked by tests/ros).
+# 2F-85/140 (ros-industrial/robotiq); md5 17d49e32c00f4f2fb4fe664060553362 (checked by tests/sim/real_robot).
 uint8 gACT  # activation echo
 uint8 gGTO  # go-to echo
 uint8 gSTA  # 0 = reset, 1 = activating, 3 = activation complete
