@@ -1,5 +1,6 @@
 #include "sim/assets/mesh.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -17,8 +18,10 @@ Eigen::AlignedBox3f TriangleMesh::Bounds() const {
 }
 
 void TriangleMesh::Validate(const std::string& source) const {
-  if (positions.empty() || indices.empty()) Fail(ErrorKind::kInvalid, source, "mesh has no triangles");
-  if (indices.size() % 3 != 0) Fail(ErrorKind::kInvalid, source, "index count is not a multiple of 3");
+  if (positions.empty() || indices.empty())
+    Fail(ErrorKind::kInvalid, source, "mesh has no triangles");
+  if (indices.size() % 3 != 0)
+    Fail(ErrorKind::kInvalid, source, "index count is not a multiple of 3");
   if (normals.size() != positions.size()) {
     Fail(ErrorKind::kInvalid, source, "normal count differs from vertex count");
   }
@@ -32,6 +35,26 @@ void TriangleMesh::Validate(const std::string& source) const {
                std::to_string(positions.size()));
     }
   }
+  if (texture == nullptr) {
+    if (!texcoords.empty())
+      Fail(ErrorKind::kInvalid, source, "texture coordinates without a texture");
+    return;
+  }
+  if (texcoords.size() != positions.size()) {
+    Fail(ErrorKind::kInvalid, source, "texture coordinate count differs from vertex count");
+  }
+  for (const auto& uv : texcoords) {
+    if (!uv.allFinite()) Fail(ErrorKind::kInvalid, source, "non-finite texture coordinate");
+  }
+  if (texture->width <= 0 || texture->height <= 0 ||
+      texture->rgb.size() != static_cast<size_t>(texture->width) * texture->height * 3) {
+    Fail(ErrorKind::kInvalid, source,
+         "texture '" + texture->source + "' has no pixels or a size that does not match its data");
+  }
+}
+
+bool IsUsableNormal(const Eigen::Vector3f& normal) {
+  return normal.allFinite() && normal.squaredNorm() > 1e-24f;
 }
 
 void TriangleMesh::ComputeNormals() {
@@ -68,9 +91,11 @@ TriangleMesh MakeBox(const Eigen::Vector3f& h) {
       }
       // (u, v, n) is right-handed, so u->v is counter-clockwise seen from +n; flip for -n.
       if (sign > 0) {
-        mesh.indices.insert(mesh.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+        mesh.indices.insert(mesh.indices.end(),
+                            {base, base + 1, base + 2, base, base + 2, base + 3});
       } else {
-        mesh.indices.insert(mesh.indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+        mesh.indices.insert(mesh.indices.end(),
+                            {base, base + 2, base + 1, base, base + 3, base + 2});
       }
     }
   }
@@ -79,6 +104,15 @@ TriangleMesh MakeBox(const Eigen::Vector3f& h) {
 
 void AppendMesh(TriangleMesh& into, const TriangleMesh& part) {
   const uint32_t base = static_cast<uint32_t>(into.positions.size());
+  if (base == 0) {
+    into.texture = part.texture;
+    into.texcoords = part.texcoords;
+  } else if (into.texture == part.texture) {
+    into.texcoords.insert(into.texcoords.end(), part.texcoords.begin(), part.texcoords.end());
+  } else {  // different images (or one part without): one mesh cannot carry both
+    into.texture.reset();
+    into.texcoords.clear();
+  }
   into.positions.insert(into.positions.end(), part.positions.begin(), part.positions.end());
   into.normals.insert(into.normals.end(), part.normals.begin(), part.normals.end());
   into.indices.reserve(into.indices.size() + part.indices.size());
@@ -186,73 +220,151 @@ struct PositionKeyHash {
   }
 };
 
-}  // namespace
+// Faces around each distinct position: flat-shaded and texture-seamed meshes duplicate vertices,
+// so neighbourhood is a property of positions, not of vertex indices.
+struct PositionAdjacency {
+  std::vector<uint32_t> welded;  // vertex -> distinct position
+  std::vector<Eigen::Vector3f> welded_positions;
+  std::vector<Eigen::Vector3f> face_normal;     // length = twice the area
+  std::vector<Eigen::Vector3f> face_unit;       // zero for a degenerate face
+  std::vector<std::vector<uint32_t>> incident;  // distinct position -> faces
+};
 
-TriangleMesh WithCreaseNormals(const TriangleMesh& mesh, float crease_degrees) {
+PositionAdjacency BuildAdjacency(const TriangleMesh& mesh) {
+  PositionAdjacency adjacency;
   const size_t triangles = mesh.triangle_count();
   std::unordered_map<PositionKey, uint32_t, PositionKeyHash> weld;
-  std::vector<uint32_t> welded(mesh.positions.size());
-  std::vector<Eigen::Vector3f> welded_positions;
+  adjacency.welded.resize(mesh.positions.size());
   for (size_t i = 0; i < mesh.positions.size(); ++i) {
     PositionKey key;
     for (int k = 0; k < 3; ++k) {
       const float value = mesh.positions[i][k] == 0.0f ? 0.0f : mesh.positions[i][k];  // -0 == 0
       std::memcpy(&key.bits[k], &value, sizeof(float));
     }
-    const auto [it, inserted] = weld.emplace(key, static_cast<uint32_t>(welded_positions.size()));
-    if (inserted) welded_positions.push_back(mesh.positions[i]);
-    welded[i] = it->second;
+    const auto [it, inserted] =
+        weld.emplace(key, static_cast<uint32_t>(adjacency.welded_positions.size()));
+    if (inserted) adjacency.welded_positions.push_back(mesh.positions[i]);
+    adjacency.welded[i] = it->second;
   }
-  std::vector<Eigen::Vector3f> face_normal(triangles), face_unit(triangles);
-  std::vector<std::vector<uint32_t>> incident(welded_positions.size());
+  adjacency.face_normal.resize(triangles);
+  adjacency.face_unit.resize(triangles);
+  adjacency.incident.resize(adjacency.welded_positions.size());
   for (size_t f = 0; f < triangles; ++f) {
     const Eigen::Vector3f& a = mesh.positions[mesh.indices[3 * f]];
-    face_normal[f] = (mesh.positions[mesh.indices[3 * f + 1]] - a)
-                         .cross(mesh.positions[mesh.indices[3 * f + 2]] - a);
-    const float length = face_normal[f].norm();
-    face_unit[f] =
-        length > 0.0f ? Eigen::Vector3f(face_normal[f] / length) : Eigen::Vector3f::Zero();
-    for (int k = 0; k < 3; ++k)
-      incident[welded[mesh.indices[3 * f + k]]].push_back(static_cast<uint32_t>(f));
+    Eigen::Vector3f& normal = adjacency.face_normal[f];
+    normal = (mesh.positions[mesh.indices[3 * f + 1]] - a)
+                 .cross(mesh.positions[mesh.indices[3 * f + 2]] - a);
+    const float length = normal.norm();
+    adjacency.face_unit[f] =
+        length > 0.0f ? Eigen::Vector3f(normal / length) : Eigen::Vector3f::Zero();
+    for (int k = 0; k < 3; ++k) {
+      adjacency.incident[adjacency.welded[mesh.indices[3 * f + k]]].push_back(
+          static_cast<uint32_t>(f));
+    }
   }
-  const float cos_limit = std::cos(crease_degrees * 3.14159265358979f / 180.0f);
+  return adjacency;
+}
+
+float CosineOf(float degrees) { return std::cos(degrees * 3.14159265358979f / 180.0f); }
+
+// The smooth normal of face f's corner at distinct position v: faces there within the crease.
+Eigen::Vector3f CornerNormal(const PositionAdjacency& adjacency, size_t f, uint32_t v,
+                             float cos_limit) {
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  for (uint32_t g : adjacency.incident[v]) {
+    if (adjacency.face_unit[f].dot(adjacency.face_unit[g]) >= cos_limit) {
+      sum += adjacency.face_normal[g];
+    }
+  }
+  const float length = sum.norm();
+  if (length > 1e-30f) return sum / length;
+  return adjacency.face_unit[f].squaredNorm() > 0.0f ? adjacency.face_unit[f]
+                                                     : Eigen::Vector3f::UnitZ();
+}
+
+}  // namespace
+
+void RecomputeNormals(TriangleMesh& mesh, const std::vector<bool>& replace, float crease_degrees) {
+  if (replace.size() != mesh.positions.size()) {
+    Fail(ErrorKind::kInvalid, "RecomputeNormals", "one flag per vertex expected");
+  }
+  mesh.normals.resize(mesh.positions.size(), Eigen::Vector3f::Zero());
+  const PositionAdjacency adjacency = BuildAdjacency(mesh);
+  const float cos_limit = CosineOf(crease_degrees);
+  std::vector<std::vector<uint32_t>> faces_using(mesh.positions.size());
+  for (size_t corner = 0; corner < mesh.indices.size(); ++corner) {
+    if (replace[mesh.indices[corner]]) {
+      faces_using[mesh.indices[corner]].push_back(static_cast<uint32_t>(corner / 3));
+    }
+  }
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    if (!replace[i]) continue;
+    const std::vector<uint32_t>& own = faces_using[i];
+    if (own.size() == 1) {  // the common case: exactly what WithCreaseNormals gives the corner
+      mesh.normals[i] = CornerNormal(adjacency, own.front(), adjacency.welded[i], cos_limit);
+      continue;
+    }
+    // Shared by several faces: every face around the position that is within the crease of one
+    // of them, each counted once.
+    std::vector<uint32_t> around = adjacency.incident[adjacency.welded[i]];
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (uint32_t g : around) {
+      for (uint32_t f : own) {
+        if (adjacency.face_unit[f].dot(adjacency.face_unit[g]) >= cos_limit) {
+          sum += adjacency.face_normal[g];
+          break;
+        }
+      }
+    }
+    const float length = sum.norm();
+    mesh.normals[i] = length > 1e-30f ? Eigen::Vector3f(sum / length) : Eigen::Vector3f::UnitZ();
+  }
+}
+
+TriangleMesh WithCreaseNormals(const TriangleMesh& mesh, float crease_degrees) {
+  const size_t triangles = mesh.triangle_count();
+  const PositionAdjacency adjacency = BuildAdjacency(mesh);
+  const float cos_limit = CosineOf(crease_degrees);
+  const bool textured = mesh.textured() && mesh.texcoords.size() == mesh.positions.size();
   struct CornerKey {
     uint32_t vertex;
     int32_t n[3];
+    uint32_t uv[2];  // bits of the texture coordinate; 0 for untextured meshes
     bool operator==(const CornerKey& o) const {
-      return vertex == o.vertex && n[0] == o.n[0] && n[1] == o.n[1] && n[2] == o.n[2];
+      return vertex == o.vertex && n[0] == o.n[0] && n[1] == o.n[1] && n[2] == o.n[2] &&
+             uv[0] == o.uv[0] && uv[1] == o.uv[1];
     }
   };
   struct CornerKeyHash {
     size_t operator()(const CornerKey& key) const {
       uint64_t h = 1469598103934665603ull ^ key.vertex;
       for (int32_t v : key.n) h = (h ^ static_cast<uint32_t>(v)) * 1099511628211ull;
+      for (uint32_t v : key.uv) h = (h ^ v) * 1099511628211ull;
       return static_cast<size_t>(h);
     }
   };
   std::unordered_map<CornerKey, uint32_t, CornerKeyHash> corners;
   TriangleMesh out;
   out.indices.reserve(mesh.indices.size());
+  if (textured) out.texture = mesh.texture;
   for (size_t f = 0; f < triangles; ++f) {
     for (int k = 0; k < 3; ++k) {
-      const uint32_t v = welded[mesh.indices[3 * f + k]];
-      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-      for (uint32_t g : incident[v]) {
-        if (face_unit[f].dot(face_unit[g]) >= cos_limit) sum += face_normal[g];
-      }
-      const float length = sum.norm();
-      const Eigen::Vector3f normal =
-          length > 1e-30f
-              ? Eigen::Vector3f(sum / length)
-              : (face_unit[f].squaredNorm() > 0.0f ? face_unit[f] : Eigen::Vector3f::UnitZ());
+      const uint32_t source = mesh.indices[3 * f + k];
+      const uint32_t v = adjacency.welded[source];
+      const Eigen::Vector3f normal = CornerNormal(adjacency, f, v, cos_limit);
       CornerKey key{v,
                     {static_cast<int32_t>(std::lround(normal.x() * 1e6f)),
                      static_cast<int32_t>(std::lround(normal.y() * 1e6f)),
-                     static_cast<int32_t>(std::lround(normal.z() * 1e6f))}};
+                     static_cast<int32_t>(std::lround(normal.z() * 1e6f))},
+                    {0, 0}};
+      if (textured) std::memcpy(key.uv, mesh.texcoords[source].data(), sizeof(key.uv));
       const auto [it, inserted] = corners.emplace(key, static_cast<uint32_t>(out.positions.size()));
       if (inserted) {
-        out.positions.push_back(welded_positions[v]);
+        out.positions.push_back(adjacency.welded_positions[v]);
         out.normals.push_back(normal);
+        if (textured) out.texcoords.push_back(mesh.texcoords[source]);
       }
       out.indices.push_back(it->second);
     }
