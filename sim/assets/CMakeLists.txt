@@ -2,4 +2,4 @@
 eta_library(eta_assets
   SOURCES mesh.cpp primitives.cpp mesh_io.cpp catalogue.cpp procedural_objects.cpp
   DEPS eta_core Eigen3::Eigen
-  PRIVATE_DEPS assimp::assimp nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS assimp::assimp nlohmann_json::nlohmann_json eta_dataset eta_opencv)

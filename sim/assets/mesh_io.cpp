@@ -5,17 +5,25 @@
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <set>
 #include <string_view>
 
 #include "engine/core/error.hpp"
 #include "engine/core/files.hpp"
+#include "engine/core/limits.hpp"
+#include "engine/dataset/images.hpp"
 
 namespace eta::sim {
 namespace fs = std::filesystem;
@@ -54,6 +62,11 @@ bool ParseIndex(std::string_view token, long* value) {
 struct ObjCounts {
   size_t vertices = 0;
   size_t triangles = 0;
+  // OBJ only: `vn` lines that cannot shade (trimesh writes `vn nan nan nan` for degenerate faces)
+  // and the material libraries the file names.
+  size_t unusable_normal_lines = 0;
+  size_t first_unusable_normal_line = 0;
+  std::vector<std::pair<std::string, size_t>> material_libraries;  // name, line
 };
 
 // Line-by-line syntax check of an OBJ file. assimp's OBJ reader is lenient: it silently accepts a
@@ -106,12 +119,15 @@ ObjCounts CheckObjSyntax(const std::string& text, const std::string& where) {
     if (!kKeywords.count(keyword))
       fail("unknown keyword '" + std::string(keyword.substr(0, 40)) + "'");
     const size_t args = tokens.size() - 1;
-    auto numbers = [&](size_t min_count, size_t max_count, const char* what) {
+    // Returns false when a number is non-finite and `non_finite_is_error` is off.
+    auto numbers = [&](size_t min_count, size_t max_count, const char* what,
+                       bool non_finite_is_error = true) {
       if (args < min_count || args > max_count) {
         fail(std::string(what) + " needs " + std::to_string(min_count) +
              (min_count == max_count ? "" : ".." + std::to_string(max_count)) + " numbers, found " +
              std::to_string(args));
       }
+      bool all_finite = true;
       for (size_t i = 1; i < tokens.size(); ++i) {
         double value = 0.0;
         if (!ParseDouble(tokens[i], &value)) {
@@ -119,10 +135,14 @@ ObjCounts CheckObjSyntax(const std::string& text, const std::string& where) {
                std::string(tokens[i].substr(0, 40)) + "'");
         }
         if (!std::isfinite(value)) {
-          Fail(ErrorKind::kInvalid, where,
-               "line " + std::to_string(line_number) + ": non-finite number in " + what);
+          if (non_finite_is_error) {
+            Fail(ErrorKind::kInvalid, where,
+                 "line " + std::to_string(line_number) + ": non-finite number in " + what);
+          }
+          all_finite = false;
         }
       }
+      return all_finite;
     };
     if (keyword == "v") {
       numbers(3, 7, "vertex");
@@ -131,8 +151,28 @@ ObjCounts CheckObjSyntax(const std::string& text, const std::string& where) {
       numbers(1, 3, "texture coordinate");
       ++texcoords;
     } else if (keyword == "vn") {
-      numbers(3, 3, "normal");
+      // A normal that cannot shade is replaced after the import, not an error (see ImportParts).
+      bool usable = numbers(3, 3, "normal", /*non_finite_is_error=*/false);
+      if (usable) {
+        double length_squared = 0.0;
+        for (size_t i = 1; i < tokens.size(); ++i) {
+          double value = 0.0;
+          ParseDouble(tokens[i], &value);
+          length_squared += value * value;
+        }
+        usable = length_squared > 1e-24;
+      }
+      if (!usable && counts.unusable_normal_lines++ == 0) {
+        counts.first_unusable_normal_line = line_number;
+      }
       ++normals;
+    } else if (keyword == "mtllib") {
+      // The rest of the line is one file name (exporters write names with spaces that way).
+      const size_t start = line.find("mtllib") + 6;
+      std::string_view name = line.substr(start);
+      while (!name.empty() && (name.front() == ' ' || name.front() == '\t')) name.remove_prefix(1);
+      while (!name.empty() && (name.back() == ' ' || name.back() == '\t')) name.remove_suffix(1);
+      if (!name.empty()) counts.material_libraries.emplace_back(std::string(name), line_number);
     } else if (keyword == "vp") {
       numbers(1, 3, "parameter vertex");
     } else if (keyword == "f" || keyword == "l" || keyword == "p") {
@@ -260,11 +300,124 @@ Eigen::Matrix4f ToEigen(const aiMatrix4x4& m) {
   return out;
 }
 
+// The diffuse texture of every material a mesh uses, read once per file (parts sharing an image
+// share one MeshTexture, so merging them keeps it).
+struct MaterialTextures {
+  std::vector<std::shared_ptr<const MeshTexture>> decoded;  // by material index
+  std::vector<std::string> files;                           // by material index; empty: none
+};
+
+std::shared_ptr<const MeshTexture> ToTexture(const cv::Mat& rgb, const std::string& source) {
+  auto texture = std::make_shared<MeshTexture>();
+  texture->width = rgb.cols;
+  texture->height = rgb.rows;
+  texture->source = source;
+  texture->rgb.resize(static_cast<size_t>(rgb.cols) * rgb.rows * 3);
+  for (int row = 0; row < rgb.rows; ++row) {
+    std::memcpy(texture->rgb.data() + static_cast<size_t>(row) * rgb.cols * 3, rgb.ptr(row),
+                static_cast<size_t>(rgb.cols) * 3);
+  }
+  return texture;
+}
+
+// An image inside the file (glTF/GLB, FBX): compressed bytes, or raw BGRA texels.
+cv::Mat DecodeEmbedded(const aiTexture& embedded, const std::string& where) {
+  if (embedded.mHeight == 0) {
+    const std::string_view bytes(reinterpret_cast<const char*>(embedded.pcData), embedded.mWidth);
+    CheckImageHeader(bytes, where, CurrentInputLimits());
+    cv::Mat bgr;
+    try {
+      bgr = cv::imdecode(
+          cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
+          cv::IMREAD_COLOR);
+    } catch (const cv::Exception& e) {
+      Fail(ErrorKind::kParse, where, std::string("cannot decode the embedded image: ") + e.what());
+    }
+    if (bgr.empty()) Fail(ErrorKind::kParse, where, "cannot decode the embedded image");
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    return rgb;
+  }
+  CheckImagePixels(embedded.mWidth, embedded.mHeight, where, CurrentInputLimits());
+  cv::Mat rgb(static_cast<int>(embedded.mHeight), static_cast<int>(embedded.mWidth), CV_8UC3);
+  for (int row = 0; row < rgb.rows; ++row) {
+    for (int col = 0; col < rgb.cols; ++col) {
+      const aiTexel& texel = embedded.pcData[static_cast<size_t>(row) * rgb.cols + col];
+      rgb.at<cv::Vec3b>(row, col) = cv::Vec3b(texel.r, texel.g, texel.b);
+    }
+  }
+  return rgb;
+}
+
+MaterialTextures ReadMaterialTextures(const aiScene& scene, const fs::path& mesh_path, bool decode,
+                                      std::vector<std::string>& warnings) {
+  const std::string where = mesh_path.string();
+  MaterialTextures textures;
+  textures.decoded.resize(scene.mNumMaterials);
+  textures.files.resize(scene.mNumMaterials);
+  std::vector<bool> used(scene.mNumMaterials, false);
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    if (scene.mMeshes[m]->mMaterialIndex < scene.mNumMaterials) {
+      used[scene.mMeshes[m]->mMaterialIndex] = true;
+    }
+  }
+  std::map<std::string, std::shared_ptr<const MeshTexture>> by_file;
+  std::set<std::string> reported;
+  for (unsigned m = 0; m < scene.mNumMaterials; ++m) {
+    aiString name;
+    if (!used[m] ||
+        scene.mMaterials[m]->GetTexture(aiTextureType_DIFFUSE, 0, &name) != AI_SUCCESS ||
+        name.length == 0) {
+      continue;
+    }
+    std::string file = name.C_Str();
+    const aiTexture* embedded = scene.GetEmbeddedTexture(name.C_Str());
+    fs::path resolved;
+    if (embedded == nullptr) {
+      std::replace(file.begin(), file.end(), '\\', '/');  // exported on Windows
+      resolved = fs::path(file).is_absolute() ? fs::path(file) : mesh_path.parent_path() / file;
+      resolved = resolved.lexically_normal();
+      std::error_code ec;
+      if (!fs::is_regular_file(resolved, ec)) {
+        if (reported.insert(file).second) {
+          warnings.push_back(where + ": texture '" + file + "' does not exist (looked for " +
+                             resolved.string() + "); drawn in the catalogue colour");
+        }
+        continue;
+      }
+      file = resolved.string();
+    } else {
+      file = where + " (embedded texture " + file + ")";
+    }
+    textures.files[m] = file;
+    if (!decode) continue;
+    if (const auto it = by_file.find(file); it != by_file.end()) {
+      textures.decoded[m] = it->second;
+      continue;
+    }
+    try {
+      const cv::Mat rgb = embedded ? DecodeEmbedded(*embedded, file) : ReadRgbImage(resolved);
+      textures.decoded[m] = by_file[file] = ToTexture(rgb, file);
+    } catch (const Error& e) {
+      textures.files[m].clear();
+      if (reported.insert(file).second) {
+        warnings.push_back(where +
+                           ": texture unusable, drawn in the catalogue colour: " + e.what());
+      }
+    }
+  }
+  return textures;
+}
+
 struct SceneReader {
   const aiScene* scene;
+  const MaterialTextures* textures;
   std::vector<MeshPart>* parts;
+  std::vector<std::string>* part_texture_files;  // one per part; empty: untextured
   bool trust_normals;  // STL facet normals are redundant with the winding and often wrong
   std::set<std::string> used_names;
+  size_t replaced_normals = 0;
+  size_t parts_without_texcoords = 0;  // a textured material on a mesh without (u, v)
 
   void Visit(const aiNode* node, const Eigen::Matrix4f& parent) {
     const Eigen::Matrix4f world = parent * ToEigen(node->mTransformation);
@@ -286,13 +439,35 @@ struct SceneReader {
         const aiVector3D& p = source->mVertices[v];
         mesh.positions.emplace_back(p.x, p.y, p.z);
       }
-      bool normals_usable = trust_normals && source->mNormals != nullptr;
-      if (normals_usable) {
+      const bool has_normals = trust_normals && source->mNormals != nullptr;
+      std::vector<bool> unusable;
+      size_t unusable_count = 0;
+      if (has_normals) {
+        unusable.assign(source->mNumVertices, false);
         for (unsigned v = 0; v < source->mNumVertices; ++v) {
           const aiVector3D& n = source->mNormals[v];
-          Eigen::Vector3f normal(n.x, n.y, n.z);
-          if (!normal.allFinite() || normal.norm() < 1e-12f) normals_usable = false;
-          mesh.normals.push_back(normal);
+          mesh.normals.emplace_back(n.x, n.y, n.z);
+          if (!IsUsableNormal(mesh.normals.back())) {
+            unusable[v] = true;
+            ++unusable_count;
+          }
+        }
+      }
+      std::string texture_file;
+      const unsigned material = source->mMaterialIndex;
+      if (material < textures->files.size() && !textures->files[material].empty()) {
+        if (source->HasTextureCoords(0)) {
+          texture_file = textures->files[material];
+          if (const auto& texture = textures->decoded[material]) {
+            mesh.texture = texture;
+            mesh.texcoords.reserve(source->mNumVertices);
+            for (unsigned v = 0; v < source->mNumVertices; ++v) {
+              const aiVector3D& uv = source->mTextureCoords[0][v];
+              mesh.texcoords.emplace_back(uv.x, uv.y);
+            }
+          }
+        } else {
+          ++parts_without_texcoords;
         }
       }
       for (unsigned f = 0; f < source->mNumFaces; ++f) {
@@ -302,15 +477,23 @@ struct SceneReader {
                             {face.mIndices[0], face.mIndices[1], face.mIndices[2]});
       }
       if (mesh.indices.empty()) continue;
-      if (!normals_usable) mesh = WithCreaseNormals(mesh, 60.0f);
+      if (!has_normals || unusable_count == mesh.positions.size()) {
+        mesh.normals.clear();
+        mesh = WithCreaseNormals(mesh, 60.0f);
+      } else if (unusable_count > 0) {
+        RecomputeNormals(mesh, unusable, 60.0f);
+      }
+      if (has_normals) replaced_normals += unusable_count;
       TransformMesh(mesh, transform);
       parts->push_back(std::move(part));
+      part_texture_files->push_back(texture_file);
     }
     for (unsigned c = 0; c < node->mNumChildren; ++c) Visit(node->mChildren[c], world);
   }
 };
 
-std::vector<MeshPart> ImportParts(const fs::path& path, const MeshLimits& limits) {
+MeshFileLoad ImportParts(const fs::path& path, const MeshLoadOptions& options) {
+  const MeshLimits& limits = options.limits;
   const std::string where = path.string();
   std::error_code ec;
   if (!fs::exists(path, ec)) Fail(ErrorKind::kNotFound, where, "mesh file does not exist");
@@ -336,11 +519,25 @@ std::vector<MeshPart> ImportParts(const fs::path& path, const MeshLimits& limits
                std::to_string(limits.max_triangles));
     }
   };
+  MeshFileLoad load;
   const std::string ext = LowerExtension(path);
+  ObjCounts obj;
   if (ext == ".obj") {
-    const ObjCounts counts = CheckObjSyntax(ReadFile(path), where);
-    check_counts(counts.vertices, counts.triangles);
-    if (counts.triangles == 0) Fail(ErrorKind::kInvalid, where, "OBJ file has no faces");
+    obj = CheckObjSyntax(ReadFile(path), where);
+    check_counts(obj.vertices, obj.triangles);
+    if (obj.triangles == 0) Fail(ErrorKind::kInvalid, where, "OBJ file has no faces");
+    std::set<std::string> reported;
+    for (const auto& [library, line] : obj.material_libraries) {
+      std::string file = library;
+      std::replace(file.begin(), file.end(), '\\', '/');
+      const fs::path resolved =
+          fs::path(file).is_absolute() ? fs::path(file) : path.parent_path() / file;
+      if (!fs::is_regular_file(resolved, ec) && reported.insert(file).second) {
+        load.warnings.push_back(where + ": line " + std::to_string(line) + ": material library '" +
+                                library +
+                                "' does not exist beside it; drawn in the catalogue colour");
+      }
+    }
   } else if (ext == ".ply") {
     const ObjCounts counts = CheckPlyHeader(path, where);
     check_counts(counts.vertices, counts.triangles);
@@ -373,18 +570,46 @@ std::vector<MeshPart> ImportParts(const fs::path& path, const MeshLimits& limits
     // glTF is Y up by specification; the workbench is Z up: rotate +90 degrees about X.
     root << 1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1;
   }
-  std::vector<MeshPart> parts;
-  SceneReader reader{scene, &parts, ext != ".stl", {}};
+  const MaterialTextures textures =
+      ReadMaterialTextures(*scene, path, options.decode_textures, load.warnings);
+  std::vector<std::string> part_texture_files;
+  SceneReader reader{scene, &textures, &load.parts, &part_texture_files, ext != ".stl", {}};
   reader.Visit(scene->mRootNode, root);
   size_t instanced_vertices = 0, instanced_triangles = 0;
-  for (const auto& part : parts) {
+  for (const auto& part : load.parts) {
     instanced_vertices += part.mesh.positions.size();
     instanced_triangles += part.mesh.triangle_count();
   }
   check_counts(instanced_vertices, instanced_triangles);
   if (instanced_triangles == 0) Fail(ErrorKind::kInvalid, where, "mesh file contains no triangles");
-  for (const auto& part : parts) part.mesh.Validate(where + " (part '" + part.name + "')");
-  return parts;
+  for (const auto& part : load.parts) part.mesh.Validate(where + " (part '" + part.name + "')");
+
+  load.replaced_normals = reader.replaced_normals;
+  if (load.replaced_normals > 0) {
+    std::string message = where + ": " + std::to_string(load.replaced_normals) +
+                          " vertex normals are non-finite or zero";
+    if (obj.unusable_normal_lines > 0) {
+      message += " (" + std::to_string(obj.unusable_normal_lines) +
+                 " `vn` lines, the first on line " +
+                 std::to_string(obj.first_unusable_normal_line) + ")";
+    }
+    load.warnings.push_back(message + "; replaced by normals recomputed from the faces");
+  }
+  if (reader.parts_without_texcoords > 0) {
+    load.warnings.push_back(where + ": " + std::to_string(reader.parts_without_texcoords) +
+                            " parts have a textured material but no texture coordinates; "
+                            "drawn in the catalogue colour");
+  }
+  // One mesh carries one image: textured only when every part uses the same one.
+  const std::set<std::string> distinct(part_texture_files.begin(), part_texture_files.end());
+  if (distinct.size() == 1 && !distinct.begin()->empty()) {
+    load.texture = *distinct.begin();
+  } else if (distinct.size() > 1) {
+    load.warnings.push_back(where + ": its parts use " + std::to_string(distinct.size()) +
+                            " different textures (or none); one object is drawn with one image, "
+                            "so it is drawn in the catalogue colour");
+  }
+  return load;
 }
 
 // Fixed-point text without trailing zeros; "-0" prints as "0" so output is canonical.
@@ -405,15 +630,21 @@ void AppendNumber(std::string& out, double value, int decimals) {
 
 }  // namespace
 
+MeshFileLoad LoadMeshFile(const fs::path& path, const MeshLoadOptions& options) {
+  return ImportParts(path, options);
+}
+
 TriangleMesh LoadMesh(const fs::path& path, const MeshLimits& limits) {
   TriangleMesh merged;
-  for (const auto& part : ImportParts(path, limits)) AppendMesh(merged, part.mesh);
+  for (const auto& part : LoadMeshParts(path, limits)) AppendMesh(merged, part.mesh);
   merged.Validate(path.string());
   return merged;
 }
 
 std::vector<MeshPart> LoadMeshParts(const fs::path& path, const MeshLimits& limits) {
-  return ImportParts(path, limits);
+  MeshLoadOptions options;
+  options.limits = limits;
+  return ImportParts(path, options).parts;
 }
 
 bool IsSupportedMeshFile(const fs::path& path) {

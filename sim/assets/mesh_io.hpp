@@ -25,6 +25,32 @@ struct MeshPart {
   TriangleMesh mesh;
 };
 
+struct MeshLoadOptions {
+  MeshLimits limits;
+  // Off: a texture's file is looked for but not decoded (listing a folder needs no pixels).
+  bool decode_textures = true;
+};
+
+// A loaded file and what the loader repaired or could not find on the way; none of it stopped
+// the load.
+struct MeshFileLoad {
+  std::vector<MeshPart> parts;
+  // Whole lines naming the file, one per kind of problem (never one per vertex or face):
+  // non-finite or zero normals replaced, a missing material library or texture, parts with
+  // different textures.
+  std::vector<std::string> warnings;
+  size_t replaced_normals = 0;    // vertex normals recomputed from the faces
+  std::filesystem::path texture;  // the diffuse image every part is drawn with; empty: none
+};
+
+// The loader behind LoadMesh and LoadMeshParts, with its warnings. Normals that are non-finite or
+// zero (trimesh writes `vn nan nan nan`) are replaced by RecomputeNormals, not refused; a part
+// without normals gets WithCreaseNormals. A material's diffuse texture (OBJ: the MTL's map_Kd,
+// relative to the mesh file; glTF: also embedded images) is decoded with OpenCV and attached to
+// the parts that have texture coordinates; a missing material library or texture is a warning
+// and the parts stay untextured.
+MeshFileLoad LoadMeshFile(const std::filesystem::path& path, const MeshLoadOptions& options = {});
+
 // Loads and merges every mesh of the file. Errors (all name the file): missing file -> kNotFound;
 // file larger than the limits or too many vertices/triangles -> kResource; malformed/unparseable
 // (assimp's message included; OBJ files are also checked line by line, so a truncated or corrupt
