@@ -25,6 +25,10 @@ const std::vector<Command>& AllCommands() {
       {"assets generate", "[--out DIR]",
        "regenerate the procedural object meshes and the catalogue, deterministically",
        RunAssetsGenerate},
+      {"assets list", "[--mesh-folder DIR [--mesh-scale M] | --catalogue FILE] [--json]",
+       "what a folder of your meshes (or a catalogue) offers: name, triangles, bounding box in "
+       "metres, texture; which files were skipped and why",
+       RunAssetsList},
       {"session info", "SESSION [--json] [--verify] [--min-votes N]",
        "summarise a recorded session: format, steps, objects, models, annotations", RunSessionInfo},
       {"session export-cornell",

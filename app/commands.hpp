@@ -23,6 +23,7 @@ int RunDemo(Args& args);
 int RunScreenshot(Args& args);
 int RunBenchRender(Args& args);
 int RunAssetsGenerate(Args& args);
+int RunAssetsList(Args& args);
 int RunSessionInfo(Args& args);
 int RunSessionExportCornell(Args& args);
 int RunDatasetGenerate(Args& args);

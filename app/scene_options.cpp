@@ -1,19 +1,64 @@
 #include "app/scene_options.hpp"
 
+#include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "engine/core/error.hpp"
 
 namespace eta::app {
+namespace {
+
+double ParseMeshScale(const std::string& text) {
+  double scale = 0.0;
+  size_t end = 0;
+  try {
+    scale = std::stod(text, &end);
+  } catch (const std::exception&) {
+    end = 0;
+  }
+  if (end != text.size() || !std::isfinite(scale) || !(scale > 0.0)) {
+    Fail(ErrorKind::kInvalid, "--mesh-scale",
+         "expected metres per mesh unit, a positive number (0.001 for millimetres), got '" + text +
+             "'");
+  }
+  return scale;
+}
+
+}  // namespace
 
 sim::ObjectCatalogue LoadCatalogue(Args& args) {
   const auto folder = args.Value("--mesh-folder");
   const auto file = args.Value("--catalogue");
+  const std::optional<double> scale = ReadMeshScale(args);
   if (folder && file)
     Fail(ErrorKind::kInvalid, args.command(), "give --catalogue or --mesh-folder, not both");
-  if (folder) return sim::ObjectCatalogue::FromMeshFolder(*folder);
+  if (scale && !folder) {
+    Fail(ErrorKind::kInvalid, "--mesh-scale",
+         "applies to --mesh-folder meshes (a catalogue file gives each object its 'scale')");
+  }
+  if (folder) {
+    sim::MeshFolderDefaults defaults;
+    defaults.scale = scale.value_or(1.0);
+    const sim::MeshFolderScan scan = sim::ScanMeshFolder(*folder, defaults);
+    PrintMeshFolderWarnings(scan, stderr);
+    return sim::ObjectCatalogue::FromMeshFolder(scan);
+  }
   return sim::ObjectCatalogue::Load(file ? std::filesystem::path(*file)
                                          : sim::DefaultCataloguePath());
+}
+
+std::optional<double> ReadMeshScale(Args& args) {
+  const auto scale = args.Value("--mesh-scale");
+  if (!scale) return std::nullopt;
+  return ParseMeshScale(*scale);
+}
+
+void PrintMeshFolderWarnings(const sim::MeshFolderScan& scan, std::FILE* out) {
+  for (const auto& line : scan.warnings) std::fprintf(out, "warning: %s\n", line.c_str());
+  for (const auto& skipped : scan.skipped) {
+    std::fprintf(out, "warning: skipped %s\n", skipped.message.c_str());
+  }
 }
 
 sim::ScenarioSettings ReadScenarioSettings(Args& args, const sim::ObjectCatalogue& catalogue) {

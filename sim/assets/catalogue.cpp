@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -9,7 +10,6 @@
 #include "engine/core/error.hpp"
 #include "engine/core/files.hpp"
 #include "engine/core/paths.hpp"
-
 
 namespace eta::sim {
 namespace fs = std::filesystem;
@@ -280,8 +280,39 @@ ObjectCatalogue ObjectCatalogue::Load(const fs::path& json_path) {
   return ObjectCatalogue(std::move(entries), json_path);
 }
 
-ObjectCatalogue ObjectCatalogue::FromMeshFolder(const fs::path& dir,
-                                                const MeshFolderDefaults& defaults) {
+namespace {
+
+std::string Metres(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3g", value);
+  return text;
+}
+
+// A mesh whose largest extent is not tabletop-sized is probably in other units: the power of ten
+// that brings it to about 10 cm, or empty when it is plausible as it is.
+std::string UnitsWarning(const fs::path& file, const Eigen::Vector3d& extent, double scale) {
+  const double largest = extent.maxCoeff();
+  if (!(largest > 0.0) ||
+      (largest <= kLargestPlausibleObjectM && largest >= kSmallestPlausibleObjectM)) {
+    return "";
+  }
+  const double power = std::round(std::log10(0.1 / largest));
+  const double suggested = scale * std::pow(10.0, power);
+  std::string units;
+  if (std::abs(suggested - 0.001) < 1e-12) units = "millimetres";
+  if (std::abs(suggested - 0.01) < 1e-12) units = "centimetres";
+  if (std::abs(suggested - 1.0) < 1e-12) units = "metres";
+  std::string text =
+      file.string() + ": bounding box " + Metres(extent.x()) + " x " + Metres(extent.y()) + " x " +
+      Metres(extent.z()) + " m at --mesh-scale " + Metres(scale) + " is " +
+      (largest > kLargestPlausibleObjectM ? "larger than 1 m" : "smaller than 5 mm") + "; ";
+  text += units.empty() ? "pass" : "if the file is in " + units + ", pass";
+  return text + " --mesh-scale " + Metres(suggested) + " (metres per mesh unit)";
+}
+
+}  // namespace
+
+MeshFolderScan ScanMeshFolder(const fs::path& dir, const MeshFolderDefaults& defaults) {
   const std::string where = dir.string();
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) Fail(ErrorKind::kNotFound, where, "mesh folder does not exist");
@@ -289,7 +320,7 @@ ObjectCatalogue ObjectCatalogue::FromMeshFolder(const fs::path& dir,
     Fail(ErrorKind::kInvalid, where,
          "default category \"" + defaults.category + "\" is not one of: " + CategoryList());
   }
-  if (!(defaults.density > 0.0) || !(defaults.scale > 0.0)) {
+  if (!(defaults.density > 0.0) || !(defaults.scale > 0.0) || !std::isfinite(defaults.scale)) {
     Fail(ErrorKind::kInvalid, where, "default density and scale must be positive");
   }
   std::vector<fs::path> files;
@@ -306,19 +337,30 @@ ObjectCatalogue ObjectCatalogue::FromMeshFolder(const fs::path& dir,
     Fail(ErrorKind::kNotFound, where,
          "no mesh files (.obj .stl .ply .gltf .glb ...) in the folder");
   }
-  std::vector<ObjectEntry> entries;
+  MeshFolderScan scan;
+  scan.dir = dir;
   std::set<std::string> names;
   const fs::path root = fs::absolute(dir).lexically_normal();
+  MeshLoadOptions options;
+  options.limits = defaults.limits;
+  options.decode_textures = false;  // the scenario decodes the one it draws
   for (const auto& file : files) {
     const fs::path absolute = fs::absolute(file).lexically_normal();
-    const std::vector<MeshPart> parts = LoadMeshParts(absolute, defaults.limits);
+    const std::string base = NameForMeshFile(absolute, root);
+    MeshFileLoad load;
+    try {
+      load = LoadMeshFile(absolute, options);
+    } catch (const Error& e) {
+      scan.skipped.push_back({absolute, base, e.kind(), e.what()});
+      continue;
+    }
+    scan.warnings.insert(scan.warnings.end(), load.warnings.begin(), load.warnings.end());
     TriangleMesh merged;
     ObjectEntry e;
-    for (const auto& part : parts) {
+    for (const auto& part : load.parts) {
       AppendMesh(merged, part.mesh);
       e.parts.push_back(part.name);
     }
-    const std::string base = NameForMeshFile(absolute, root);
     e.name = base;
     for (int k = 2; names.count(e.name); ++k) e.name = base + "_" + std::to_string(k);
     names.insert(e.name);
@@ -340,9 +382,32 @@ ObjectCatalogue ObjectCatalogue::FromMeshFolder(const fs::path& dir,
                         : 0.5 * extent.prod();
     e.mass = Rounded(std::clamp(volume * defaults.density, 0.005, 5.0), 4);
     e.description = "user mesh " + absolute.filename().string();
-    entries.push_back(std::move(e));
+    if (std::string units = UnitsWarning(absolute, extent, defaults.scale); !units.empty()) {
+      scan.warnings.push_back(std::move(units));
+    }
+    scan.loaded.push_back({std::move(e), load.texture});
   }
-  return ObjectCatalogue(std::move(entries), dir);
+  return scan;
+}
+
+ObjectCatalogue ObjectCatalogue::FromMeshFolder(const fs::path& dir,
+                                                const MeshFolderDefaults& defaults) {
+  return FromMeshFolder(ScanMeshFolder(dir, defaults));
+}
+
+ObjectCatalogue ObjectCatalogue::FromMeshFolder(const MeshFolderScan& scan) {
+  if (scan.loaded.empty()) {
+    if (scan.skipped.size() == 1) throw Error(scan.skipped[0].kind, scan.skipped[0].message);
+    std::string message = scan.dir.string() + ": none of the " +
+                          std::to_string(scan.skipped.size()) + " mesh files could be loaded";
+    for (const auto& skipped : scan.skipped) message += "; " + skipped.message;
+    throw Error(scan.skipped.empty() ? ErrorKind::kNotFound : scan.skipped[0].kind, message);
+  }
+  std::vector<ObjectEntry> entries;
+  for (const auto& mesh : scan.loaded) entries.push_back(mesh.entry);
+  ObjectCatalogue catalogue(std::move(entries), scan.dir);
+  catalogue.skipped_ = scan.skipped;
+  return catalogue;
 }
 
 std::string ObjectCatalogue::ToJson(const fs::path& directory) const {
@@ -397,6 +462,9 @@ const ObjectEntry* ObjectCatalogue::TryFind(std::string_view name) const {
 
 const ObjectEntry& ObjectCatalogue::Find(std::string_view name) const {
   if (const ObjectEntry* e = TryFind(name)) return *e;
+  for (const auto& skipped : skipped_) {
+    if (skipped.object == name) throw Error(skipped.kind, skipped.message);
+  }
   std::vector<std::pair<size_t, std::string>> ranked;
   for (const auto& e : entries_) {
     size_t distance = EditDistance(name, e.name);
@@ -415,6 +483,11 @@ const ObjectEntry& ObjectCatalogue::Find(std::string_view name) const {
     message += "; close names: " + close;
   } else {
     message += "; " + std::to_string(entries_.size()) + " objects, e.g. " + entries_.front().name;
+  }
+  if (!skipped_.empty()) {
+    message += " (" + std::to_string(skipped_.size()) +
+               " mesh files of the folder could not be loaded; `eta assets list --mesh-folder` "
+               "says why)";
   }
   Fail(ErrorKind::kNotFound, source_.string(), message);
 }

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/core/error.hpp"
 #include "sim/assets/mesh_io.hpp"
 
 namespace eta::sim {
@@ -49,12 +50,49 @@ void ValidateEntry(const ObjectEntry& entry, const std::string& where);
 struct MeshFolderDefaults {
   std::string category = "other";
   ObjectSet set = ObjectSet::kTarget;
-  double scale = 1.0;  // e.g. 0.001 for meshes in millimetres
+  double scale = 1.0;  // metres per mesh unit, e.g. 0.001 for meshes in millimetres
   double friction = 0.7;
   double density = 400.0;  // kg/m^3, mass = density * enclosed volume (bounding box / 2 if open)
   bool recursive = true;   // YCB keeps each model in <object>/google_16k/textured.obj
   MeshLimits limits;
 };
+
+// Outside these, a mesh's largest extent (after the scale) is probably in other units: warned
+// about, with the --mesh-scale that would bring it to tabletop size.
+inline constexpr double kLargestPlausibleObjectM = 1.0;
+inline constexpr double kSmallestPlausibleObjectM = 0.005;
+
+// A mesh file of a folder that could not be loaded.
+struct SkippedMeshFile {
+  std::filesystem::path file;
+  std::string object;  // the name it would have had
+  ErrorKind kind = ErrorKind::kParse;
+  std::string message;  // the loader's error: the file, the line where known, the reason
+};
+
+// A mesh file of a folder that loaded.
+struct ScannedMesh {
+  ObjectEntry entry;
+  std::filesystem::path texture;  // the image its RGB is drawn with; empty: the entry's colour
+};
+
+// Everything ScanMeshFolder found; nothing in it has been printed.
+struct MeshFolderScan {
+  std::filesystem::path dir;
+  std::vector<ScannedMesh> loaded;       // sorted by path
+  std::vector<SkippedMeshFile> skipped;  // sorted by path
+  // One line per file and problem, each naming the file: repaired normals, a missing material
+  // library or texture, implausible units.
+  std::vector<std::string> warnings;
+};
+
+// Loads every supported mesh file under `dir` (sorted by path) to fill dimensions, triangle count,
+// parts and mass. A file that cannot be loaded is skipped (listed with its error), not fatal.
+// Names are file stems; generic stems such as YCB's "textured" take the object folder's name.
+// Textures are only looked for here, not decoded. Folder missing or no mesh files at all ->
+// kNotFound; bad defaults -> kInvalid.
+MeshFolderScan ScanMeshFolder(const std::filesystem::path& dir,
+                              const MeshFolderDefaults& defaults = {});
 
 class ObjectCatalogue {
  public:
@@ -70,12 +108,12 @@ class ObjectCatalogue {
   // kNotFound.
   static ObjectCatalogue Load(const std::filesystem::path& json_path);
 
-  // One entry per supported mesh file under `dir` (sorted by path). Each file is loaded (so a
-  // corrupt file is reported now, by name) to fill dimensions, triangle count, parts and mass.
-  // Names are file stems; generic stems such as YCB's "textured" take the object folder's name.
-  // No mesh files -> kNotFound.
+  // The objects of ScanMeshFolder(dir, defaults); its skipped files are remembered, so asking
+  // for one of them (Find) throws that file's own error. Throws when no file loaded: the file's
+  // error when there was one, else kind of the first with every file named.
   static ObjectCatalogue FromMeshFolder(const std::filesystem::path& dir,
                                         const MeshFolderDefaults& defaults = {});
+  static ObjectCatalogue FromMeshFolder(const MeshFolderScan& scan);
 
   // JSON text (2-space indent, fixed key order, trailing newline) with mesh paths relative to
   // `directory` where possible; Save writes exactly this, atomically.
@@ -86,16 +124,19 @@ class ObjectCatalogue {
   size_t size() const { return entries_.size(); }
   const std::filesystem::path& source() const { return source_; }
 
-  // Throws Error(kNotFound) listing the closest names.
+  // Throws Error(kNotFound) listing the closest names; for a mesh file that was skipped while
+  // reading a folder, that file's error instead.
   const ObjectEntry& Find(std::string_view name) const;
   const ObjectEntry* TryFind(std::string_view name) const;
   std::vector<ObjectEntry> InSet(ObjectSet set) const;
   std::vector<ObjectEntry> InCategory(std::string_view category) const;
   std::vector<std::string> Names() const;
+  const std::vector<SkippedMeshFile>& skipped() const { return skipped_; }
 
  private:
   std::vector<ObjectEntry> entries_;
   std::filesystem::path source_;
+  std::vector<SkippedMeshFile> skipped_;
 };
 
 // <source tree>/assets/objects, where `eta assets generate` writes by default.
