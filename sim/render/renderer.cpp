@@ -2,8 +2,10 @@
 
 #include <epoxy/gl.h>
 
+#include <algorithm>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 #include <string>
 
 #include "engine/core/error.hpp"
@@ -74,6 +76,53 @@ void main() {
 }
 )";
 
+// Textured meshes (user meshes with an MTL map_Kd) use their own program, so the untextured path
+// above stays exactly as it was (goldens compare its bytes). Lighting as in kMeshVertexShader.
+constexpr const char* kTexturedVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec2 in_texcoord;
+uniform mat4 u_model;
+uniform mat4 u_view;
+uniform mat4 u_projection;
+uniform mat3 u_normal_matrix;
+uniform vec3 u_light_direction;
+uniform vec3 u_eye;
+uniform float u_ambient;
+uniform float u_diffuse;
+uniform float u_specular;
+out float v_shade;
+out float v_highlight;
+out vec2 v_texcoord;
+void main() {
+  vec4 world = u_model * vec4(in_position, 1.0);
+  vec3 n = normalize(u_normal_matrix * in_normal);
+  vec3 to_light = normalize(-u_light_direction);
+  vec3 to_eye = normalize(u_eye - world.xyz);
+  if (dot(n, to_eye) < 0.0) n = -n;
+  v_shade = u_ambient + u_diffuse * max(dot(n, to_light), 0.0);
+  v_highlight = u_specular * pow(max(dot(reflect(-to_light, n), to_eye), 0.0), 24.0);
+  // The image is uploaded top row first; OBJ texture coordinates count v from the bottom.
+  v_texcoord = vec2(in_texcoord.x, 1.0 - in_texcoord.y);
+  gl_Position = u_projection * u_view * world;
+}
+)";
+
+constexpr const char* kTexturedFragmentShader = R"(#version 330 core
+in float v_shade;
+in float v_highlight;
+in vec2 v_texcoord;
+uniform sampler2D u_texture;
+uniform uint u_instance_id;
+uniform bool u_id_in_alpha;
+layout(location = 0) out vec4 out_colour;
+void main() {
+  float alpha = u_id_in_alpha ? float(u_instance_id) / 255.0 : 1.0;
+  vec3 albedo = texture(u_texture, v_texcoord).rgb;
+  out_colour = vec4(clamp(albedo * v_shade + vec3(v_highlight), 0.0, 1.0), alpha);
+}
+)";
+
 constexpr const char* kLineVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 in_position;
 uniform mat4 u_view;
@@ -128,12 +177,47 @@ GLuint LinkProgram(const char* vertex, const char* fragment, const char* label) 
 struct GpuMesh {
   GLuint vao = 0, vbo = 0, ebo = 0;
   GLsizei index_count = 0;
+  GLuint texture = 0;  // 0: drawn in the item's colour
 };
+
+// Uniform locations of a mesh program, looked up once per frame.
+struct MeshUniforms {
+  GLint model = -1, normal_matrix = -1, colour = -1, instance_id = -1, pattern = -1,
+        pattern_scale = -1;
+};
+
+// A mesh's image as a mipmapped, repeating GL texture; larger than the GL limit -> shrunk to fit.
+GLuint UploadTexture(const MeshTexture& image) {
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  cv::Mat pixels(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
+  cv::Mat shrunk;
+  if (max_size > 0 && std::max(image.width, image.height) > max_size) {
+    const double factor = static_cast<double>(max_size) / std::max(image.width, image.height);
+    cv::resize(pixels, shrunk, cv::Size(), factor, factor, cv::INTER_AREA);
+    pixels = shrunk;
+  }
+  GLuint texture = 0;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, pixels.cols, pixels.rows, 0, GL_RGB, GL_UNSIGNED_BYTE,
+               pixels.data);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  return texture;
+}
 
 }  // namespace
 
 struct Renderer::Impl {
   GLuint mesh_program = 0;
+  GLuint textured_program = 0;
   GLuint line_program = 0;
   GLuint line_vao = 0, line_vbo = 0;
   std::vector<GpuMesh> meshes;
@@ -207,20 +291,32 @@ struct Renderer::Impl {
     const Eigen::Vector3f eye = request.pose.position().cast<float>();
     const Eigen::Vector3f light = request.light.direction.normalized();
 
-    glUseProgram(mesh_program);
-    const auto loc = [&](const char* name) { return glGetUniformLocation(mesh_program, name); };
-    glUniformMatrix4fv(loc("u_view"), 1, GL_FALSE, view.data());
-    glUniformMatrix4fv(loc("u_projection"), 1, GL_FALSE, projection.data());
-    glUniform3fv(loc("u_light_direction"), 1, light.data());
-    glUniform3fv(loc("u_eye"), 1, eye.data());
-    glUniform1f(loc("u_ambient"), request.light.ambient);
-    glUniform1f(loc("u_diffuse"), request.light.diffuse);
-    glUniform1f(loc("u_specular"), request.light.specular);
-    glUniform1i(loc("u_id_in_alpha"), id_in_alpha ? 1 : 0);
-    const GLint normal_loc = loc("u_normal_matrix");
-    const GLint model_loc = loc("u_model"), colour_loc = loc("u_colour"),
-                id_loc = loc("u_instance_id"), pattern_loc = loc("u_pattern"),
-                scale_loc = loc("u_pattern_scale");
+    // Per-frame uniforms of a mesh program; the textured one is set up only when a textured
+    // item is drawn, so frames without one issue the same GL calls as before textures existed.
+    const auto begin_program = [&](GLuint program) {
+      glUseProgram(program);
+      const auto loc = [&](const char* name) { return glGetUniformLocation(program, name); };
+      glUniformMatrix4fv(loc("u_view"), 1, GL_FALSE, view.data());
+      glUniformMatrix4fv(loc("u_projection"), 1, GL_FALSE, projection.data());
+      glUniform3fv(loc("u_light_direction"), 1, light.data());
+      glUniform3fv(loc("u_eye"), 1, eye.data());
+      glUniform1f(loc("u_ambient"), request.light.ambient);
+      glUniform1f(loc("u_diffuse"), request.light.diffuse);
+      glUniform1f(loc("u_specular"), request.light.specular);
+      glUniform1i(loc("u_id_in_alpha"), id_in_alpha ? 1 : 0);
+      MeshUniforms uniforms;
+      uniforms.normal_matrix = loc("u_normal_matrix");
+      uniforms.model = loc("u_model");
+      uniforms.colour = loc("u_colour");
+      uniforms.instance_id = loc("u_instance_id");
+      uniforms.pattern = loc("u_pattern");
+      uniforms.pattern_scale = loc("u_pattern_scale");
+      if (program == textured_program) glUniform1i(loc("u_texture"), 0);
+      return uniforms;
+    };
+    GLuint current_program = mesh_program;
+    MeshUniforms plain = begin_program(mesh_program), textured;
+    bool textured_ready = false;
     for (const DrawItem& item : items) {
       if (id_in_alpha && item.instance_id > 255) {
         Fail(ErrorKind::kResource, "renderer",
@@ -232,13 +328,29 @@ struct Renderer::Impl {
              "draw item names unknown mesh handle " + std::to_string(item.mesh));
       }
       const GpuMesh& mesh = meshes[item.mesh];
-      glUniformMatrix4fv(model_loc, 1, GL_FALSE, item.model.data());
+      const GLuint program = mesh.texture != 0 ? textured_program : mesh_program;
+      if (program != current_program) {
+        if (program == textured_program && !textured_ready) {
+          textured = begin_program(textured_program);
+          textured_ready = true;
+        } else {
+          glUseProgram(program);
+        }
+        current_program = program;
+      }
+      const MeshUniforms& u = program == textured_program ? textured : plain;
+      glUniformMatrix4fv(u.model, 1, GL_FALSE, item.model.data());
       const Eigen::Matrix3f normal_matrix = item.model.topLeftCorner<3, 3>().inverse().transpose();
-      glUniformMatrix3fv(normal_loc, 1, GL_FALSE, normal_matrix.data());
-      glUniform3fv(colour_loc, 1, item.colour.data());
-      glUniform1ui(id_loc, item.instance_id);
-      glUniform1i(pattern_loc, static_cast<int>(item.pattern));
-      glUniform1f(scale_loc, item.pattern_scale);
+      glUniformMatrix3fv(u.normal_matrix, 1, GL_FALSE, normal_matrix.data());
+      glUniform1ui(u.instance_id, item.instance_id);
+      if (mesh.texture != 0) {
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D, mesh.texture);
+      } else {
+        glUniform3fv(u.colour, 1, item.colour.data());
+        glUniform1i(u.pattern, static_cast<int>(item.pattern));
+        glUniform1f(u.pattern_scale, item.pattern_scale);
+      }
       glBindVertexArray(mesh.vao);
       glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
     }
@@ -264,6 +376,8 @@ struct Renderer::Impl {
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   impl_->mesh_program = LinkProgram(kMeshVertexShader, kMeshFragmentShader, "mesh");
+  impl_->textured_program =
+      LinkProgram(kTexturedVertexShader, kTexturedFragmentShader, "textured mesh");
   impl_->line_program = LinkProgram(kLineVertexShader, kLineFragmentShader, "line");
   glGenVertexArrays(1, &impl_->line_vao);
   glGenBuffers(1, &impl_->line_vbo);
@@ -279,23 +393,28 @@ Renderer::~Renderer() {
     glDeleteVertexArrays(1, &mesh.vao);
     glDeleteBuffers(1, &mesh.vbo);
     glDeleteBuffers(1, &mesh.ebo);
+    if (mesh.texture != 0) glDeleteTextures(1, &mesh.texture);
   }
   impl_->ReleaseTarget();
   glDeleteVertexArrays(1, &impl_->line_vao);
   glDeleteBuffers(1, &impl_->line_vbo);
   glDeleteProgram(impl_->mesh_program);
+  glDeleteProgram(impl_->textured_program);
   glDeleteProgram(impl_->line_program);
 }
 
 int Renderer::UploadMesh(const TriangleMesh& mesh, const std::string& name) {
   mesh.Validate(name);
-  // Interleave position + normal.
+  // Interleave position + normal (+ texture coordinate).
+  const bool textured = mesh.textured();
+  const size_t stride = textured ? 8 : 6;
   std::vector<float> vertices;
-  vertices.reserve(mesh.positions.size() * 6);
+  vertices.reserve(mesh.positions.size() * stride);
   for (size_t i = 0; i < mesh.positions.size(); ++i) {
     vertices.insert(vertices.end(),
                     {mesh.positions[i].x(), mesh.positions[i].y(), mesh.positions[i].z(),
                      mesh.normals[i].x(), mesh.normals[i].y(), mesh.normals[i].z()});
+    if (textured) vertices.insert(vertices.end(), {mesh.texcoords[i].x(), mesh.texcoords[i].y()});
   }
   GpuMesh gpu;
   gpu.index_count = static_cast<GLsizei>(mesh.indices.size());
@@ -308,12 +427,19 @@ int Renderer::UploadMesh(const TriangleMesh& mesh, const std::string& name) {
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.ebo);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.size() * sizeof(uint32_t), mesh.indices.data(),
                GL_STATIC_DRAW);
+  const GLsizei stride_bytes = static_cast<GLsizei>(stride * sizeof(float));
   glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride_bytes, nullptr);
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride_bytes,
                         reinterpret_cast<void*>(3 * sizeof(float)));
+  if (textured) {
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride_bytes,
+                          reinterpret_cast<void*>(6 * sizeof(float)));
+  }
   glBindVertexArray(0);
+  if (textured) gpu.texture = UploadTexture(*mesh.texture);
   impl_->meshes.push_back(gpu);
   return static_cast<int>(impl_->meshes.size()) - 1;
 }

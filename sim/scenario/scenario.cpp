@@ -30,10 +30,7 @@ LoadedObject MeshLibrary::Get(const ObjectEntry& entry) {
     if (entry.scale != 1.0) {
       for (auto& p : part.mesh.positions) p *= static_cast<float>(entry.scale);
     }
-    const uint32_t base = static_cast<uint32_t>(merged.positions.size());
-    merged.positions.insert(merged.positions.end(), part.mesh.positions.begin(), part.mesh.positions.end());
-    merged.normals.insert(merged.normals.end(), part.mesh.normals.begin(), part.mesh.normals.end());
-    for (uint32_t i : part.mesh.indices) merged.indices.push_back(base + i);
+    AppendMesh(merged, part.mesh);  // keeps a texture the parts share
     part_meshes.push_back(std::move(part.mesh));
   }
   merged.Validate(entry.mesh_path.string());
