@@ -58,6 +58,12 @@ json Summarise(const SessionReader& session, int min_votes, bool verify) {
     ignored.push_back({{"path", entry.path.string()}, {"reason", entry.reason}});
   }
   summary["ignored"] = ignored;
+  json damaged = json::array();
+  for (const DamagedStep& step : session.DamagedSteps()) {
+    damaged.push_back(
+        {{"step", step.index}, {"kind", std::string(ToString(step.kind))}, {"error", step.error}});
+  }
+  summary["damaged"] = damaged;
   json objects = json::array();
   for (size_t i = 0; i < session.objects().size(); ++i) {
     objects.push_back(ObjectLabel(session.objects()[i], i));
@@ -128,6 +134,14 @@ void PrintSummary(const json& s) {
     std::printf("ignored      %s: %s\n", entry["path"].get<std::string>().c_str(),
                 entry["reason"].get<std::string>().c_str());
   }
+  if (!s["damaged"].empty()) {
+    std::printf("damaged      %zu steps cannot be read (export-cornell skips them)\n",
+                s["damaged"].size());
+    for (const auto& step : s["damaged"]) {
+      std::printf("  step %d: %s\n", step["step"].get<int>(),
+                  step["error"].get<std::string>().c_str());
+    }
+  }
   std::string objects;
   for (const auto& name : s["objects"]) {
     objects += (objects.empty() ? "" : ", ") + name.get<std::string>();
@@ -189,6 +203,9 @@ int RunSessionExportCornell(Args& args) {
   const std::string dir = OneSession(args);
   const SessionReader session = SessionReader::Open(dir);
   const CornellExportReport report = ExportCornell(session, out, options);
+  for (const DamagedStep& step : report.damaged) {
+    std::fprintf(stderr, "warning: skipped damaged step %d: %s\n", step.index, step.error.c_str());
+  }
   std::printf(
       "exported %zu samples with %d ground-truth rectangles (>= %d votes, or all where nobody "
       "voted) to %s\n",
@@ -200,6 +217,9 @@ int RunSessionExportCornell(Args& args) {
   }
   if (report.skipped_unannotated > 0) {
     std::printf("  %d unannotated steps skipped\n", report.skipped_unannotated);
+  }
+  if (!report.damaged.empty()) {
+    std::printf("  %zu damaged steps skipped (listed in eta_export.json)\n", report.damaged.size());
   }
   return 0;
 }

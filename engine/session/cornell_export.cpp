@@ -1,5 +1,8 @@
 #include "engine/session/cornell_export.hpp"
 
+#include <map>
+#include <string>
+
 #include "engine/core/error.hpp"
 #include "engine/core/files.hpp"
 #include "engine/dataset/images.hpp"
@@ -36,14 +39,23 @@ CornellExportReport ExportCornell(const SessionReader& session, const fs::path& 
   CornellExportReport report;
   json samples = json::array();
   for (const StepEntry& entry : session.steps()) {
-    const auto annotations = session.LoadAnnotations(entry.index);
-    if (options.annotated_only && annotations.empty()) {
-      ++report.skipped_unannotated;
+    // Reading is per step: a damaged step is data lost, not a reason to lose the others. Writing
+    // errors (the output side) still stop the export.
+    std::map<std::string, std::vector<GraspRectangle>> annotations;
+    StepData step;
+    std::vector<GraspRectangle> rectangles;
+    try {
+      annotations = session.LoadAnnotations(entry.index);
+      if (options.annotated_only && annotations.empty()) {
+        ++report.skipped_unannotated;
+        continue;
+      }
+      step = session.LoadStep(entry.index);
+      rectangles = session.MergedGroundTruth(entry.index, options.min_votes);
+    } catch (const Error& e) {
+      report.damaged.push_back({entry.index, e.kind(), e.what()});
       continue;
     }
-    const StepData step = session.LoadStep(entry.index);
-    const std::vector<GraspRectangle> rectangles =
-        session.MergedGroundTruth(entry.index, options.min_votes);
     const fs::path folder = out / CornellFolderName(entry.index);
     const std::string name = CornellSampleName(entry.index);
     WriteRgbImage(folder / (name + "r.png"), step.rgb);
@@ -64,6 +76,17 @@ CornellExportReport ExportCornell(const SessionReader& session, const fs::path& 
                        {"annotators", sample.annotators}});
     report.samples.push_back(std::move(sample));
   }
+  if (report.samples.empty() && !report.damaged.empty()) {
+    std::string message = "nothing exported: every step that would be exported is damaged";
+    for (const DamagedStep& damaged : report.damaged) {
+      message += "; step " + std::to_string(damaged.index) + ": " + damaged.error;
+    }
+    Fail(report.damaged.front().kind, session.dir().string(), message);
+  }
+  json damaged_steps = json::array();
+  for (const DamagedStep& damaged : report.damaged) {
+    damaged_steps.push_back({{"step", damaged.index}, {"error", damaged.error}});
+  }
   const json provenance = {{"session", session.dir().string()},
                            {"session_name", session.name()},
                            {"session_format_version", session.format_version()},
@@ -71,7 +94,8 @@ CornellExportReport ExportCornell(const SessionReader& session, const fs::path& 
                            {"tool_version", session_format::BuildToolVersion()},
                            {"min_votes", options.min_votes},
                            {"annotated_only", options.annotated_only},
-                           {"samples", samples}};
+                           {"samples", samples},
+                           {"damaged_steps", damaged_steps}};
   WriteFileAtomic(out / "eta_export.json", session_format::Dump(provenance, "eta_export.json"));
   return report;
 }

@@ -28,10 +28,14 @@ struct CornellExportReport {
   int rectangles = 0;
   int without_rectangles = 0;  // exported with an empty cpos file
   int skipped_unannotated = 0;
+  std::vector<DamagedStep> damaged;  // steps that could not be read, skipped
 };
 
-// Writes every step (see options) and <out>/eta_export.json (provenance: session, step per
-// sample, threshold). Refuses a non-empty `out` unless options.overwrite (kInvalid).
+// Writes every intact step (see options) and <out>/eta_export.json (provenance: session, step per
+// sample, threshold, the damaged steps left out). A step whose files cannot be read (step.json,
+// an image, candidates, its annotations) is skipped and listed in report.damaged; when that
+// leaves nothing to export, throws the first damaged step's kind, naming every damaged step, and
+// writes no eta_export.json. Refuses a non-empty `out` unless options.overwrite (kInvalid).
 CornellExportReport ExportCornell(const SessionReader& session, const std::filesystem::path& out,
                                   const CornellExportOptions& options = {});
 

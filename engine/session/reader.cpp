@@ -60,6 +60,23 @@ StepData SessionReader::LoadStep(int index) const {
   return DecodeStep(dir_ / kStepsDir / StepName(index), index);
 }
 
+std::vector<DamagedStep> SessionReader::DamagedSteps() const {
+  std::vector<DamagedStep> damaged;
+  for (const StepEntry& entry : steps_) {
+    const fs::path step_dir = dir_ / kStepsDir / StepName(entry.index);
+    try {
+      std::error_code ec;
+      if (!fs::is_directory(step_dir, ec)) {
+        Fail(ErrorKind::kNotFound, step_dir.string(), "step directory does not exist");
+      }
+      CheckStepFilesExist(step_dir, ReadStepJson(step_dir, entry.index));
+    } catch (const Error& e) {
+      damaged.push_back({entry.index, e.kind(), e.what()});
+    }
+  }
+  return damaged;
+}
+
 std::vector<int> SessionReader::AnnotatedSteps() const {
   std::vector<int> steps;
   for (const auto& [step, files] : ScanAnnotations(dir_)) steps.push_back(step);

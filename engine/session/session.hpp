@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/core/error.hpp"
 #include "engine/grasp/grasp.hpp"
 
 namespace eta {
@@ -67,6 +68,13 @@ struct StepEntry {
 struct IgnoredEntry {
   std::filesystem::path path;
   std::string reason;
+};
+
+// A step the session lists whose files cannot be read (a truncated step.json, a missing image).
+struct DamagedStep {
+  int index = 0;
+  ErrorKind kind = ErrorKind::kParse;
+  std::string error;  // the reader's message: the file and what is wrong with it
 };
 
 // Votes of the voters on one annotator's rectangle (the paper: 3 annotators, 3 voters).
@@ -165,6 +173,10 @@ class SessionReader {
   // Decodes every file of the step and checks it against step.json. A missing file ->
   // kNotFound, a corrupt one -> kParse, both naming the file.
   StepData LoadStep(int index) const;
+
+  // Steps whose step.json cannot be read or validated, or that lack a file it lists, ascending.
+  // Reads only the step.json files (cheap); LoadStep also decodes the images.
+  std::vector<DamagedStep> DamagedSteps() const;
 
   // Steps with at least one annotation file, ascending.
   std::vector<int> AnnotatedSteps() const;
