@@ -671,6 +671,58 @@ TEST(SessionExport, CornellFolderReadsBackWithTheDatasetLoader) {
   EXPECT_NO_THROW(ExportCornell(reader, out, {.overwrite = true}));
 }
 
+// Truncates a step's step.json to its first half, as a crash of another tool or a full disk would.
+fs::path TruncateStepJson(const fs::path& session, int step) {
+  char name[16];
+  std::snprintf(name, sizeof(name), "%04d", step);
+  const fs::path file = session / "steps" / name / "step.json";
+  const std::string text = ReadText(file);
+  WriteText(file, text.substr(0, text.size() / 2));
+  return file;
+}
+
+TEST(SessionExport, DamagedStepsAreSkippedAndReportedTheRestIsExported) {
+  TempDir temp;
+  const fs::path dir = MakeSession(temp.path() / "s", 4, 80, 60);
+  const fs::path damaged_json = TruncateStepJson(dir, 1);
+  fs::remove(dir / "steps" / "0003" / "rgb.png");  // a second kind of damage: a missing file
+
+  const SessionReader reader = SessionReader::Open(dir);  // the manifest is intact: it opens
+  const std::vector<DamagedStep> damaged = reader.DamagedSteps();
+  ASSERT_EQ(damaged.size(), 2u);
+  EXPECT_EQ(damaged[0].index, 1);
+  EXPECT_EQ(damaged[0].kind, ErrorKind::kParse);
+  EXPECT_NE(damaged[0].error.find(damaged_json.string()), std::string::npos) << damaged[0].error;
+  EXPECT_EQ(damaged[1].index, 3);
+  EXPECT_EQ(damaged[1].kind, ErrorKind::kNotFound);
+  EXPECT_NE(damaged[1].error.find("rgb.png"), std::string::npos) << damaged[1].error;
+
+  const fs::path out = temp.path() / "cornell";
+  const CornellExportReport report = ExportCornell(reader, out);
+  ASSERT_EQ(report.samples.size(), 2u);
+  EXPECT_EQ(report.samples[0].step, 0);
+  EXPECT_EQ(report.samples[1].step, 2);
+  ASSERT_EQ(report.damaged.size(), 2u);
+  EXPECT_EQ(report.damaged[0].index, 1);
+  EXPECT_NE(report.damaged[0].error.find("step.json"), std::string::npos);
+  EXPECT_TRUE(fs::is_regular_file(out / "00" / "pcd0002r.png"));
+  EXPECT_FALSE(fs::exists(out / "00" / "pcd0001r.png"));
+  EXPECT_FALSE(fs::exists(out / "00" / "pcd0003r.png"));
+  const json provenance = json::parse(ReadText(out / "eta_export.json"));
+  ASSERT_EQ(provenance.at("damaged_steps").size(), 2u);
+  EXPECT_EQ(provenance.at("damaged_steps").at(0).at("step"), 1);
+  const StepData intact = reader.LoadStep(2);
+  EXPECT_TRUE(testing::SameBytes(ReadRgbImage(out / "00" / "pcd0002r.png"), intact.rgb));
+
+  // Nothing intact left: an error naming every damaged step, and no provenance file.
+  TruncateStepJson(dir, 0);
+  TruncateStepJson(dir, 2);
+  const fs::path none = temp.path() / "none";
+  ExpectError([&] { ExportCornell(SessionReader::Open(dir), none); }, ErrorKind::kParse,
+              {"nothing exported", "step 0:", "step 1:", "step 2:", "step 3:", "0002"});
+  EXPECT_FALSE(fs::exists(none / "eta_export.json"));
+}
+
 // Process CPU time (all threads, user + system), ms: unlike wall time it does not grow when other
 // processes share the cores.
 double ProcessCpuMs() {
