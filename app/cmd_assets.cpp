@@ -77,11 +77,11 @@ int ListMeshFolder(const fs::path& folder, double scale, bool as_json) {
     std::printf("%s: %zu meshes loaded, %zu skipped (--mesh-scale %g, %.2f s)\n",
                 folder.string().c_str(), scan.loaded.size(), scan.skipped.size(), scale, seconds);
     if (!scan.loaded.empty()) {
-      std::printf("%-24s %10s  %-27s %-10s %s\n", "name", "triangles", "bounding box (m)",
+      std::printf("%-24s %10s  %-27s %-18s %s\n", "name", "triangles", "bounding box (m)",
                   "texture", "file");
       for (const auto& mesh : scan.loaded) {
         const sim::ObjectEntry& e = mesh.entry;
-        std::printf("%-24s %10zu  %-27s %-10s %s\n", e.name.c_str(), e.triangles,
+        std::printf("%-24s %10zu  %-27s %-18s %s\n", e.name.c_str(), e.triangles,
                     Dimensions(e.dimensions).c_str(),
                     mesh.texture.empty() ? "-" : mesh.texture.filename().string().c_str(),
                     e.mesh.c_str());

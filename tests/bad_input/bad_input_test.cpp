@@ -22,6 +22,7 @@
 #include "engine/gnet/network.hpp"
 #include "engine/gnet/state_dict.hpp"
 #include "engine/loop/exploration_loop.hpp"
+#include "engine/session/cornell_export.hpp"
 #include "engine/session/session.hpp"
 #include "sim/assets/catalogue.hpp"
 #include "sim/assets/mesh_io.hpp"
@@ -356,6 +357,30 @@ std::vector<BadInput> Table() {
                       sim::LoadMesh(p, limits);
                     }};
       });
+  // A folder of meshes: a bad file is skipped, so these are the cases that are still errors.
+  add("mesh folder", "truncated (the object asked for)", ErrorKind::kParse,
+      "line 4: vertex needs 3..7 numbers, found 2", [](const fs::path& d) {
+        Put(d / "good.obj", kTetrahedron);
+        const fs::path p = d / "cut.obj";
+        Put(p, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0\n");
+        return Call{p.string(), [d] { sim::ObjectCatalogue::FromMeshFolder(d).Find("cut"); }};
+      });
+  add("mesh folder", "every file unreadable", ErrorKind::kParse,
+      "none of the 2 mesh files could be loaded", [](const fs::path& d) {
+        Put(d / "a.obj", "v 0 0 0\nf 1 2 3\n");
+        Put(d / "b.obj", "");
+        return Call{(d / "a.obj").string(), [d] { sim::ObjectCatalogue::FromMeshFolder(d); }};
+      });
+  add("session export-cornell", "every step damaged", ErrorKind::kParse, "nothing exported",
+      [](const fs::path& d) {
+        MakeSession(d / "s", 2);
+        for (const char* step : {"0000", "0001"}) {
+          const fs::path file = d / "s" / "steps" / step / "step.json";
+          Put(file, ReadFile(file).substr(0, 40));
+        }
+        return Call{(d / "s" / "steps" / "0001" / "step.json").string(),
+                    [d] { ExportCornell(SessionReader::Open(d / "s"), d / "out"); }};
+      });
 
   // GG-CNN weights (state dicts, checkpoints).
   add("weights", "missing", ErrorKind::kNotFound, "does not exist", [](const fs::path& d) {
@@ -464,6 +489,155 @@ TEST(BadInputTable, ExactKindAndAMessageNamingTheFileAndTheProblem) {
           << "message does not say \"" << row.problem << "\": " << message;
     }
     ::unsetenv("ETA_MAX_FILE_BYTES");
+    fs::remove_all(dir);
+  }
+}
+
+// --- accepted, with one warning line that names the file ----------------------------------------
+
+// A row of the second table (docs/bad_inputs.md, "Accepted with a warning"): the input loads, and
+// exactly one of the warnings names the file and says the problem.
+struct WarnedInput {
+  std::string parser;
+  std::string kind;
+  std::string problem;  // a substring of the warning
+  // Builds the input under `dir`; returns {file the warning must name, the call, which returns
+  // every warning line it produced}.
+  std::function<std::pair<std::string, std::function<std::vector<std::string>()>>(
+      const fs::path& dir)>
+      make;
+};
+
+std::vector<std::string> MeshWarnings(const fs::path& path) {
+  return sim::LoadMeshFile(path).warnings;
+}
+
+std::vector<std::string> FolderWarnings(const fs::path& dir) {
+  const sim::MeshFolderScan scan = sim::ScanMeshFolder(dir);
+  std::vector<std::string> lines = scan.warnings;
+  for (const auto& skipped : scan.skipped) lines.push_back("skipped " + skipped.message);
+  EXPECT_FALSE(scan.loaded.empty());
+  return lines;
+}
+
+// A tetrahedron with one normal per face, the second written as `bad_normal`.
+std::string TetrahedronWithNormal(const std::string& bad_normal) {
+  return std::string(kTetrahedron).substr(0, std::string(kTetrahedron).find("f ")) +
+         "vn 0 0 -1\nvn " + bad_normal + "\nvn -1 0 0\nvn 1 1 1\n" +
+         "f 1//1 3//1 2//1\nf 1//2 2//2 4//2\nf 1//3 4//3 3//3\nf 2//4 3//4 4//4\n";
+}
+
+std::vector<WarnedInput> WarningTable() {
+  using Call = std::pair<std::string, std::function<std::vector<std::string>()>>;
+  std::vector<WarnedInput> rows;
+  auto add = [&](std::string parser, std::string kind, std::string problem,
+                 std::function<Call(const fs::path&)> make) {
+    rows.push_back({std::move(parser), std::move(kind), std::move(problem), std::move(make)});
+  };
+  add("mesh (OBJ)", "`vn nan nan nan`",
+      "vertex normals are non-finite or zero (1 `vn` lines, the first on line 6)",
+      [](const fs::path& d) {
+        const fs::path p = d / "m.obj";
+        Put(p, TetrahedronWithNormal("nan nan nan"));
+        return Call{p.string(), [p] { return MeshWarnings(p); }};
+      });
+  add("mesh (OBJ)", "`vn 0 0 0`", "replaced by normals recomputed from the faces",
+      [](const fs::path& d) {
+        const fs::path p = d / "m.obj";
+        Put(p, TetrahedronWithNormal("0 0 0"));
+        return Call{p.string(), [p] { return MeshWarnings(p); }};
+      });
+  add("mesh (OBJ)", "mtllib missing",
+      "line 1: material library 'material.mtl' does not exist beside it", [](const fs::path& d) {
+        const fs::path p = d / "m.obj";
+        Put(p, std::string("mtllib material.mtl\n") + kTetrahedron);
+        return Call{p.string(), [p] { return MeshWarnings(p); }};
+      });
+  // Textured OBJ: map_Kd applies to faces with texture coordinates.
+  const std::string textured =
+      std::string("mtllib m.mtl\nusemtl skin\n") +
+      std::string(kTetrahedron).substr(0, std::string(kTetrahedron).find("f ")) +
+      "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+      "f 1/1 3/3 2/2\nf 1/1 2/2 4/4\nf 1/1 4/4 3/3\nf 2/2 3/3 4/4\n";
+  add("mesh (OBJ + MTL)", "map_Kd missing", "texture 'skin.png' does not exist",
+      [textured](const fs::path& d) {
+        Put(d / "m.obj", textured);
+        Put(d / "m.mtl", "newmtl skin\nmap_Kd skin.png\n");
+        const fs::path p = d / "m.obj";
+        return Call{p.string(), [p] { return MeshWarnings(p); }};
+      });
+  add("mesh (OBJ + MTL)", "texture truncated", "cannot decode image",
+      [textured](const fs::path& d) {
+        Put(d / "m.obj", textured);
+        Put(d / "m.mtl", "newmtl skin\nmap_Kd skin.png\n");
+        const std::string png = Png(cv::Mat(16, 16, CV_8UC3, cv::Scalar(1, 2, 3)));
+        Put(d / "skin.png", png.substr(0, png.size() / 2));
+        const fs::path p = d / "m.obj";
+        return Call{(d / "skin.png").string(), [p] { return MeshWarnings(p); }};
+      });
+  add("mesh (OBJ + MTL)", "texture header 100000x100000", "100000x100000 pixels",
+      [textured](const fs::path& d) {
+        Put(d / "m.obj", textured);
+        Put(d / "m.mtl", "newmtl skin\nmap_Kd skin.png\n");
+        Put(d / "skin.png", PngHeader(100000, 100000));
+        const fs::path p = d / "m.obj";
+        return Call{(d / "skin.png").string(), [p] { return MeshWarnings(p); }};
+      });
+  add("mesh folder", "truncated neighbour", "skipped", [](const fs::path& d) {
+    Put(d / "good.obj", kTetrahedron);
+    Put(d / "cut.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n");
+    return Call{(d / "cut.obj").string() + ": line 4: face needs at least 3 vertices",
+                [d] { return FolderWarnings(d); }};
+  });
+  add("mesh folder", "millimetre STL", "if the file is in millimetres, pass --mesh-scale 0.001",
+      [](const fs::path& d) {
+        Put(d / "part.stl", std::string("solid p\n") +
+                                "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 80 0 0\n"
+                                "vertex 0 50 0\nendloop\nendfacet\nendsolid p\n");
+        return Call{(d / "part.stl").string(), [d] { return FolderWarnings(d); }};
+      });
+  add("session export-cornell", "one step.json truncated", "not valid JSON", [](const fs::path& d) {
+    MakeSession(d / "s", 3);
+    const fs::path file = d / "s" / "steps" / "0001" / "step.json";
+    Put(file, ReadFile(file).substr(0, 40));
+    return Call{file.string(), [d] {
+                  const CornellExportReport report =
+                      ExportCornell(SessionReader::Open(d / "s"), d / "out");
+                  EXPECT_EQ(report.samples.size(), 2u);
+                  std::vector<std::string> lines;
+                  for (const auto& damaged : report.damaged) lines.push_back(damaged.error);
+                  return lines;
+                }};
+  });
+  return rows;
+}
+
+TEST(BadInputWarnings, AcceptedWithOneWarningLineNamingTheFile) {
+  const std::vector<WarnedInput> table = WarningTable();
+  for (size_t i = 0; i < table.size(); ++i) {
+    const WarnedInput& row = table[i];
+    SCOPED_TRACE("row " + std::to_string(i) + ": " + row.parser + " / " + row.kind);
+    const fs::path dir = FreshDir("warn_" + std::to_string(i));
+    const auto [names, call] = row.make(dir);
+    std::vector<std::string> warnings;
+    try {
+      warnings = call();
+    } catch (const Error& e) {
+      ADD_FAILURE() << "refused an input that should load with a warning: " << e.what();
+      continue;
+    }
+    size_t matching = 0;
+    std::string all;
+    for (const auto& line : warnings) {
+      all += line + "\n";
+      EXPECT_EQ(line.find('\n'), std::string::npos) << "a warning is one line: " << line;
+      if (line.find(names) != std::string::npos && line.find(row.problem) != std::string::npos) {
+        ++matching;
+      }
+    }
+    EXPECT_EQ(matching, 1u) << "expected one warning naming \"" << names << "\" and saying \""
+                            << row.problem << "\"; got:\n"
+                            << all;
     fs::remove_all(dir);
   }
 }
