@@ -59,6 +59,11 @@ bool ParseIndex(std::string_view token, long* value) {
   return error == std::errc() && end == token.data() + token.size();
 }
 
+// "1 vertex normal", "2 vertex normals".
+std::string Counted(size_t count, const std::string& noun) {
+  return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
+}
+
 struct ObjCounts {
   size_t vertices = 0;
   size_t triangles = 0;
@@ -586,19 +591,19 @@ MeshFileLoad ImportParts(const fs::path& path, const MeshLoadOptions& options) {
 
   load.replaced_normals = reader.replaced_normals;
   if (load.replaced_normals > 0) {
-    std::string message = where + ": " + std::to_string(load.replaced_normals) +
-                          " vertex normals are non-finite or zero";
+    const size_t count = load.replaced_normals;
+    std::string message = where + ": " + Counted(count, "vertex normal") +
+                          (count == 1 ? " is" : " are") + " non-finite or zero";
     if (obj.unusable_normal_lines > 0) {
-      message += " (" + std::to_string(obj.unusable_normal_lines) +
-                 " `vn` lines, the first on line " +
-                 std::to_string(obj.first_unusable_normal_line) + ")";
+      message += " (from " + Counted(obj.unusable_normal_lines, "`vn` line") +
+                 ", the first on line " + std::to_string(obj.first_unusable_normal_line) + ")";
     }
     load.warnings.push_back(message + "; replaced by normals recomputed from the faces");
   }
   if (reader.parts_without_texcoords > 0) {
-    load.warnings.push_back(where + ": " + std::to_string(reader.parts_without_texcoords) +
-                            " parts have a textured material but no texture coordinates; "
-                            "drawn in the catalogue colour");
+    load.warnings.push_back(where + ": " + Counted(reader.parts_without_texcoords, "part") +
+                            " with a textured material but no texture coordinates; drawn in the "
+                            "catalogue colour");
   }
   // One mesh carries one image: textured only when every part uses the same one.
   const std::set<std::string> distinct(part_texture_files.begin(), part_texture_files.end());

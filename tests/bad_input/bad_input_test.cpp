@@ -535,7 +535,7 @@ std::vector<WarnedInput> WarningTable() {
     rows.push_back({std::move(parser), std::move(kind), std::move(problem), std::move(make)});
   };
   add("mesh (OBJ)", "`vn nan nan nan`",
-      "vertex normals are non-finite or zero (1 `vn` lines, the first on line 6)",
+      "1 vertex normal is non-finite or zero (from 1 `vn` line, the first on line 6)",
       [](const fs::path& d) {
         const fs::path p = d / "m.obj";
         Put(p, TetrahedronWithNormal("nan nan nan"));

@@ -56,7 +56,9 @@ TEST(UserMeshes, NanAndZeroNormalsAreRecomputedFromTheFacesWithOneWarning) {
   ASSERT_EQ(load.warnings.size(), 1u);
   const std::string& warning = load.warnings[0];
   EXPECT_NE(warning.find(path.string()), std::string::npos) << warning;
-  EXPECT_NE(warning.find("3 vertex normals are non-finite or zero"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("3 vertex normals are non-finite or zero (from 3 `vn` lines"),
+            std::string::npos)
+      << warning;
   EXPECT_NE(warning.find("the first on line " + std::to_string(SphereNormalLine(o, 102))),
             std::string::npos)
       << warning;
