@@ -135,8 +135,9 @@ void PrintSummary(const json& s) {
                 entry["reason"].get<std::string>().c_str());
   }
   if (!s["damaged"].empty()) {
-    std::printf("damaged      %zu steps cannot be read (export-cornell skips them)\n",
-                s["damaged"].size());
+    const size_t count = s["damaged"].size();
+    std::printf("damaged      %zu %s cannot be read (export-cornell skips %s)\n", count,
+                count == 1 ? "step" : "steps", count == 1 ? "it" : "them");
     for (const auto& step : s["damaged"]) {
       std::printf("  step %d: %s\n", step["step"].get<int>(),
                   step["error"].get<std::string>().c_str());
@@ -219,7 +220,8 @@ int RunSessionExportCornell(Args& args) {
     std::printf("  %d unannotated steps skipped\n", report.skipped_unannotated);
   }
   if (!report.damaged.empty()) {
-    std::printf("  %zu damaged steps skipped (listed in eta_export.json)\n", report.damaged.size());
+    std::printf("  %zu damaged %s skipped (listed in eta_export.json)\n", report.damaged.size(),
+                report.damaged.size() == 1 ? "step" : "steps");
   }
   return 0;
 }

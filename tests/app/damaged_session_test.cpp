@@ -40,7 +40,7 @@ TEST(DamagedSession, ExportSkipsTheDamagedStepAndInfoNamesIt) {
 
   const EtaOutput info = RunEtaCapturing("session info '" + session.string() + "'", root);
   ASSERT_EQ(info.exit_code, 0) << info.out << info.err;
-  EXPECT_EQ(CountLines(info.out, {"damaged", "1 steps cannot be read"}), 1u) << info.out;
+  EXPECT_EQ(CountLines(info.out, {"damaged", "1 step cannot be read"}), 1u) << info.out;
   EXPECT_EQ(CountLines(info.out, {"step 3: ", damaged.string(), "not valid JSON"}), 1u) << info.out;
   const EtaOutput info_json =
       RunEtaCapturing("session info --json '" + session.string() + "'", root);
@@ -56,6 +56,7 @@ TEST(DamagedSession, ExportSkipsTheDamagedStepAndInfoNamesIt) {
   EXPECT_EQ(CountLines(exported.err, {"warning: skipped damaged step 3: ", damaged.string()}), 1u)
       << exported.err;
   EXPECT_EQ(CountLines(exported.out, {"exported 11 samples"}), 1u) << exported.out;
+  EXPECT_EQ(CountLines(exported.out, {"1 damaged step skipped"}), 1u) << exported.out;
   for (int step = 0; step < 12; ++step) {
     char name[32];
     std::snprintf(name, sizeof(name), "pcd%04dr.png", step);
