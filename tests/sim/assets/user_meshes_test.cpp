@@ -66,6 +66,11 @@ TEST(UserMeshes, NanAndZeroNormalsAreRecomputedFromTheFacesWithOneWarning) {
   ASSERT_EQ(load.parts.size(), 1u);
   const TriangleMesh& mesh = load.parts[0].mesh;
   for (const auto& n : mesh.normals) EXPECT_TRUE(IsUsableNormal(n));
+  // Collision shapes are built from positions and triangles: the same as the clean file's.
+  WriteTextFile(dir / "clean.obj", SphereObj({}));
+  const TriangleMesh clean = LoadMesh(dir / "clean.obj");
+  EXPECT_EQ(mesh.positions, clean.positions);
+  EXPECT_EQ(mesh.indices, clean.indices);
   // Replaced normals point outwards like the sphere's (the faces are a fine sphere); the file's
   // other normals are kept as written.
   const double pi = 3.14159265358979323846;
