@@ -77,8 +77,8 @@ std::vector<TruthGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh,
     // Inward along the normal. Two contacts per line: the first surface beyond the start (a pinch
     // of a wall: a tape roll's side, a washer's ring) and, when the start is on the outside along
     // this line, the last surface (fingers closing from outside across a hollow: a pipe's
-    // diameter, a washer's rim to rim). Only the first was taken before, so a pipe lying down had
-    // no truth across its 40 mm diameter, the grasp a gripper makes of it.
+    // diameter, a washer's rim to rim). With the first alone, a pipe lying down would have no
+    // truth across its 40 mm diameter, the grasp a gripper makes of it.
     const Eigen::Vector3d inward = -t.normal;
     constexpr double kStartOffset = 1e-6;  // off the start surface, counted back into the width
     double nearest = std::numeric_limits<double>::infinity();

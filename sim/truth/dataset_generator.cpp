@@ -44,7 +44,7 @@ DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& mes
     scenario_settings.position_jitter_m = 0.03;
     Scenario scenario(catalogue, meshes, scenario_settings);
     const Eigen::Vector3d centre = scenario.ObjectCentre();
-    // Camera poses first (with one view per scene this draws exactly what earlier versions drew).
+    // Camera poses first: the order of the draws fixes what a seed produces.
     std::vector<CameraPose> cameras;
     for (int v = 0; v < settings.views_per_scene; ++v) {
       if (settings.domain == Domain::kSource) {

@@ -346,8 +346,8 @@ void PhysicsWorld::SetPose(int index, const Eigen::Isometry3d& mesh_pose) {
   body.rigid->setWorldTransform(t);
   body.motion->setWorldTransform(t);
   // A teleport, not a motion: Bullet derives a kinematic body's velocity for the next step from
-  // its interpolation transform, so leaving the old one there launched the palm from its previous
-  // pose at metres per second, and the finger joints dragged the fingers through the object.
+  // its interpolation transform, so a stale one would launch the palm from its previous pose at
+  // metres per second, and the finger joints would drag the fingers through the object.
   body.rigid->setInterpolationWorldTransform(t);
   body.rigid->setInterpolationLinearVelocity(btVector3(0, 0, 0));
   body.rigid->setInterpolationAngularVelocity(btVector3(0, 0, 0));

@@ -169,9 +169,8 @@ TEST(AdaptationHeldOut, AdaptingOnSomeViewsHelpsOtherViews) {
       correct_before, correct_after, prepared.held_out.size(), iou_before, iou_after,
       labelled.size(), report.loss_before, report.loss_after);
   // Measured: 5 -> 3 of 6 correct, IoU 0.265 -> 0.277 (every setting of ETA_ADAPT_SWEEP loses two
-  // or three views). Before the physics fixes of the fifth session the truth held few grasps of
-  // the box: 3 -> 3, IoU 0.180 -> 0.201. Six held-out views are too few for the count to say much,
-  // so the test asks for a better mean IoU; the count is printed, not asserted.
+  // or three views). Six held-out views are too few for the count to say much, so the test asks
+  // for a better mean IoU; the count is printed, not asserted.
   EXPECT_GT(iou_after, iou_before);
 }
 

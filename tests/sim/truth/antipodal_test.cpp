@@ -108,8 +108,8 @@ TEST(Antipodal, WellAlignedGraspsOfAnEggHold) {
 }
 
 TEST(Antipodal, EveryFaceGraspOfALongBlockHolds) {
-  // 150 x 35 x 30 mm block: every candidate is face to face. A teleported palm used to fling the
-  // fingers through the block before the approach began (15 of these 20 held).
+  // 150 x 35 x 30 mm block: every candidate is face to face. A teleport of the palm taken as a
+  // velocity would fling the fingers through the block before the approach begins.
   const CheckCounts counts =
       CheckBest(MakeBox(Eigen::Vector3f(0.075f, 0.0175f, 0.015f)), 0.015, 0.095, 20);
   EXPECT_EQ(counts.checked, 20);

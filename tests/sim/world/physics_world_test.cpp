@@ -47,7 +47,7 @@ TEST(PhysicsWorld, SameCallsGiveBitIdenticalPoses) {
 
 TEST(PhysicsWorld, TeleportedKinematicBodyDoesNotDragItsJointChild) {
   // A kinematic palm with a finger on a prismatic joint, both teleported 0.5 m: the next step must
-  // not treat the jump as a velocity (it used to fling the finger tens of centimetres).
+  // not treat the jump as a velocity (as one, it flings the finger tens of centimetres).
   PhysicsWorld world;
   const Eigen::Isometry3d start(Eigen::Translation3d(0.3, 0.0, 0.4));
   const int palm = world.AddBox(Eigen::Vector3d(0.05, 0.02, 0.02), 0.0, 0.8, start);
