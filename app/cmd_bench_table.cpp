@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/method_options.hpp"
 #include "app/run_options.hpp"
 #include "app/scene_options.hpp"
 #include "engine/core/error.hpp"
@@ -41,25 +42,27 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
       args.ValueOr("--same-domain-weights", DefaultModelPath("ggcnn_target_env.pt").string());
   options.env.encoder_weights =
       args.ValueOr("--encoder", DefaultModelPath(kDefaultEncoderFile).string());
-  options.env.finetune_steps = args.Int("--finetune-steps", options.env.finetune_steps);
+  if (const auto cache = args.Value("--cache")) options.env.cache = *cache;
+  options.env.eval_views = sim::ParseEvalViews(args.ValueOr("--eval-views", "t1"));
+  ReadLoopOptions(args, options.env.loop);
+  ReadAdaptOptions(args, options.env.adapt);
   options.env.finetune_views_per_object =
       args.Int("--finetune-views", options.env.finetune_views_per_object);
+  options.env.finetune_round_steps = args.Int("--finetune-round-steps", options.env.finetune_round_steps);
+  options.env.finetune_patience = args.Int("--finetune-patience", options.env.finetune_patience);
+  options.env.finetune_max_steps = args.Int("--finetune-max-steps", options.env.finetune_max_steps);
+  options.env.finetune_learning_rate =
+      args.Double("--finetune-lr", options.env.finetune_learning_rate);
+  if (options.env.finetune_round_steps < 1 || options.env.finetune_max_steps < 1 ||
+      options.env.finetune_patience < 1 || !(options.env.finetune_learning_rate > 0)) {
+    Fail(ErrorKind::kInvalid, "--finetune-*", "rounds, patience and max steps >= 1, lr > 0");
+  }
   const std::string finetune_labels = args.ValueOr("--finetune-labels", "geometric");
   if (finetune_labels == "checked") {
     options.env.finetune_geometric_labels = 0;
   } else if (finetune_labels != "geometric") {
     Fail(ErrorKind::kInvalid, "--finetune-labels",
          "expected geometric or checked; got '" + finetune_labels + "'");
-  }
-  // The paper's opening range [W_max/10, W_max/4] (docs/method.md §5) is the default; "gripper"
-  // widens the top to the whole gripper (W_max) — a documented deviation, reported beside the
-  // default.
-  const std::string width_range = args.ValueOr("--width-range", "paper");
-  if (width_range == "gripper") {
-    options.env.loop.assess.embodied.width_max_fraction = 1.0;
-  } else if (width_range != "paper") {
-    Fail(ErrorKind::kInvalid, "--width-range",
-         "expected paper or gripper; got '" + width_range + "'");
   }
   // W_max (docs/method.md §5: configurable): the Robotiq 2F-85 by default, or the 2F-140.
   options.env.loop.assess.embodied.gripper_max_opening_m = ReadGripperOpening(args);
@@ -105,12 +108,14 @@ int RunBenchTable(Args& args) {
   const int objects = args.Int("--objects", 27);
   const auto seeds = ParseSeeds(args.ValueOr("--seed", "0"), "--seed");
   const auto methods = ParseMethodList(args.ValueOr("--methods", ""), "--methods");
+  const bool validation = args.Flag("--validation");
   args.Finish();
   UnitRequest request;
   request.settings = settings;
   request.seeds = seeds;
   request.methods = methods;
   request.objects = objects;
+  request.validation = validation;
   const auto units = ExpandUnits(request);
   return RunAndFinish(units, options);
 }
@@ -124,7 +129,10 @@ int RunBenchAblation(Args& args) {
   const int objects = args.Int("--objects", 27);
   const auto seeds = ParseSeeds(args.ValueOr("--seed", "0"), "--seed");
   const auto values = args.Value("--values");
-  const UnitRequest request = AblationRequest(kind, settings, seeds, objects, values);
+  const bool validation = args.Flag("--validation");
+  UnitRequest request = AblationRequest(kind, settings, seeds, objects, values);
+  if (validation) request.validation = true;
+  if (const auto methods = args.Value("--methods")) request.methods = ParseMethodList(*methods, "--methods");
   args.Finish();
   const auto units = ExpandUnits(request);
   return RunAndFinish(units, options);

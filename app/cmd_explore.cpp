@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "app/commands.hpp"
+#include "app/method_options.hpp"
 #include "app/robot_binding.hpp"
 #include "app/scene_options.hpp"
 #include "engine/adapt/adaptation.hpp"
@@ -33,7 +34,7 @@ int RunExplore(Args& args) {
   const auto scenario_settings = ReadScenarioSettings(args, catalogue);
   LoopSettings settings;
   settings.strategy = ParseStartStrategy(args.ValueOr("--strategy", "SE"));
-  settings.assess.quality.epsilon = args.Double("--epsilon", settings.assess.quality.epsilon);
+  ReadLoopOptions(args, settings);
   settings.seed = scenario_settings.seed;
   const int knowledge_group = args.Int("--knowledge-group", 0);
   const std::filesystem::path weights = args.ValueOr("--weights", DefaultWeights().string());
@@ -44,11 +45,7 @@ int RunExplore(Args& args) {
   const RobotBindingOptions robot_options = ReadRobotBindingOptions(args);
   const bool adapt = args.Flag("--adapt");
   AdaptSettings adapt_settings;
-  adapt_settings.views = ParseAdaptViews(args.ValueOr("--views", "multi"));
-  adapt_settings.learning_rate = args.Double("--lr", adapt_settings.learning_rate);
-  adapt_settings.steps = args.Int("--adapt-steps", adapt_settings.steps);
-  adapt_settings.trainable =
-      ParseTrainableSet(args.ValueOr("--trainable", ToString(adapt_settings.trainable)));
+  ReadAdaptOptions(args, adapt_settings);
   adapt_settings.seed = scenario_settings.seed;
   args.Finish();
   settings.execute_grasp = !no_execute;

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "app/commands.hpp"
+#include "app/method_options.hpp"
 #include "app/run_options.hpp"
 #include "app/scene_options.hpp"
 #include "engine/core/error.hpp"
@@ -23,15 +24,12 @@ ContinualOptions ReadContinualOptions(Args& args) {
   const int seed = args.Int("--seed", 0);
   if (seed < 0) Fail(ErrorKind::kInvalid, args.command(), "--seed must be >= 0");
   s.seed = static_cast<uint64_t>(seed);
-  s.loop.assess.quality.epsilon = args.Double("--epsilon", s.loop.assess.quality.epsilon);
+  ReadLoopOptions(args, s.loop);
   s.loop.strategy = ParseStartStrategy(args.ValueOr("--strategy", "SE"));
   s.use_knowledge = !args.Flag("--no-knowledge");
-  s.adapt.enabled = !args.Flag("--no-adapt");
-  s.adapt.views = ParseAdaptViews(args.ValueOr("--views", "multi"));
-  s.adapt.learning_rate = args.Double("--lr", s.adapt.learning_rate);
-  s.adapt.steps = args.Int("--adapt-steps", s.adapt.steps);
-  s.adapt.trainable = ParseTrainableSet(args.ValueOr("--trainable", "heads"));
-  s.adapt.rollback = !args.Flag("--no-rollback");
+  ReadAdaptOptions(args, s.adapt);
+  s.oracle = args.Flag("--oracle");
+  s.eval_views = sim::ParseEvalViews(args.ValueOr("--eval-views", "t1"));
   s.novelty_threshold = args.Double("--novelty", s.novelty_threshold);
   s.evaluate = !args.Flag("--no-eval");
   s.gripper_max_opening_m = ReadGripperOpening(args);

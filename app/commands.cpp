@@ -12,7 +12,11 @@ const std::vector<Command>& AllCommands() {
        "[--camera-tab views|annotate] [--annotator A] [--tab plots|log|sessions]] [--size WxH] "
        "[--object NAME] [--domain source|target]",
        "the workbench window (the default); --screenshot draws it offscreen into a PNG", RunGui},
-      {"demo", "[--out DIR]", "headless: render the default scene, write images and a report",
+      {"demo",
+       "[--out DIR] [--objects comb,knife,fork,toothbrush,comb] [--seed S] [--weights W] "
+       "[--encoder E] [--gripper 2f85|2f140] plus the loop and adaptation flags of eta run",
+       "headless: the method on a short object sequence; DIR/report.md with the decided views, "
+       "truth, and the network's top-1 before / after each adaptation",
        RunDemo},
       {"screenshot",
        "--out FILE.png [--object NAME] [--view N] [--what rgb|depth|mask|scene] | --ui --out "
@@ -36,11 +40,12 @@ const std::vector<Command>& AllCommands() {
        "write a session's steps as a Cornell-layout dataset (rgb, float depth, merged cpos)",
        RunSessionExportCornell},
       {"explore",
-       "--object NAME [--strategy SE|RV|RO|SO|knowledge] [--epsilon 4] [--seed S] [--weights W] "
+       "--object NAME [--strategy SE|RV|RO|SO|knowledge] [--seed S] [--weights W] "
        "[--robot sim|ros [--config FILE] [--confirm-all]] "
-       "[--session DIR [--resume]] [--json] [--adapt [--views single|multi] [--lr 0.001] "
-       "[--adapt-steps 10] "
-       "[--trainable heads|decoder|all]]",
+       "[--session DIR [--resume]] [--json] [--width-rule ggcnn|opening|gripper] "
+       "[--candidates 200] [--peak-spacing 2] [--peak-threshold 0.2] [--epsilon 4] "
+       "[--adapt [--views single|multi] [--adapt-trainable decoder|heads|all|biases] "
+       "[--adapt-lr 0.001] [--adapt-steps 10] [--adapt-labels 10]]",
        "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
       {"bench explore", "[--episodes N] [--object NAME] [--weights W] [--json]",
        "median exploration-step latency by stage (render, detect, segment, hull + score)",
@@ -71,34 +76,43 @@ const std::vector<Command>& AllCommands() {
        RunBenchGnet},
       {"bench table",
        "--out DIR [--setting cross-domain|same-domain|both] [--objects 27] [--seed S|0-9] "
-       "[--methods baseline,finetune-gt,...] [--shard I/N] [--weights W] "
-       "[--same-domain-weights W] [--encoder E] [--width-range paper|gripper] "
-       "[--gripper 2f85|2f140] [--finetune-steps 200] [--finetune-views 4] "
-       "[--finetune-labels geometric|checked] [--json]",
-       "the paper's main tables in simulation: accuracy, delta over the baseline, grasp success",
+       "[--methods baseline,finetune-gt,eta-single,eta-multi,eta-oracle] [--validation] "
+       "[--eval-views t1|all] [--cache DIR] [--shard I/N] [--weights W] "
+       "[--same-domain-weights W] [--encoder E] [--gripper 2f85|2f140] [--finetune-views 4] "
+       "[--finetune-round-steps 100] [--finetune-patience 2] [--finetune-max-steps 1000] "
+       "[--finetune-lr 1e-4] [--finetune-labels geometric|checked] [--json] plus the loop and "
+       "adaptation flags of eta run",
+       "the paper's main tables in simulation: each row's top-1 accuracy (mean ± std over seeds), "
+       "decided, EE, executed grasp, success",
        RunBenchTable},
       {"bench ablation",
-       "--kind strategies|epsilon|revisit --out DIR [--setting cross-domain|same-domain|both] "
-       "[--objects 27] [--seed S|0-9] [--values a,b] [--shard I/N] [--weights W] "
-       "[--width-range paper|gripper] [--gripper 2f85|2f140] [--json]",
-       "the paper's ablations: start strategy (accuracy, EE), threshold epsilon, first vs second "
-       "visit",
+       "--kind strategies|epsilon|revisit|width|adaptation --out DIR "
+       "[--setting cross-domain|same-domain|both] [--objects 27] [--seed S|0-9] [--values a,b] "
+       "[--methods M,..] [--validation] [--shard I/N] [--weights W] [--gripper 2f85|2f140] "
+       "[--json] plus the flags of bench table",
+       "the ablations: start strategy (accuracy, EE), threshold epsilon, first vs second visit, "
+       "width rule; adaptation = the validation sweep of the adaptation settings",
        RunBenchAblation},
       {"bench merge", "DIR [--json]",
        "combine the unit results of a sharded benchmark into its tables, CSV and plots",
        RunBenchMerge},
       {"sweep",
        "--out DIR [--seeds 0-9] [--settings cross-domain,same-domain] [--methods ... | "
-       "--ablation strategies|epsilon|revisit] "
+       "--ablation strategies|epsilon|revisit|width|adaptation] "
        "[--objects N] (--slurm [--partition P] [--time T] [--max-parallel K] [--dry-run] | "
        "--local-jobs J)",
        "seeds x settings x methods as a Slurm job array plus a merge job, or as local processes; "
        "finished units are skipped",
        RunSweep},
-      {"run", "--objects a,b,c [--seed S] [--session DIR] [--json] [--domain source|target] [--epsilon 4] "
-       "[--no-knowledge] [--strategy SE|RV|RO|SO] [--no-adapt] [--views single|multi] [--lr 0.001] "
-       "[--adapt-steps 10] [--trainable heads|decoder|all] [--no-rollback] [--novelty 0.95] "
-       "[--no-eval] [--weights W] [--encoder E]",
+      {"run",
+       "--objects a,b,c [--seed S] [--session DIR] [--json] [--domain source|target] "
+       "[--no-knowledge] [--strategy SE|RV|RO|SO] [--novelty 0.95] [--no-eval] "
+       "[--eval-views t1|all] [--oracle] [--weights W] [--encoder E] [--width-rule "
+       "ggcnn|opening|gripper] [--candidates 200] [--peak-spacing 2] [--peak-threshold 0.2] "
+       "[--epsilon 4] [--no-adapt] [--views single|multi] [--adapt-trainable "
+       "decoder|heads|all|biases] [--adapt-lr 0.001] [--adapt-steps 10] [--adapt-replay 2] "
+       "[--adapt-labels 10] [--adapt-guard 0.1] [--adapt-negatives off-object|everywhere] "
+       "[--no-rollback]",
        "a sequence of objects continually: retrieval, exploration, grasp, adaptation, knowledge "
        "update; one line per object",
        RunRun},

@@ -18,10 +18,9 @@ namespace eta::app {
 inline constexpr const char* kDefaultEncoderFile = "encoder_resnet18_w16.pt";
 
 inline constexpr const char* kContinualFlagsUsage =
-    "[--domain source|target] [--seed S] [--epsilon 4] [--no-knowledge] [--strategy SE|RV|RO|SO] "
-    "[--no-adapt] [--views single|multi] [--lr 0.001] [--adapt-steps 10] "
-    "[--trainable heads|decoder|all] [--no-rollback] [--novelty 0.95] [--no-eval] [--weights W] "
-    "[--encoder E]";
+    "[--domain source|target] [--seed S] [--no-knowledge] [--strategy SE|RV|RO|SO] "
+    "[--novelty 0.95] [--no-eval] [--eval-views t1|all] [--oracle] [--weights W] [--encoder E] "
+    "plus the loop and adaptation flags (eta help)";
 
 struct ContinualOptions {
   sim::ContinualSettings settings;

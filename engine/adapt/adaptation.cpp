@@ -23,6 +23,16 @@ AdaptViews ParseAdaptViews(const std::string& text) {
   Fail(ErrorKind::kInvalid, "adapt views", "'" + text + "' is not single or multi");
 }
 
+const char* ToString(PseudoNegatives negatives) {
+  return negatives == PseudoNegatives::kEverywhere ? "everywhere" : "off-object";
+}
+
+PseudoNegatives ParsePseudoNegatives(const std::string& text) {
+  if (text == "everywhere") return PseudoNegatives::kEverywhere;
+  if (text == "off-object") return PseudoNegatives::kOffObject;
+  Fail(ErrorKind::kInvalid, "adapt negatives", "expected everywhere or off-object, got '" + text + "'");
+}
+
 nlohmann::json ToJson(const AdaptSettings& s) {
   return {{"enabled", s.enabled},
           {"views", ToString(s.views)},
@@ -32,6 +42,8 @@ nlohmann::json ToJson(const AdaptSettings& s) {
           {"replay_samples", s.replay_samples},
           {"rollback", s.rollback},
           {"max_labels_per_view", s.max_labels_per_view},
+          {"negatives", ToString(s.negatives)},
+          {"source_guard_tolerance", s.source_guard_tolerance},
           {"seed", s.seed}};
 }
 
@@ -50,6 +62,8 @@ nlohmann::json ToJson(const AdaptReport& r) {
           {"loss_after", finite(r.loss_after)},
           {"step_losses", losses},
           {"rolled_back", r.rolled_back},
+          {"source_loss_before", finite(r.source_loss_before)},
+          {"source_loss_after", finite(r.source_loss_after)},
           {"note", r.note},
           {"ms", r.ms}};
 }
@@ -85,6 +99,7 @@ std::vector<PseudoLabelView> CollectPseudoLabels(const std::vector<StepRecord>& 
     view.group = step.group;
     view.depth = step.frame.depth;
     view.rgb = step.frame.rgb;
+    view.mask = step.mask;
     view.crop_origin = CentredCropOrigin(step.frame.depth.size());
     view.labels = AcceptedCandidates(step.decision, max_labels_per_view);
     if (!view.labels.empty()) out.push_back(std::move(view));
@@ -94,10 +109,25 @@ std::vector<PseudoLabelView> CollectPseudoLabels(const std::vector<StepRecord>& 
 }
 
 std::vector<TrainingSample> MakePseudoLabelSamples(const std::vector<PseudoLabelView>& views,
-                                                   int channels) {
+                                                   int channels, PseudoNegatives negatives) {
   std::vector<TrainingSample> samples;
-  for (const auto& v : views)
-    samples.push_back(MakeTrainingSample(v.depth, v.crop_origin, v.rgb, channels, v.labels));
+  for (const auto& v : views) {
+    TrainingSample sample = MakeTrainingSample(v.depth, v.crop_origin, v.rgb, channels, v.labels);
+    if (negatives == PseudoNegatives::kOffObject && !v.mask.empty()) {
+      // Weight 0 on the object's pixels of the window, 1 off it and on every labelled pixel.
+      const cv::Rect window(v.crop_origin, cv::Size(GraspNetwork::kInputSize,
+                                                    GraspNetwork::kInputSize));
+      const cv::Rect inside = window & cv::Rect(cv::Point(0, 0), v.mask.size());
+      cv::Mat on_object = cv::Mat::zeros(window.size(), CV_8UC1);
+      if (inside.area() > 0) {
+        v.mask(inside).copyTo(on_object(inside - v.crop_origin));
+      }
+      sample.loss_weight = cv::Mat::ones(window.size(), CV_32FC1);
+      sample.loss_weight.setTo(0.0f, on_object);
+      sample.loss_weight.setTo(1.0f, sample.targets.quality > 0.0f);
+    }
+    samples.push_back(std::move(sample));
+  }
   return samples;
 }
 
@@ -130,8 +160,17 @@ AdaptReport AdaptGnet(GraspNetwork& network, const std::vector<TrainingSample>& 
     ts.trainable = settings.trainable;
     ts.seed = settings.seed;
     GnetTrainer trainer(network, ts);
+    // The forgetting guard's fixed source samples (drawn once per object, by the seed).
+    std::vector<const TrainingSample*> source_guard;
+    if (settings.source_guard_tolerance >= 0 && !replay.empty()) {
+      std::mt19937_64 pick(settings.seed * 0x2545F4914F6CDD1Dull + 7);
+      for (int i = 0; i < std::min<int>(kSourceGuardSamples, static_cast<int>(replay.size())); ++i)
+        source_guard.push_back(
+            &replay[std::uniform_int_distribution<size_t>(0, replay.size() - 1)(pick)]);
+    }
     try {
       report.loss_before = trainer.Evaluate(own).total;
+      if (!source_guard.empty()) report.source_loss_before = trainer.Evaluate(source_guard).total;
       const int replay_count = replay.empty() ? 0 : std::max(0, settings.replay_samples);
       for (int step = 0; step < settings.steps; ++step) {
         std::vector<const TrainingSample*> batch = own;
@@ -144,6 +183,7 @@ AdaptReport AdaptGnet(GraspNetwork& network, const std::vector<TrainingSample>& 
         ++report.steps;
       }
       report.loss_after = trainer.Evaluate(own).total;
+      if (!source_guard.empty()) report.source_loss_after = trainer.Evaluate(source_guard).total;
     } catch (const Error& error) {
       failure = std::string("update failed: ") + error.what();
       report.loss_after = std::numeric_limits<double>::quiet_NaN();
@@ -155,6 +195,13 @@ AdaptReport AdaptGnet(GraspNetwork& network, const std::vector<TrainingSample>& 
     report.note = "L_act after the update is not finite";
   } else if (report.loss_after > report.loss_before) {
     report.note = "L_act rose on the pseudo-labels";
+  } else if (report.source_loss_before > 0 &&
+             report.source_loss_after >
+                 report.source_loss_before * (1.0 + settings.source_guard_tolerance)) {
+    report.note = "the loss on source samples rose by " +
+                  std::to_string(static_cast<int>(std::lround(
+                      100.0 * (report.source_loss_after / report.source_loss_before - 1.0)))) +
+                  " %";
   }
   if (!report.note.empty() && (settings.rollback || !failure.empty())) {
     network = std::move(previous);
@@ -166,10 +213,17 @@ AdaptReport AdaptGnet(GraspNetwork& network, const std::vector<TrainingSample>& 
 }
 
 AdaptReport AdaptOnEpisode(GraspNetwork& network, const std::vector<StepRecord>& steps,
-                           const std::vector<TrainingSample>& replay,
-                           const AdaptSettings& settings) {
-  const auto views = CollectPseudoLabels(steps, settings.views, settings.max_labels_per_view);
-  const auto samples = MakePseudoLabelSamples(views, network.info().input_channels);
+                           const std::vector<TrainingSample>& replay, const AdaptSettings& settings,
+                           const Relabel& relabel) {
+  auto views = CollectPseudoLabels(steps, settings.views, settings.max_labels_per_view);
+  if (relabel) {
+    relabel(views);
+    views.erase(std::remove_if(views.begin(), views.end(),
+                               [](const PseudoLabelView& v) { return v.labels.empty(); }),
+                views.end());
+  }
+  const auto samples =
+      MakePseudoLabelSamples(views, network.info().input_channels, settings.negatives);
   AdaptReport report = AdaptGnet(network, samples, replay, settings);
   for (const auto& v : views) report.labels += static_cast<int>(v.labels.size());
   return report;

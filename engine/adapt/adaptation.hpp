@@ -11,11 +11,19 @@
 // Target maps are drawn exactly as in pretraining (MakeTrainingSample: GG-CNN's compact
 // rectangles, cos/sin 2phi, width / 150) over the 300x300 window the detector used (centred).
 //
+// GG-CNN's targets are dense, so a pseudo-labelled view also says "no grasp" wherever there is no
+// label. `negatives` = kOffObject (default) counts that only off the object mask: on the object,
+// away from the few accepted candidates, the truth is unknown (the object may well be graspable
+// there), and teaching "no grasp" on it made the network's quality collapse (docs/method.md §7).
+//
 // Update: Adam on Smooth L1 (GnetTrainer), `steps` full-batch steps on the pseudo-label samples
-// (+ `replay_samples` source samples drawn per step when given), then frozen again. Guard: the
-// weights before the update are kept; when L_act on the pseudo-labels after the update is not
-// finite or exceeds L_act before it (or the update threw), they are restored. Torch-free header.
+// (+ `replay_samples` source samples drawn per step when given), then frozen again. Guards: the
+// weights before the update are kept; they are restored when L_act on the pseudo-labels after the
+// update is not finite or exceeds L_act before it (or the update threw), and, with
+// `source_guard_tolerance` >= 0 and replay samples given, when the loss on a fixed set of
+// kSourceGuardSamples source samples rose by more than that fraction (forgetting). Torch-free.
 #include <cstdint>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -27,23 +35,25 @@
 namespace eta {
 
 enum class AdaptViews { kSingle, kMulti };
+enum class PseudoNegatives { kEverywhere, kOffObject };
+const char* ToString(PseudoNegatives negatives);  // "everywhere" | "off-object"
+PseudoNegatives ParsePseudoNegatives(const std::string& text);
 const char* ToString(AdaptViews views);               // "single" | "multi"
 AdaptViews ParseAdaptViews(const std::string& text);  // also "single-view" / "multi-view"
 
 struct AdaptSettings {
   bool enabled = true;
   AdaptViews views = AdaptViews::kMulti;
-  // Defaults from a held-out check (tests/sim/scenario/adaptation_heldout_test.cpp, box, seed 3,
-  // Cornell GG-CNN, 6 training / 6 held-out views, ETA_ADAPT_SWEEP=1): updating all weights lost
-  // held-out views at every rate tried (lr 1e-4 x 10 steps: 3 -> 2 of 6 correct; 3e-4: 3 -> 1;
-  // decoder 3e-4: 3 -> 1) while the heads only at 1e-3 x 10 kept them (3 -> 3) and raised the mean
-  // top-1 IoU (0.180 -> 0.201). A few samples of one object overfit the encoder layers quickly.
+  // Defaults chosen on validation objects by `eta bench ablation --kind adaptation --validation`
+  // (docs/results.md, "Adaptation sweep"; the reasons in docs/method.md §7).
   double learning_rate = 1e-3;  // Adam
   int steps = 10;               // full-batch steps per object
-  TrainableSet trainable = TrainableSet::kHeads;
-  int replay_samples = 0;        // source samples mixed into every step (0 = none)
+  TrainableSet trainable = TrainableSet::kDecoder;
+  int replay_samples = 2;        // source samples mixed into every step (0 = none)
   bool rollback = true;          // restore the previous weights when L_act rises / is non-finite
   int max_labels_per_view = 10;  // accepted candidates used per view, best S first
+  PseudoNegatives negatives = PseudoNegatives::kOffObject;
+  double source_guard_tolerance = 0.1;  // < 0: no forgetting guard
   uint64_t seed = 0;
 };
 
@@ -54,6 +64,7 @@ struct PseudoLabelView {
   int viewpoint = -1;
   int group = -1;
   cv::Mat depth, rgb;
+  cv::Mat mask;                    // the object mask (full image; empty = unknown)
   cv::Point crop_origin;           // the detector's 300x300 window (centred)
   std::vector<ImageGrasp> labels;  // accepted candidates, full-image pixels, best S first
 };
@@ -62,8 +73,9 @@ struct PseudoLabelView {
 std::vector<ImageGrasp> AcceptedCandidates(const ViewDecision& decision, int max_labels = 1 << 30);
 std::vector<PseudoLabelView> CollectPseudoLabels(const std::vector<StepRecord>& steps,
                                                  AdaptViews views, int max_labels_per_view = 10);
-std::vector<TrainingSample> MakePseudoLabelSamples(const std::vector<PseudoLabelView>& views,
-                                                   int channels);
+std::vector<TrainingSample> MakePseudoLabelSamples(
+    const std::vector<PseudoLabelView>& views, int channels,
+    PseudoNegatives negatives = PseudoNegatives::kOffObject);
 
 struct AdaptReport {
   bool attempted = false;  // there were pseudo-labels and adaptation was enabled
@@ -72,11 +84,15 @@ struct AdaptReport {
   double loss_after = 0.0;   // ... after it (before any rollback)
   std::vector<double> step_losses;
   bool rolled_back = false;
+  // The forgetting guard's loss on its source samples before / after (0 when not run).
+  double source_loss_before = 0.0, source_loss_after = 0.0;
   std::string note;  // why nothing happened or why it rolled back
   double ms = 0.0;
 };
 
 nlohmann::json ToJson(const AdaptReport& report);
+
+constexpr int kSourceGuardSamples = 8;
 
 // Adapts `network` in place on `pseudo` (and `replay`, when settings.replay_samples > 0).
 AdaptReport AdaptGnet(GraspNetwork& network, const std::vector<TrainingSample>& pseudo,
@@ -84,9 +100,12 @@ AdaptReport AdaptGnet(GraspNetwork& network, const std::vector<TrainingSample>& 
 
 // One object's test-time adaptation: the episode's accepted candidates (settings.views) become
 // pseudo-labels and `network` is adapted on them. `labels` in the report counts them.
+// `relabel`, when given, replaces the views' labels before training (the oracle diagnostic puts
+// each view's ground-truth rectangles there, docs/method.md §7).
+using Relabel = std::function<void(std::vector<PseudoLabelView>& views)>;
 AdaptReport AdaptOnEpisode(GraspNetwork& network, const std::vector<StepRecord>& steps,
-                           const std::vector<TrainingSample>& replay,
-                           const AdaptSettings& settings);
+                           const std::vector<TrainingSample>& replay, const AdaptSettings& settings,
+                           const Relabel& relabel = {});
 // L_act as the paper reports it: the loss the kept weights have on the pseudo-labels.
 inline double KeptLoss(const AdaptReport& report) {
   if (!report.attempted) return 0.0;

@@ -94,13 +94,26 @@ Criterion CheckDepth(double z, const EmbodiedParameters& p) {
                   Fmt(p.camera_max_range_m) + "] m");
 }
 
-Criterion CheckWidth(double w, const EmbodiedParameters& p) {
-  if (!std::isfinite(w)) return Make(Verdict::kFail, kNaN, "metric width not measurable");
-  const double lo = p.width_min_m(), hi = p.width_max_m();
-  if (w < lo) return Make(Verdict::kFail, w, Fmt(w, 4) + " m < W_max/10 " + Fmt(lo, 4) + " m");
-  if (w > hi) return Make(Verdict::kFail, w, Fmt(w, 4) + " m > W_max/4 " + Fmt(hi, 4) + " m");
+Criterion CheckWidth(double opening_m, const EmbodiedParameters& p) {
+  if (!std::isfinite(opening_m)) return Make(Verdict::kFail, kNaN, "metric width not measurable");
+  // docs/method.md §5: the rule names the quantity it bounds, so the reason reads on its own.
+  const double w = p.RuleWidth(opening_m);
+  const std::string quantity = std::string(ToString(p.width_rule)) +
+                               (p.width_rule == WidthRule::kGgcnn ? " half-opening " : " opening ");
+  const double lo = p.rule_min_m(), hi = p.rule_max_m();
+  const bool gripper = p.width_rule == WidthRule::kGripper;
+  if (w < lo) {
+    return Make(Verdict::kFail, w,
+                quantity + Fmt(w, 4) + " m < " + (gripper ? "min " : "W_max/10 ") + Fmt(lo, 4) +
+                    " m");
+  }
+  if (w > hi) {
+    return Make(Verdict::kFail, w,
+                quantity + Fmt(w, 4) + " m > " + (gripper ? "W_max " : "W_max/4 ") + Fmt(hi, 4) +
+                    " m");
+  }
   return Make(Verdict::kPass, w,
-              Fmt(w, 4) + " m within [" + Fmt(lo, 4) + ", " + Fmt(hi, 4) + "] m");
+              quantity + Fmt(w, 4) + " m within [" + Fmt(lo, 4) + ", " + Fmt(hi, 4) + "] m");
 }
 
 Criterion CheckCentreOnMask(const cv::Mat& mask, const Eigen::Vector2d& centre) {
@@ -196,12 +209,22 @@ CandidateRecord GraspAssessor::AssessCandidate(const Frame& frame, const ImageGr
     r.width = r.camera_grasp ? CheckWidth(r.camera_grasp->metric_width, e)
                              : Make(Verdict::kFail, kNaN, "no depth reading at centre");
   }
+  // Primary quality criteria and the score.
+  r.centre_on_mask = CheckCentreOnMask(mask, g.centre());
+  r.corners_off_hull = CheckCornersOffHull(hull, r.rectangle, &r.corner_max_inside_px);
+  r.primary_passed = r.centre_on_mask.passed() && r.corners_off_hull.passed();
+  r.score = ComputeScore(g.centre(), hull, e.RuleWidth(g.width), q);
+
+  // Reachability last: inverse kinematics is the one expensive criterion, and with every local
+  // maximum assessed (docs/method.md §6) most candidates already fail a cheap one.
   if (!e.check_reachability) {
     r.reachable = Make(Verdict::kSkipped, kNaN, "disabled in settings");
   } else if (!reachability_) {
     r.reachable = Make(Verdict::kSkipped, kNaN, "no reachability model");
   } else if (!r.camera_grasp) {
     r.reachable = Make(Verdict::kFail, kNaN, "no 3D grasp pose (no depth or no width)");
+  } else if (!r.depth.passed() || !r.width.passed() || !r.primary_passed) {
+    r.reachable = Make(Verdict::kSkipped, kNaN, "not checked: another criterion fails");
   } else {
     r.tcp_in_world = GraspTcpInWorld(*r.camera_grasp, frame.pose, e.tcp_depth_offset_m);
     const bool ok = reachability_->Reachable(*r.tcp_in_world);
@@ -210,12 +233,6 @@ CandidateRecord GraspAssessor::AssessCandidate(const Frame& frame, const ImageGr
                           : "no IK solution within limits (" + reachability_->name() + ")");
   }
   r.constraints_passed = r.depth.passed() && r.width.passed() && r.reachable.passed();
-
-  // Primary quality criteria and the score.
-  r.centre_on_mask = CheckCentreOnMask(mask, g.centre());
-  r.corners_off_hull = CheckCornersOffHull(hull, r.rectangle, &r.corner_max_inside_px);
-  r.primary_passed = r.centre_on_mask.passed() && r.corners_off_hull.passed();
-  r.score = ComputeScore(g.centre(), hull, g.width, q);
   r.kept = r.constraints_passed && r.primary_passed && r.score.valid;
 
   if (!r.depth.passed()) {

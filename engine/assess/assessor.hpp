@@ -5,11 +5,13 @@
 // Per candidate, in this order (Algorithm 1 drops constraint failures before scoring, but every
 // criterion is still evaluated and recorded so the GUI can show why):
 //   depth        z at the centre in [CL_min, CL_max]                          value: metres
-//   width        metric opening w * z / fx in [W_max / 10, W_max / 4]         value: metres
+//   width        the width rule's quantity of the metric opening w * z / fx    value: metres
+//                (ggcnn: half of it in [W_max / 10, W_max / 4]; opening; gripper)
 //   reachable    the TCP pose has an IK solution within limits (injected)     value: 1 / 0
 //   centre       the centre pixel lies on the mask (Eq. 12)                   value: 1 / 0
 //   corners      no rectangle corner inside or on the hull (Eq. 15)           value: # inside
-//   score        S = lambda1 / max(||q - m||, d_min) + lambda2 / ||w||  (Eq. 16, pixels)
+//   score        S = lambda1 / max(||q - m||, d_min) + lambda2 / ||w||  (Eq. 16, pixels; w is
+//                the width rule's quantity)
 // A candidate is kept when every criterion passes (skipped ones count as passing) and S is
 // finite; the view's decision is Grasp with the kept candidate of highest S when that S >=
 // epsilon (Eq. 17), else Explore.
@@ -95,7 +97,8 @@ nlohmann::json ToJson(const ViewDecision& decision);
 // the (2r + 1)^2 window; NaN when there is none. Valid = finite and > 0.
 double DepthAtPixel(const cv::Mat& depth, const Eigen::Vector2d& pixel, int window_px);
 Criterion CheckDepth(double depth_m, const EmbodiedParameters& params);
-Criterion CheckWidth(double metric_width_m, const EmbodiedParameters& params);
+// `opening_m` is the metric opening; the criterion's value is the rule's quantity (metres).
+Criterion CheckWidth(double opening_m, const EmbodiedParameters& params);
 // An empty mask (no pixels set) fails with "empty mask".
 Criterion CheckCentreOnMask(const cv::Mat& mask, const Eigen::Vector2d& centre);
 // An empty hull fails with "empty mask". `max_inside_px` receives the largest signed distance of

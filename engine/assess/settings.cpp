@@ -46,6 +46,25 @@ const char* ToString(HullSource source) {
 
 }  // namespace
 
+const char* ToString(WidthRule rule) {
+  switch (rule) {
+    case WidthRule::kGgcnn:
+      return "ggcnn";
+    case WidthRule::kOpening:
+      return "opening";
+    case WidthRule::kGripper:
+      return "gripper";
+  }
+  return "ggcnn";
+}
+
+WidthRule ParseWidthRule(const std::string& text, const std::string& what) {
+  for (WidthRule rule : {WidthRule::kGgcnn, WidthRule::kOpening, WidthRule::kGripper}) {
+    if (text == ToString(rule)) return rule;
+  }
+  Fail(ErrorKind::kInvalid, what, "expected ggcnn, opening or gripper, got \"" + text + "\"");
+}
+
 void AssessSettings::Validate() const {
   const EmbodiedParameters& e = embodied;
   Require(Finite(e.gripper_max_opening_m) && e.gripper_max_opening_m > 0,
@@ -58,6 +77,9 @@ void AssessSettings::Validate() const {
               e.camera_min_range_m >= 0 && e.camera_min_range_m < e.camera_max_range_m,
           "embodied.camera_min_range_m/camera_max_range_m", "need 0 <= min < max (metres)");
   Require(Finite(e.tcp_depth_offset_m), "embodied.tcp_depth_offset_m", "must be finite");
+  Require(Finite(e.gripper_min_opening_m) && e.gripper_min_opening_m >= 0 &&
+              e.gripper_min_opening_m <= e.gripper_max_opening_m,
+          "embodied.gripper_min_opening_m", "need 0 <= min <= gripper_max_opening_m (metres)");
   const QualitySettings& q = quality;
   Require(Finite(q.lambda1) && q.lambda1 >= 0, "quality.lambda1", "must be finite and >= 0");
   Require(Finite(q.lambda2) && q.lambda2 >= 0, "quality.lambda2", "must be finite and >= 0");
@@ -80,7 +102,9 @@ nlohmann::json ToJson(const AssessSettings& s) {
             {"camera_min_range_m", e.camera_min_range_m},
             {"camera_max_range_m", e.camera_max_range_m},
             {"check_reachability", e.check_reachability},
-            {"tcp_depth_offset_m", e.tcp_depth_offset_m}}},
+            {"tcp_depth_offset_m", e.tcp_depth_offset_m},
+            {"width_rule", ToString(e.width_rule)},
+            {"gripper_min_opening_m", e.gripper_min_opening_m}}},
           {"quality",
            {{"lambda1", q.lambda1},
             {"lambda2", q.lambda2},
@@ -104,6 +128,10 @@ AssessSettings AssessSettingsFromJson(const nlohmann::json& json) {
   ReadField(e, ep, "camera_max_range_m", s.embodied.camera_max_range_m);
   ReadField(e, ep, "check_reachability", s.embodied.check_reachability);
   ReadField(e, ep, "tcp_depth_offset_m", s.embodied.tcp_depth_offset_m);
+  std::string rule = ToString(s.embodied.width_rule);
+  ReadField(e, ep, "width_rule", rule);
+  s.embodied.width_rule = ParseWidthRule(rule, ep + "width_rule");
+  ReadField(e, ep, "gripper_min_opening_m", s.embodied.gripper_min_opening_m);
   const nlohmann::json& q = Section(json, "quality", none);
   const std::string qp = "assess.quality.";
   ReadField(q, qp, "lambda1", s.quality.lambda1);

@@ -2,10 +2,23 @@
 // Every parameter of the embodied constraints (docs/method.md §5) and the quality assessment
 // (docs/method.md §6) in one structure, with the paper's defaults, read from and written to JSON.
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 
 #include "engine/perception/hull.hpp"
 
 namespace eta {
+
+// Which quantity of a candidate the width constraint bounds (docs/method.md §5). GG-CNN's grasp
+// carries the predicted opening as `length` and half of it as `width` (the rectangle's jaw), and
+// the paper writes the constraint on that `width`:
+//   kGgcnn    half the opening in [W_max * min_fraction, W_max * max_fraction] (default)
+//   kOpening  the full opening in [W_max * min_fraction, W_max * max_fraction]
+//   kGripper  the full opening in [gripper_min_opening_m, W_max] (what the gripper can close on)
+// The score's width term (lambda2 / ||w||) uses the same quantity, in pixels.
+enum class WidthRule { kGgcnn, kOpening, kGripper };
+const char* ToString(WidthRule rule);  // "ggcnn" | "opening" | "gripper"
+// Error(kInvalid) naming `what` and the accepted names.
+WidthRule ParseWidthRule(const std::string& text, const std::string& what = "width rule");
 
 struct EmbodiedParameters {
   // W_max, the gripper's maximum opening: Robotiq 2F-85 = 0.085 m (2F-140: 0.140 m).
@@ -14,6 +27,9 @@ struct EmbodiedParameters {
   // 1/4).
   double width_min_fraction = 0.1;
   double width_max_fraction = 0.25;
+  WidthRule width_rule = WidthRule::kGgcnn;
+  // The gripper rule's lower bound: a finger pad needs a few millimetres to close on.
+  double gripper_min_opening_m = 0.005;
   // Camera working range [CL_min, CL_max] for the depth of the grasp point. D435-like: its
   // minimum depth at 640x480 is about 0.2 m (0.28 m at 1280x720), and beyond ~1.5 m its depth
   // error (~2 % of range) exceeds a finger width. The viewpoints sit at 0.4 m.
@@ -28,6 +44,16 @@ struct EmbodiedParameters {
 
   double width_min_m() const { return gripper_max_opening_m * width_min_fraction; }
   double width_max_m() const { return gripper_max_opening_m * width_max_fraction; }
+  // The quantity the rule bounds, from the metric (or pixel) opening, and its bounds in metres.
+  double RuleWidth(double opening) const {
+    return width_rule == WidthRule::kGgcnn ? 0.5 * opening : opening;
+  }
+  double rule_min_m() const {
+    return width_rule == WidthRule::kGripper ? gripper_min_opening_m : width_min_m();
+  }
+  double rule_max_m() const {
+    return width_rule == WidthRule::kGripper ? gripper_max_opening_m : width_max_m();
+  }
 };
 
 struct QualitySettings {

@@ -49,7 +49,9 @@ double Mean(const std::vector<double>& values) {
   return sum / static_cast<double>(values.size());
 }
 
-constexpr int kResultFormatVersion = 1;
+// 2: accuracy is the network's top-1 on the evaluation views (docs/method.md §8); results of
+// format 1 (accuracy = the executed grasp) are not comparable and are refused.
+constexpr int kResultFormatVersion = 2;
 
 template <typename Enum, size_t N>
 Enum ParseName(const std::string& text, const std::string& what,
@@ -70,21 +72,24 @@ const char* NameOf(Enum value, const std::array<std::pair<Enum, const char*>, N>
   return "?";
 }
 
-constexpr std::array<std::pair<ExperimentKind, const char*>, 4> kKindNames = {{
+constexpr std::array<std::pair<ExperimentKind, const char*>, 6> kKindNames = {{
     {ExperimentKind::kTable, "table"},
     {ExperimentKind::kStrategies, "strategies"},
     {ExperimentKind::kEpsilon, "epsilon"},
     {ExperimentKind::kRevisit, "revisit"},
+    {ExperimentKind::kWidth, "width"},
+    {ExperimentKind::kAdaptation, "adaptation"},
 }};
 constexpr std::array<std::pair<DomainSetting, const char*>, 2> kSettingNames = {{
     {DomainSetting::kCrossDomain, "cross-domain"},
     {DomainSetting::kSameDomain, "same-domain"},
 }};
-constexpr std::array<std::pair<Method, const char*>, 4> kMethodNames = {{
+constexpr std::array<std::pair<Method, const char*>, 5> kMethodNames = {{
     {Method::kBaseline, "baseline"},
     {Method::kFinetuneGt, "finetune-gt"},
     {Method::kEtaSingle, "eta-single"},
     {Method::kEtaMulti, "eta-multi"},
+    {Method::kEtaOracle, "eta-oracle"},
 }};
 
 }  // namespace
@@ -108,8 +113,14 @@ const std::vector<Method>& TableMethods() {
   return methods;
 }
 
+std::string Label(Method method) {
+  return method == Method::kEtaOracle ? std::string(ToString(method)) + " (diagnostic)"
+                                      : std::string(ToString(method));
+}
+
 std::string BenchUnit::id() const {
   std::string id = std::string(ToString(kind)) + "_" + ToString(setting) + "_" + ToString(method);
+  if (validation) id += "_val";
   if (!value.empty()) id += "_" + value;
   id += "_s" + std::to_string(seed);
   for (char& c : id) {
@@ -124,7 +135,8 @@ nlohmann::json ToJson(const BenchUnit& unit) {
           {"method", ToString(unit.method)},
           {"value", unit.value},
           {"seed", unit.seed},
-          {"objects", unit.objects}};
+          {"objects", unit.objects},
+          {"validation", unit.validation}};
 }
 
 BenchUnit BenchUnitFromJson(const nlohmann::json& json, const std::string& context) {
@@ -136,6 +148,7 @@ BenchUnit BenchUnitFromJson(const nlohmann::json& json, const std::string& conte
   unit.value = FieldOr<std::string>(json, "value", "", context);
   unit.seed = Field<uint64_t>(json, "seed", context);
   unit.objects = Field<int>(json, "objects", context);
+  unit.validation = FieldOr<bool>(json, "validation", false, context);
   return unit;
 }
 
@@ -143,6 +156,11 @@ nlohmann::json ToJson(const ObjectOutcome& o) {
   return {{"object", o.object},
           {"category", o.category},
           {"visit", o.visit},
+          {"eval_views", o.eval_views},
+          {"correct", o.correct},
+          {"correct_before", o.correct_before},
+          {"top1_changed", o.top1_changed},
+          {"truth_rectangles", o.truth_rectangles},
           {"rect_correct", o.rect_correct},
           {"success", o.success},
           {"decided", o.decided},
@@ -151,9 +169,13 @@ nlohmann::json ToJson(const ObjectOutcome& o) {
           {"retrieval", o.retrieval},
           {"similarity", o.similarity},
           {"predicted_group", o.predicted_group},
+          {"adapted", o.adapted},
           {"adapt_loss_before", o.adapt_loss_before},
           {"adapt_loss_after", o.adapt_loss_after},
-          {"adapt_rolled_back", o.adapt_rolled_back}};
+          {"adapt_rolled_back", o.adapt_rolled_back},
+          {"pseudo_labels", o.pseudo_labels},
+          {"pseudo_labels_correct", o.pseudo_labels_correct},
+          {"adapt_ms", o.adapt_ms}};
 }
 
 ObjectOutcome ObjectOutcomeFromJson(const nlohmann::json& json, const std::string& context) {
@@ -161,6 +183,11 @@ ObjectOutcome ObjectOutcomeFromJson(const nlohmann::json& json, const std::strin
   o.object = Field<std::string>(json, "object", context);
   o.category = FieldOr<std::string>(json, "category", "", context);
   o.visit = FieldOr<int>(json, "visit", 1, context);
+  o.eval_views = Field<int>(json, "eval_views", context);
+  o.correct = Field<int>(json, "correct", context);
+  o.correct_before = FieldOr<int>(json, "correct_before", 0, context);
+  o.top1_changed = FieldOr<bool>(json, "top1_changed", false, context);
+  o.truth_rectangles = FieldOr<int>(json, "truth_rectangles", 0, context);
   o.rect_correct = Field<bool>(json, "rect_correct", context);
   o.success = Field<bool>(json, "success", context);
   o.decided = FieldOr<bool>(json, "decided", false, context);
@@ -169,40 +196,84 @@ ObjectOutcome ObjectOutcomeFromJson(const nlohmann::json& json, const std::strin
   o.retrieval = FieldOr<std::string>(json, "retrieval", "", context);
   o.similarity = FieldOr<double>(json, "similarity", 0.0, context);
   o.predicted_group = FieldOr<int>(json, "predicted_group", -1, context);
+  o.adapted = FieldOr<bool>(json, "adapted", false, context);
   o.adapt_loss_before = FieldOr<double>(json, "adapt_loss_before", 0.0, context);
   o.adapt_loss_after = FieldOr<double>(json, "adapt_loss_after", 0.0, context);
   o.adapt_rolled_back = FieldOr<bool>(json, "adapt_rolled_back", false, context);
+  o.pseudo_labels = FieldOr<int>(json, "pseudo_labels", 0, context);
+  o.pseudo_labels_correct = FieldOr<int>(json, "pseudo_labels_correct", 0, context);
+  o.adapt_ms = FieldOr<double>(json, "adapt_ms", 0.0, context);
+  if (o.eval_views < 0 || o.correct < 0 || o.correct > o.eval_views ||
+      o.correct_before > o.eval_views) {
+    Fail(ErrorKind::kParse, context, "need 0 <= correct, correct_before <= eval_views");
+  }
   return o;
 }
 
-double UnitResult::accuracy() const {
+namespace {
+
+template <typename Value>
+double Fraction(const std::vector<ObjectOutcome>& objects, Value value) {
   if (objects.empty()) return 0.0;
-  int correct = 0;
-  for (const auto& o : objects) correct += o.rect_correct ? 1 : 0;
-  return static_cast<double>(correct) / static_cast<double>(objects.size());
+  double sum = 0.0;
+  for (const auto& o : objects) sum += value(o);
+  return sum / static_cast<double>(objects.size());
 }
 
+double ViewAccuracy(const std::vector<ObjectOutcome>& objects, bool before, int first = 0) {
+  int views = 0, correct = 0;
+  for (size_t i = static_cast<size_t>(first); i < objects.size(); ++i) {
+    views += objects[i].eval_views;
+    correct += before ? objects[i].correct_before : objects[i].correct;
+  }
+  return views == 0 ? 0.0 : static_cast<double>(correct) / views;
+}
+
+}  // namespace
+
+double UnitResult::accuracy() const { return ViewAccuracy(objects, false); }
+double UnitResult::accuracy_before() const { return ViewAccuracy(objects, true); }
+double UnitResult::transfer() const { return ViewAccuracy(objects, true, 1); }
+
 double UnitResult::success() const {
-  if (objects.empty()) return 0.0;
-  int lifted = 0;
-  for (const auto& o : objects) lifted += o.success ? 1 : 0;
-  return static_cast<double>(lifted) / static_cast<double>(objects.size());
+  return Fraction(objects, [](const ObjectOutcome& o) { return o.success ? 1.0 : 0.0; });
 }
 
 double UnitResult::mean_ee() const {
-  std::vector<double> ee;
-  for (const auto& o : objects) ee.push_back(o.ee);
-  return Mean(ee);
+  return Fraction(objects, [](const ObjectOutcome& o) { return o.ee; });
+}
+double UnitResult::decided() const {
+  return Fraction(objects, [](const ObjectOutcome& o) { return o.decided ? 1.0 : 0.0; });
+}
+double UnitResult::executed_correct() const {
+  return Fraction(objects, [](const ObjectOutcome& o) { return o.rect_correct ? 1.0 : 0.0; });
+}
+double UnitResult::changed() const {
+  return Fraction(objects, [](const ObjectOutcome& o) { return o.top1_changed ? 1.0 : 0.0; });
+}
+double UnitResult::adapted() const {
+  return Fraction(objects, [](const ObjectOutcome& o) { return o.adapted ? 1.0 : 0.0; });
+}
+double UnitResult::pseudo_label_precision() const {
+  int labels = 0, correct = 0;
+  for (const auto& o : objects) {
+    labels += o.pseudo_labels;
+    correct += o.pseudo_labels_correct;
+  }
+  return labels == 0 ? 0.0 : static_cast<double>(correct) / labels;
+}
+double UnitResult::mean_adapt_ms() const {
+  return Fraction(objects, [](const ObjectOutcome& o) { return o.adapt_ms; });
 }
 
 double UnitResult::accuracy_at_visit(int visit) const {
-  int seen = 0, correct = 0;
+  int views = 0, correct = 0;
   for (const auto& o : objects) {
     if (o.visit != visit) continue;
-    ++seen;
-    correct += o.rect_correct ? 1 : 0;
+    views += o.eval_views;
+    correct += o.correct;
   }
-  return seen == 0 ? 0.0 : static_cast<double>(correct) / seen;
+  return views == 0 ? 0.0 : static_cast<double>(correct) / views;
 }
 
 nlohmann::json ToJson(const UnitResult& result) {
@@ -212,6 +283,8 @@ nlohmann::json ToJson(const UnitResult& result) {
           {"version", kResultFormatVersion},
           {"unit", ToJson(result.unit)},
           {"objects", objects},
+          {"source_accuracy_before", result.source_accuracy_before},
+          {"source_accuracy_after", result.source_accuracy_after},
           {"seconds", result.seconds}};
 }
 
@@ -225,6 +298,12 @@ UnitResult UnitResultFromJson(const nlohmann::json& json, const std::string& con
          "unit result format version " + std::to_string(version) + " is newer than this build (" +
              std::to_string(kResultFormatVersion) + ")");
   }
+  if (version < kResultFormatVersion) {
+    Fail(ErrorKind::kUnsupported, context,
+         "unit result format version " + std::to_string(version) +
+             " scored the executed grasp, not the network's top-1 (version " +
+             std::to_string(kResultFormatVersion) + "); run the unit again into a new --out");
+  }
   UnitResult result;
   result.unit = BenchUnitFromJson(Field<nlohmann::json>(json, "unit", context), context + ": unit");
   const auto objects = Field<nlohmann::json>(json, "objects", context);
@@ -233,6 +312,8 @@ UnitResult UnitResultFromJson(const nlohmann::json& json, const std::string& con
     result.objects.push_back(
         ObjectOutcomeFromJson(objects[i], context + ": objects[" + std::to_string(i) + "]"));
   }
+  result.source_accuracy_before = FieldOr<double>(json, "source_accuracy_before", -1.0, context);
+  result.source_accuracy_after = FieldOr<double>(json, "source_accuracy_after", -1.0, context);
   result.seconds = FieldOr<double>(json, "seconds", 0.0, context);
   return result;
 }
@@ -323,14 +404,35 @@ std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
     row.value = members.front()->unit.value;
     row.seeds = static_cast<int>(members.size());
     row.objects = static_cast<int>(members.front()->objects.size());
-    std::vector<double> accuracy, success, ee, first, second;
+    std::vector<double> accuracy, success, ee, first, second, decided, executed, before, transfer,
+        changed, adapted, precision, adapt_ms, source_before, source_after;
     for (const UnitResult* m : members) {
       accuracy.push_back(m->accuracy());
       success.push_back(m->success());
       ee.push_back(m->mean_ee());
       first.push_back(m->accuracy_at_visit(1));
       second.push_back(m->accuracy_at_visit(2));
+      decided.push_back(m->decided());
+      executed.push_back(m->executed_correct());
+      before.push_back(m->accuracy_before());
+      transfer.push_back(m->transfer());
+      changed.push_back(m->changed());
+      adapted.push_back(m->adapted());
+      precision.push_back(m->pseudo_label_precision());
+      adapt_ms.push_back(m->mean_adapt_ms());
+      if (m->source_accuracy_before >= 0) source_before.push_back(m->source_accuracy_before);
+      if (m->source_accuracy_after >= 0) source_after.push_back(m->source_accuracy_after);
     }
+    row.decided_mean = Mean(decided);
+    row.executed_correct_mean = Mean(executed);
+    row.before_mean = Mean(before);
+    row.transfer_mean = Mean(transfer);
+    row.changed_mean = Mean(changed);
+    row.adapted_mean = Mean(adapted);
+    row.precision_mean = Mean(precision);
+    row.adapt_ms_mean = Mean(adapt_ms);
+    if (!source_before.empty()) row.source_before_mean = Mean(source_before);
+    if (!source_after.empty()) row.source_after_mean = Mean(source_after);
     row.accuracy_mean = Mean(accuracy);
     row.accuracy_std = StdDev(accuracy);
     row.success_mean = Mean(success);
@@ -341,7 +443,8 @@ std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
     for (const UnitResult* m : members) {
       for (const auto& o : m->objects) {
         if (o.visit != 1) continue;
-        object_correct[o.object].push_back(o.rect_correct ? 1.0 : 0.0);
+        object_correct[o.object].push_back(
+            o.eval_views > 0 ? static_cast<double>(o.correct) / o.eval_views : 0.0);
         object_ee[o.object].push_back(o.ee);
       }
     }
@@ -359,13 +462,17 @@ std::string UnitsCsv(const std::vector<UnitResult>& results) {
   for (const auto& r : results) sorted.push_back(&r);
   std::sort(sorted.begin(), sorted.end(),
             [](const UnitResult* a, const UnitResult* b) { return a->unit.id() < b->unit.id(); });
-  std::string csv = "kind,setting,method,value,seed,objects,accuracy,success,ee\n";
+  std::string csv =
+      "kind,setting,method,value,seed,objects,accuracy,accuracy_before,decided,ee,"
+      "executed_correct,success,top1_changed,source_accuracy_after\n";
   for (const UnitResult* r : sorted) {
     const auto& u = r->unit;
     csv += std::string(ToString(u.kind)) + "," + ToString(u.setting) + "," + ToString(u.method) +
            "," + u.value + "," + std::to_string(u.seed) + "," + std::to_string(r->objects.size()) +
-           "," + Fixed(r->accuracy()) + "," + Fixed(r->success()) + "," + Fixed(r->mean_ee()) +
-           "\n";
+           "," + Fixed(r->accuracy()) + "," + Fixed(r->accuracy_before()) + "," +
+           Fixed(r->decided()) + "," + Fixed(r->mean_ee()) + "," + Fixed(r->executed_correct()) +
+           "," + Fixed(r->success()) + "," + Fixed(r->changed()) + "," +
+           Fixed(r->source_accuracy_after) + "\n";
   }
   return csv;
 }
@@ -376,16 +483,22 @@ std::string ObjectsCsv(const std::vector<UnitResult>& results) {
   std::sort(sorted.begin(), sorted.end(),
             [](const UnitResult* a, const UnitResult* b) { return a->unit.id() < b->unit.id(); });
   std::string csv =
-      "unit,object,category,visit,rect_correct,success,decided,steps,ee,retrieval,similarity,"
-      "predicted_group,adapt_loss_before,adapt_loss_after,adapt_rolled_back\n";
+      "unit,object,category,visit,eval_views,correct,correct_before,top1_changed,truth_rectangles,"
+      "rect_correct,success,decided,steps,ee,retrieval,similarity,predicted_group,adapted,"
+      "adapt_loss_before,adapt_loss_after,adapt_rolled_back,pseudo_labels,pseudo_labels_correct\n";
   for (const UnitResult* r : sorted) {
     for (const auto& o : r->objects) {
       csv += r->unit.id() + "," + o.object + "," + o.category + "," + std::to_string(o.visit) +
-             "," + (o.rect_correct ? "1" : "0") + "," + (o.success ? "1" : "0") + "," +
+             "," + std::to_string(o.eval_views) + "," + std::to_string(o.correct) + "," +
+             std::to_string(o.correct_before) + "," + (o.top1_changed ? "1" : "0") + "," +
+             std::to_string(o.truth_rectangles) + "," + (o.rect_correct ? "1" : "0") + "," +
+             (o.success ? "1" : "0") + "," +
              (o.decided ? "1" : "0") + "," + std::to_string(o.steps) + "," + Fixed(o.ee) + "," +
              o.retrieval + "," + Fixed(o.similarity) + "," + std::to_string(o.predicted_group) +
-             "," + Fixed(o.adapt_loss_before, 6) + "," + Fixed(o.adapt_loss_after, 6) + "," +
-             (o.adapt_rolled_back ? "1" : "0") + "\n";
+             "," + (o.adapted ? "1" : "0") + "," + Fixed(o.adapt_loss_before, 6) + "," +
+             Fixed(o.adapt_loss_after, 6) + "," + (o.adapt_rolled_back ? "1" : "0") + "," +
+             std::to_string(o.pseudo_labels) + "," + std::to_string(o.pseudo_labels_correct) +
+             "\n";
     }
   }
   return csv;
@@ -394,12 +507,14 @@ std::string ObjectsCsv(const std::vector<UnitResult>& results) {
 std::string SummaryCsv(const std::vector<SummaryRow>& rows) {
   std::string csv =
       "kind,setting,method,value,seeds,objects,accuracy_mean,accuracy_std,success_mean,"
-      "success_std,ee_mean,ee_std,first_visit_accuracy,second_visit_accuracy\n";
+      "success_std,ee_mean,ee_std,decided_mean,executed_correct_mean,first_visit_accuracy,"
+      "second_visit_accuracy\n";
   for (const auto& r : rows) {
     csv += std::string(ToString(r.kind)) + "," + ToString(r.setting) + "," + ToString(r.method) +
            "," + r.value + "," + std::to_string(r.seeds) + "," + std::to_string(r.objects) + "," +
            Fixed(r.accuracy_mean) + "," + Fixed(r.accuracy_std) + "," + Fixed(r.success_mean) +
            "," + Fixed(r.success_std) + "," + Fixed(r.ee_mean) + "," + Fixed(r.ee_std) + "," +
+           Fixed(r.decided_mean) + "," + Fixed(r.executed_correct_mean) + "," +
            Fixed(r.first_visit_accuracy) + "," + Fixed(r.second_visit_accuracy) + "\n";
   }
   return csv;
@@ -442,8 +557,9 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
     if (r.kind != ExperimentKind::kTable) continue;
     if (!header) {
       md +=
-          "| setting | method | accuracy | Δ vs baseline | grasp success | paper accuracy | "
-          "objects x seeds |\n|---|---|---|---|---|---|---|\n";
+          "| setting | method | accuracy (top-1) | Δ vs baseline | decided | EE | executed grasp "
+          "correct | grasp success | paper accuracy | objects x seeds |\n"
+          "|---|---|---|---|---|---|---|---|---|---|\n";
       header = true;
     }
     const auto paper = PaperAccuracy(r.setting, r.method);
@@ -453,11 +569,65 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
       delta = std::string(r.accuracy_mean >= base->second ? "+" : "");
       delta.append(Fixed(100.0 * (r.accuracy_mean - base->second), 2)).append(" pt");
     }
-    md += std::string("| ") + ToString(r.setting) + " | " + ToString(r.method) + " | " +
+    md += std::string("| ") + ToString(r.setting) + " | " + Label(r.method) + " | " +
           MeanStd(r.accuracy_mean, r.accuracy_std, r.seeds, true) + " | " + delta + " | " +
+          Percent(r.decided_mean) + " | " + Fixed(r.ee_mean, 3) + " | " +
+          Percent(r.executed_correct_mean) + " | " +
           MeanStd(r.success_mean, r.success_std, r.seeds, true) + " | " +
           (paper ? Percent(*paper) : std::string("—")) + " | " + std::to_string(r.objects) + " x " +
           std::to_string(r.seeds) + " |\n";
+  }
+  // What the adaptation did, per ETA row of the main tables.
+  header = false;
+  for (const auto& r : rows) {
+    const bool eta = r.method == Method::kEtaSingle || r.method == Method::kEtaMulti ||
+                     r.method == Method::kEtaOracle;
+    if (r.kind != ExperimentKind::kTable || !eta) continue;
+    if (!header) {
+      md += "\n| setting | method | top-1 before adapting | after | top-1 changed | adapted | "
+            "pseudo-label precision |\n|---|---|---|---|---|---|---|\n";
+      header = true;
+    }
+    md += std::string("| ") + ToString(r.setting) + " | " + Label(r.method) + " | " +
+          Percent(r.before_mean) + " | " + Percent(r.accuracy_mean) + " | " +
+          Percent(r.changed_mean) + " | " + Percent(r.adapted_mean) + " | " +
+          Percent(r.precision_mean) + " |\n";
+  }
+  // Width-rule ablation.
+  header = false;
+  for (const auto& r : rows) {
+    if (r.kind != ExperimentKind::kWidth) continue;
+    if (!header) {
+      md += std::string(md.empty() ? "" : "\n") +
+            "| setting | width rule | accuracy | decided | EE | executed grasp correct | grasp "
+            "success |\n|---|---|---|---|---|---|---|\n";
+      header = true;
+    }
+    md += std::string("| ") + ToString(r.setting) + " | " + r.value + " | " +
+          MeanStd(r.accuracy_mean, r.accuracy_std, r.seeds, true) + " | " +
+          Percent(r.decided_mean) + " | " + MeanStd(r.ee_mean, r.ee_std, r.seeds, false) + " | " +
+          Percent(r.executed_correct_mean) + " | " +
+          MeanStd(r.success_mean, r.success_std, r.seeds, true) + " |\n";
+  }
+  // Adaptation sweep (validation objects): own views right after adapting, the next objects
+  // before theirs (transfer), forgetting on the source split, how often the top-1 moved.
+  header = false;
+  for (const auto& r : rows) {
+    if (r.kind != ExperimentKind::kAdaptation) continue;
+    if (!header) {
+      md += std::string(md.empty() ? "" : "\n") +
+            "| setting | method | configuration | own views after adapting | next objects | top-1 "
+            "changed | adapted | source split before → after | ms per object |\n"
+            "|---|---|---|---|---|---|---|---|---|\n";
+      header = true;
+    }
+    const std::string source = r.source_after_mean < 0 ? std::string("—")
+                                                       : Percent(r.source_before_mean) + " → " +
+                                                             Percent(r.source_after_mean);
+    md += std::string("| ") + ToString(r.setting) + " | " + Label(r.method) + " | " + r.value +
+          " | " + MeanStd(r.accuracy_mean, r.accuracy_std, r.seeds, true) + " | " +
+          Percent(r.transfer_mean) + " | " + Percent(r.changed_mean) + " | " +
+          Percent(r.adapted_mean) + " | " + source + " | " + Fixed(r.adapt_ms_mean, 0) + " |\n";
   }
   // Strategy ablation: all objects, and the paper's four (accuracy / EE), when in the run.
   header = false;
@@ -511,7 +681,7 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
             "| setting | method | first visit | second visit |\n|---|---|---|---|\n";
       header = true;
     }
-    md += std::string("| ") + ToString(r.setting) + " | " + ToString(r.method) + " | " +
+    md += std::string("| ") + ToString(r.setting) + " | " + Label(r.method) + " | " +
           Percent(r.first_visit_accuracy) + " | " + Percent(r.second_visit_accuracy) + " |\n";
   }
   return md;

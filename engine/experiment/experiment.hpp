@@ -15,14 +15,16 @@
 namespace eta {
 
 // What a unit measures: the main tables or one of the paper's ablations.
-enum class ExperimentKind { kTable, kStrategies, kEpsilon, kRevisit };
+enum class ExperimentKind { kTable, kStrategies, kEpsilon, kRevisit, kWidth, kAdaptation };
 // Which network the method starts from (docs/method.md, "Domains").
 enum class DomainSetting { kCrossDomain, kSameDomain };
-// The paper's rows, in its column order.
-enum class Method { kBaseline, kFinetuneGt, kEtaSingle, kEtaMulti };
+// The paper's rows, in its column order, then the oracle diagnostic (docs/method.md §7: ETA with
+// each used view's ground truth as its labels; it bounds the adaptation, it is not a method).
+enum class Method { kBaseline, kFinetuneGt, kEtaSingle, kEtaMulti, kEtaOracle };
 
-// "table" | "strategies" | "epsilon" | "revisit"; "cross-domain" | "same-domain"; "baseline" |
-// "finetune-gt" | "eta-single" | "eta-multi". The parsers throw Error(kInvalid) naming `what`.
+// "table" | "strategies" | "epsilon" | "revisit" | "width" | "adaptation"; "cross-domain" |
+// "same-domain"; "baseline" | "finetune-gt" | "eta-single" | "eta-multi" | "eta-oracle". The
+// parsers throw Error(kInvalid) naming `what`. Label() adds "(diagnostic)" to the oracle.
 const char* ToString(ExperimentKind kind);
 const char* ToString(DomainSetting setting);
 const char* ToString(Method method);
@@ -31,6 +33,7 @@ DomainSetting ParseDomainSetting(const std::string& text, const std::string& wha
 Method ParseMethod(const std::string& text, const std::string& what);
 // The methods of the main tables, in the paper's column order.
 const std::vector<Method>& TableMethods();
+std::string Label(Method method);
 
 struct BenchUnit {
   ExperimentKind kind = ExperimentKind::kTable;
@@ -39,6 +42,7 @@ struct BenchUnit {
   std::string value;  // ablation value ("SE", "4", ...); empty for tables
   uint64_t seed = 0;
   int objects = 27;  // the first N objects of the target sequence
+  bool validation = false;  // the validation objects (source set, target environment) instead
 
   // A file-name-safe identifier, unique within a run: kind_setting_method[_value]_sN.
   std::string id() const;
@@ -48,12 +52,18 @@ nlohmann::json ToJson(const BenchUnit& unit);
 BenchUnit BenchUnitFromJson(const nlohmann::json& json, const std::string& context);
 
 // One object of one unit's sequence. `visit` counts how often the sequence has shown this object
-// (the revisit ablation shows each object twice).
+// (the revisit ablation shows each object twice). Accuracy (docs/method.md §8) is the method's own
+// network's top-1 on the object's evaluation views; the robot-level figures sit beside it.
 struct ObjectOutcome {
   std::string object;
   std::string category;
   int visit = 1;
-  bool rect_correct = false;  // the executed/selected grasp against simulated ground truth
+  int eval_views = 0;      // evaluation views scored (1 for t1)
+  int correct = 0;         // ... whose top-1 matched the truth (ETA: right after its adaptation)
+  int correct_before = 0;  // ETA: the same network before this object's adaptation
+  bool top1_changed = false;  // ETA: the adaptation moved some evaluation view's top-1
+  int truth_rectangles = 0;   // ground-truth rectangles in the first evaluation view
+  bool rect_correct = false;  // the executed grasp against the truth of its view (undecided: no)
   bool success = false;       // the grasp lifted the object in Bullet
   bool decided = false;       // a view reached S >= epsilon (always true for first-view methods)
   int steps = 0;              // SG: exploration steps until the grasp decision
@@ -61,8 +71,11 @@ struct ObjectOutcome {
   std::string retrieval;      // "new", "matched", or "" when the method has no knowledge module
   double similarity = 0.0;
   int predicted_group = -1;
+  bool adapted = false;  // an update was made and kept
   double adapt_loss_before = 0.0, adapt_loss_after = 0.0;
   bool adapt_rolled_back = false;
+  int pseudo_labels = 0, pseudo_labels_correct = 0;
+  double adapt_ms = 0.0;  // reported in the adaptation sweep only, never in the CSV
 };
 
 nlohmann::json ToJson(const ObjectOutcome& outcome);
@@ -71,11 +84,24 @@ ObjectOutcome ObjectOutcomeFromJson(const nlohmann::json& json, const std::strin
 struct UnitResult {
   BenchUnit unit;
   std::vector<ObjectOutcome> objects;
+  // Top-1 accuracy on held-out source-domain views before / after the whole sequence (forgetting;
+  // the adaptation sweep), < 0 when not measured.
+  double source_accuracy_before = -1.0, source_accuracy_after = -1.0;
   double seconds = 0.0;  // wall time; reported, never part of the CSV
 
-  double accuracy() const;  // correct objects / objects (first visits and second visits alike)
+  double accuracy() const;  // correct evaluation views / views (all visits alike)
+  double accuracy_before() const;
+  // The accuracy before adapting on the objects after the first: what the earlier adaptations
+  // left for the next objects (transfer).
+  double transfer() const;
   double success() const;
   double mean_ee() const;
+  double decided() const;
+  double executed_correct() const;  // executed grasp rectangles correct / objects
+  double changed() const;           // objects whose top-1 changed / objects
+  double adapted() const;           // objects with a kept update / objects
+  double pseudo_label_precision() const;  // correct pseudo-labels / pseudo-labels (0 when none)
+  double mean_adapt_ms() const;
   // Accuracy over the objects with `visit` == v (revisit ablation).
   double accuracy_at_visit(int visit) const;
 };
@@ -102,6 +128,10 @@ struct SummaryRow {
   double accuracy_mean = 0, accuracy_std = 0;
   double success_mean = 0, success_std = 0;
   double ee_mean = 0, ee_std = 0;
+  double decided_mean = 0, executed_correct_mean = 0;
+  double before_mean = 0, transfer_mean = 0, changed_mean = 0, adapted_mean = 0;
+  double precision_mean = 0, adapt_ms_mean = 0;
+  double source_before_mean = -1, source_after_mean = -1;
   double first_visit_accuracy = 0, second_visit_accuracy = 0;  // revisit only
   // Per object (first visits), means over seeds: the strategy ablation reports the paper's four.
   std::map<std::string, double> object_accuracy, object_ee;

@@ -77,6 +77,7 @@ std::vector<BenchUnit> ExpandUnits(const UnitRequest& request) {
           unit.value = value;
           unit.seed = seed;
           unit.objects = request.objects;
+          unit.validation = request.validation;
           units.push_back(unit);
         }
       }
@@ -107,11 +108,44 @@ UnitRequest AblationRequest(const std::string& kind, const std::optional<std::st
       request.settings = ParseSettingList(settings.value_or("both"));
       request.methods = {Method::kEtaSingle, Method::kEtaMulti};
       break;
+    case ExperimentKind::kWidth:
+      request.settings = ParseSettingList(settings.value_or("cross-domain"));
+      request.methods = {Method::kEtaMulti};
+      request.values = {"ggcnn", "opening", "gripper"};
+      break;
+    case ExperimentKind::kAdaptation:
+      // On validation objects only (docs/method.md §7): the defaults are chosen here.
+      request.settings = ParseSettingList(settings.value_or("cross-domain"));
+      request.methods = {Method::kEtaMulti, Method::kEtaOracle};
+      request.values = DefaultAdaptationSweep();
+      request.validation = true;
+      break;
     case ExperimentKind::kTable:
-      Fail(ErrorKind::kInvalid, "--kind", "expected strategies, epsilon or revisit; got 'table'");
+      Fail(ErrorKind::kInvalid, "--kind",
+           "expected strategies, epsilon, revisit, width or adaptation; got 'table'");
   }
   if (values) request.values = SplitList(*values);
   return request;
+}
+
+const std::vector<std::string>& DefaultAdaptationSweep() {
+  // trainable/lr/steps/replay/labels/guard/negatives; the first is the default, each other row
+  // changes one thing; "none" is the frozen network on the same sequence.
+  static const std::vector<std::string> values = {
+      "none",
+      "decoder/1e-3/10/2/10/0.1/off-object",
+      "heads/1e-3/10/2/10/0.1/off-object",
+      "all/3e-4/10/2/10/0.1/off-object",
+      "biases/1e-3/10/2/10/0.1/off-object",
+      "decoder/3e-3/10/2/10/0.1/off-object",
+      "decoder/1e-3/30/2/10/0.1/off-object",
+      "decoder/1e-3/10/0/10/-1/off-object",
+      "decoder/1e-3/10/8/10/0.1/off-object",
+      "decoder/1e-3/10/2/1/0.1/off-object",
+      "decoder/1e-3/10/2/10/-1/off-object",
+      "decoder/1e-3/10/2/10/0.1/everywhere",
+  };
+  return values;
 }
 
 Shard ParseShard(const std::string& text) {
@@ -162,7 +196,9 @@ std::vector<UnitResult> RunUnits(const std::vector<BenchUnit>& units, const Shar
 namespace {
 
 std::string Label(const SummaryRow& row) {
-  return row.value.empty() ? ToString(row.method) : row.value;
+  if (row.value.empty()) return Label(row.method);
+  if (row.kind == ExperimentKind::kAdaptation) return std::string(ToString(row.method)) + " " + row.value;
+  return row.value;
 }
 
 void PlotMainTable(const std::vector<SummaryRow>& rows, const fs::path& out) {
@@ -275,9 +311,12 @@ std::string JsonSummaryLine(const std::vector<UnitResult>& results) {
     const std::string key = r.kind == ExperimentKind::kTable
                                 ? std::string(ToString(r.setting))
                                 : std::string(ToString(r.kind)) + ":" + ToString(r.setting);
-    json[key][Label(r)] = {{"accuracy", std::round(r.accuracy_mean * 1e4) / 1e4},
-                           {"success", std::round(r.success_mean * 1e4) / 1e4},
-                           {"ee", std::round(r.ee_mean * 1e4) / 1e4},
+    const auto round4 = [](double v) { return std::round(v * 1e4) / 1e4; };
+    json[key][Label(r)] = {{"accuracy", round4(r.accuracy_mean)},
+                           {"accuracy_std", round4(r.accuracy_std)},
+                           {"success", round4(r.success_mean)},
+                           {"decided", round4(r.decided_mean)},
+                           {"ee", round4(r.ee_mean)},
                            {"seeds", r.seeds}};
     if (r.kind == ExperimentKind::kRevisit) {
       json[key][Label(r)]["first_visit"] = r.first_visit_accuracy;

@@ -26,12 +26,16 @@ struct UnitRequest {
   std::vector<Method> methods;      // table: the methods; ablations: the method they run
   std::vector<std::string> values;  // ablations: the values swept; empty for tables
   int objects = 27;
+  bool validation = false;  // validation objects (the adaptation sweep) instead of the test ones
 };
 std::vector<BenchUnit> ExpandUnits(const UnitRequest& request);
 
 // The units of `eta bench ablation --kind K`: strategies (eta-multi x SE,RV,RO,SO,KR; default
 // cross-domain), epsilon (eta-multi x 3,4,5; both settings), revisit (eta-single and eta-multi,
-// each object twice; both settings). `settings` / `values` override the defaults.
+// each object twice; both settings), width (eta-multi x ggcnn,opening,gripper; cross-domain),
+// adaptation (eta-multi and eta-oracle x DefaultAdaptationSweep() on validation objects;
+// cross-domain). `settings` / `values` override the defaults.
+const std::vector<std::string>& DefaultAdaptationSweep();
 UnitRequest AblationRequest(const std::string& kind, const std::optional<std::string>& settings,
                             const std::vector<uint64_t>& seeds, int objects,
                             const std::optional<std::string>& values);

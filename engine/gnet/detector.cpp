@@ -18,7 +18,8 @@ GraspDetector GraspDetector::Load(const std::filesystem::path& weights, PeakSett
 }
 
 Detection GraspDetector::Detect(const cv::Mat& depth, std::optional<cv::Point> crop_origin,
-                                const cv::Mat& rgb, int top_n) {
+                                const cv::Mat& rgb, int top_n,
+                                const std::optional<PeakSettings>& peaks) {
   if (top_n < 1) Fail(ErrorKind::kInvalid, "GraspDetector", "top_n must be >= 1");
   if (depth.empty() || depth.type() != CV_32FC1) {
     Fail(ErrorKind::kInvalid, "GraspDetector depth",
@@ -31,14 +32,15 @@ Detection GraspDetector::Detect(const cv::Mat& depth, std::optional<cv::Point> c
       PrepareGnetInput(depth, detection.crop_origin, channels == 4 ? rgb : cv::Mat(), channels);
   detection.raw = network_.Forward(detection.input);
   detection.maps = PostProcessMaps(detection.raw);
-  detection.grasps = DetectGrasps(detection.maps, top_n, detection.crop_origin, peaks_);
+  detection.grasps = DetectGrasps(detection.maps, top_n, detection.crop_origin, peaks.value_or(peaks_));
   return detection;
 }
 
 std::vector<ImageGrasp> GraspDetector::Predict(const cv::Mat& depth,
                                                std::optional<cv::Point> crop_origin,
-                                               const cv::Mat& rgb, int top_n) {
-  return Detect(depth, crop_origin, rgb, top_n).grasps;
+                                               const cv::Mat& rgb, int top_n,
+                                               const std::optional<PeakSettings>& peaks) {
+  return Detect(depth, crop_origin, rgb, top_n, peaks).grasps;
 }
 
 }  // namespace eta

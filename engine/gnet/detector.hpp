@@ -34,11 +34,15 @@ class GraspDetector {
   // `depth`: CV_32FC1 metres, a full frame (>= 300x300) or a 300x300 crop; NaN/0 = no reading.
   // `crop_origin`: top-left of the 300x300 window; empty = centred. `rgb`: CV_8UC3 RGB of the
   // same size, required by RGB-D networks and ignored by depth-only ones.
+  // `peaks` overrides the detector's peak settings for this call (the loop assesses every local
+  // maximum at a small spacing, docs/method.md §6; `eta predict` keeps the reference ones).
   Detection Detect(const cv::Mat& depth, std::optional<cv::Point> crop_origin = std::nullopt,
-                   const cv::Mat& rgb = cv::Mat(), int top_n = 1);
+                   const cv::Mat& rgb = cv::Mat(), int top_n = 1,
+                   const std::optional<PeakSettings>& peaks = std::nullopt);
   std::vector<ImageGrasp> Predict(const cv::Mat& depth,
                                   std::optional<cv::Point> crop_origin = std::nullopt,
-                                  const cv::Mat& rgb = cv::Mat(), int top_n = 1);
+                                  const cv::Mat& rgb = cv::Mat(), int top_n = 1,
+                                  const std::optional<PeakSettings>& peaks = std::nullopt);
 
   // An independent detector with a copy of the weights (for another thread).
   GraspDetector Clone() const { return GraspDetector(network_.Clone(), peaks_); }

@@ -1,8 +1,10 @@
 #include "engine/gnet/trainer.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <numeric>
 #include <random>
+#include <string_view>
 
 #include "engine/core/error.hpp"
 #include "engine/gnet/torch_network.hpp"
@@ -21,6 +23,8 @@ std::vector<std::string> PrefixesFor(TrainableSet set, GnetArchitecture architec
       return {""};
     case TrainableSet::kHeads:
       return {"pos_output.", "cos_output.", "sin_output.", "width_output."};
+    case TrainableSet::kBiases:
+      return {""};  // every parameter, narrowed to the biases by IsTrainable
     case TrainableSet::kDecoder:
       if (architecture == GnetArchitecture::kGgcnn) {
         return {"convt1.",     "convt2.",     "convt3.",      "pos_output.",
@@ -30,6 +34,39 @@ std::vector<std::string> PrefixesFor(TrainableSet set, GnetArchitecture architec
               "cos_output.",  "sin_output.",  "width_output."};
   }
   return {""};
+}
+
+bool IsTrainable(const std::string& name, const std::vector<std::string>& prefixes,
+                 bool biases_only) {
+  constexpr std::string_view kBias = ".bias";
+  if (biases_only && (name.size() < kBias.size() ||
+                      name.compare(name.size() - kBias.size(), kBias.size(), kBias) != 0)) {
+    return false;
+  }
+  return std::any_of(prefixes.begin(), prefixes.end(),
+                     [&](const std::string& prefix) { return name.rfind(prefix, 0) == 0; });
+}
+
+// The per-pixel loss weights of samples [begin, end), or an undefined tensor when none has any.
+torch::Tensor StackWeights(const std::vector<const TrainingSample*>& batch, size_t begin,
+                           size_t end) {
+  constexpr int kSize = GraspNetwork::kInputSize;
+  bool any = false;
+  for (size_t i = begin; i < end; ++i) any = any || !batch[i]->loss_weight.empty();
+  if (!any) return {};
+  torch::Tensor out = torch::ones({static_cast<int64_t>(end - begin), kSize, kSize});
+  float* data = out.data_ptr<float>();
+  for (size_t i = begin; i < end; ++i) {
+    const cv::Mat& w = batch[i]->loss_weight;
+    if (w.empty()) continue;
+    if (w.rows != kSize || w.cols != kSize || w.type() != CV_32FC1 || !cv::checkRange(w)) {
+      Fail(ErrorKind::kInvalid, "training sample " + std::to_string(i),
+           "loss weight must be a finite 300x300 CV_32FC1 map");
+    }
+    float* dst = data + (i - begin) * kSize * kSize;
+    for (int r = 0; r < kSize; ++r) std::memcpy(dst + r * kSize, w.ptr<float>(r), kSize * 4);
+  }
+  return out;
 }
 
 torch::Tensor Stack(const std::vector<const TrainingSample*>& batch, size_t begin, size_t end,
@@ -66,12 +103,20 @@ torch::Tensor Stack(const std::vector<const TrainingSample*>& batch, size_t begi
   return out;
 }
 
-// Smooth L1 per map (mean over pixels and samples), as the paper's Eq. 1.
+// Smooth L1 per map (mean over pixels and samples), as the paper's Eq. 1; with per-pixel weights
+// the weighted sum over the same count (a weight of 0 removes a pixel, 1 everywhere is Eq. 1).
 std::array<torch::Tensor, 4> MapLosses(const torch::Tensor& prediction,
-                                       const torch::Tensor& target) {
+                                       const torch::Tensor& target, const torch::Tensor& weight) {
   std::array<torch::Tensor, 4> losses;
   for (int64_t k = 0; k < 4; ++k) {
-    losses[k] = torch::smooth_l1_loss(prediction.select(1, k), target.select(1, k));
+    if (!weight.defined()) {
+      losses[k] = torch::smooth_l1_loss(prediction.select(1, k), target.select(1, k));
+    } else {
+      losses[k] = (torch::smooth_l1_loss(prediction.select(1, k), target.select(1, k),
+                                         torch::Reduction::None) *
+                   weight)
+                      .mean();
+    }
   }
   return losses;
 }
@@ -86,6 +131,8 @@ const char* ToString(TrainableSet set) {
       return "decoder";
     case TrainableSet::kHeads:
       return "heads";
+    case TrainableSet::kBiases:
+      return "biases";
   }
   return "all";
 }
@@ -94,8 +141,9 @@ TrainableSet ParseTrainableSet(const std::string& name) {
   if (name == "all") return TrainableSet::kAll;
   if (name == "decoder") return TrainableSet::kDecoder;
   if (name == "heads") return TrainableSet::kHeads;
+  if (name == "biases") return TrainableSet::kBiases;
   Fail(ErrorKind::kInvalid, "trainable parameters",
-       "expected all, decoder or heads, got '" + name + "'");
+       "expected all, decoder, heads or biases, got '" + name + "'");
 }
 
 struct GnetTrainer::Impl {
@@ -122,7 +170,7 @@ struct GnetTrainer::Impl {
       const torch::Tensor x = Stack(batch, begin, end, channels(), false);
       const torch::Tensor y = Stack(batch, begin, end, channels(), true);
       const double share = static_cast<double>(end - begin) / static_cast<double>(n);
-      const auto losses = MapLosses(module().Forward(x), y);
+      const auto losses = MapLosses(module().Forward(x), y, StackWeights(batch, begin, end));
       const torch::Tensor total = (losses[0] + losses[1] + losses[2] + losses[3]) * share;
       if (backward) total.backward();
       terms.total += total.item<double>();
@@ -146,9 +194,8 @@ GnetTrainer::GnetTrainer(GraspNetwork& network, TrainerSettings settings)
       s.trainable_prefixes.empty() ? PrefixesFor(s.trainable, network.info().architecture)
                                    : s.trainable_prefixes;
   for (auto& p : impl_->module().named_parameters()) {
-    const bool train =
-        std::any_of(prefixes.begin(), prefixes.end(),
-                    [&](const std::string& prefix) { return p.key().rfind(prefix, 0) == 0; });
+    const bool train = IsTrainable(p.key(), prefixes,
+                                   s.trainable_prefixes.empty() && s.trainable == TrainableSet::kBiases);
     p.value().set_requires_grad(train);
     if (train) {
       impl_->names.push_back(p.key());

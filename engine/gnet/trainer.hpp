@@ -16,6 +16,10 @@ namespace eta {
 struct TrainingSample {
   std::vector<cv::Mat> input;  // preprocessed planes, as GraspNetwork::Forward takes them
   TargetMaps targets;          // 300x300 CV_32FC1 each (width normalised by 150)
+  // Optional 300x300 CV_32FC1 per-pixel weight of the loss on every map (empty = 1 everywhere):
+  // 0 where the target is unknown, e.g. on the object but off its pseudo-labels (docs/method.md
+  // §7, pseudo-negatives off the object only).
+  cv::Mat loss_weight;
 };
 
 // A sample from one observation, e.g. for test-time adaptation with pseudo-labels: the detector's
@@ -30,9 +34,12 @@ enum class TrainableSet {
   kAll,      // every weight and bias
   kDecoder,  // GG-CNN: convt1..3 + heads; GG-CNN2: features.15/18 + heads
   kHeads,    // the four output heads only
+  kBiases,   // every bias and nothing else: GG-CNN has no batch norm, so this is the small,
+             // per-channel set closest to TENT's BN affine parameters
 };
 const char* ToString(TrainableSet set);
-TrainableSet ParseTrainableSet(const std::string& name);  // "all" | "decoder" | "heads"
+// "all" | "decoder" | "heads" | "biases"
+TrainableSet ParseTrainableSet(const std::string& name);
 
 struct TrainerSettings {
   double learning_rate = 1e-3;  // Adam, PyTorch defaults otherwise (betas 0.9/0.999, eps 1e-8)

@@ -83,7 +83,7 @@ AdaptReport Episode::Adapt(const std::vector<TrainingSample>& replay) {
   AdaptSettings adapt = settings_.adapt;
   adapt.enabled = true;
   adapt.seed = object_.seed;
-  return AdaptOnEpisode(detector_.network(), steps_, replay, adapt);
+  return AdaptOnEpisode(detector_.network(), steps_, replay, adapt, hooks_.relabel);
 }
 
 EpisodeResult Episode::Finish(const std::vector<TrainingSample>& replay) {

@@ -67,6 +67,9 @@ struct EpisodeHooks {
   std::function<void(const StepRecord&)> on_step;
   // After exploring, before GNet adapts: the frozen network can still be evaluated here.
   std::function<void(const std::vector<StepRecord>& steps)> before_adapt;
+  // Replaces the pseudo-labels of the views the method would adapt on (the oracle diagnostic
+  // gives each view its ground-truth rectangles, docs/method.md §7); empty = the method's own.
+  Relabel relabel;
 };
 
 class Episode {

@@ -23,8 +23,22 @@ nlohmann::json ToJson(const LoopSettings& s) {
           {"assess", ToJson(s.assess)},
           {"strategy", std::string(ToString(s.strategy))},
           {"candidates_per_view", s.candidates_per_view},
+          {"candidate_spacing_px", s.candidate_spacing_px},
+          {"candidate_threshold", s.candidate_threshold},
           {"execute_grasp", s.execute_grasp},
           {"seed", s.seed}};
+}
+
+void ValidateCandidateSettings(const LoopSettings& s) {
+  if (s.candidates_per_view < 1 || s.candidates_per_view > 5000) {
+    Fail(ErrorKind::kInvalid, "loop settings: candidates_per_view", "expected 1..5000");
+  }
+  if (s.candidate_spacing_px < 1 || s.candidate_spacing_px > 100) {
+    Fail(ErrorKind::kInvalid, "loop settings: candidate_spacing_px", "expected 1..100 pixels");
+  }
+  if (!(s.candidate_threshold >= 0.0 && s.candidate_threshold < 1.0)) {
+    Fail(ErrorKind::kInvalid, "loop settings: candidate_threshold", "expected a quality in [0, 1)");
+  }
 }
 
 LoopSettings LoopSettingsFromJson(const nlohmann::json& j) {
@@ -37,14 +51,16 @@ LoopSettings LoopSettingsFromJson(const nlohmann::json& j) {
       s.strategy = ParseStartStrategy(j.at("strategy").get<std::string>());
     if (j.contains("candidates_per_view"))
       s.candidates_per_view = j.at("candidates_per_view").get<int>();
+    if (j.contains("candidate_spacing_px"))
+      s.candidate_spacing_px = j.at("candidate_spacing_px").get<int>();
+    if (j.contains("candidate_threshold"))
+      s.candidate_threshold = j.at("candidate_threshold").get<double>();
     if (j.contains("execute_grasp")) s.execute_grasp = j.at("execute_grasp").get<bool>();
     if (j.contains("seed")) s.seed = j.at("seed").get<uint64_t>();
   } catch (const nlohmann::json::exception& e) {
     Fail(ErrorKind::kParse, "loop settings", e.what());
   }
-  if (s.candidates_per_view < 1 || s.candidates_per_view > 100) {
-    Fail(ErrorKind::kInvalid, "loop settings: candidates_per_view", "expected 1..100");
-  }
+  ValidateCandidateSettings(s);
   return s;
 }
 
@@ -118,6 +134,7 @@ ExplorationLoop::ExplorationLoop(Robot& robot, GraspDetector& detector, Segmente
 
 void ExplorationLoop::set_settings(const LoopSettings& settings) {
   settings.viewpoints.Validate();
+  ValidateCandidateSettings(settings);
   settings_ = settings;
   assessor_ = std::make_unique<GraspAssessor>(settings_.assess, reachability_);
 }
@@ -178,8 +195,9 @@ StepRecord ExplorationLoop::ViewStep() {
     record.frame = robot_.camera().Capture();
     auto t2 = Clock::now();
     record.timings.capture_ms = Ms(t1, t2);
+    const PeakSettings peaks{settings_.candidate_spacing_px, settings_.candidate_threshold};
     const std::vector<ImageGrasp> candidates = detector_.Predict(
-        record.frame.depth, std::nullopt, record.frame.rgb, settings_.candidates_per_view);
+        record.frame.depth, std::nullopt, record.frame.rgb, settings_.candidates_per_view, peaks);
     auto t3 = Clock::now();
     record.timings.detect_ms = Ms(t2, t3);
     record.mask = segmenter_.Segment(record.frame);

@@ -24,7 +24,14 @@ struct LoopSettings {
   ViewpointSettings viewpoints;
   AssessSettings assess;
   StartStrategy strategy = StartStrategy::kSequential;
-  int candidates_per_view = 10;  // detector peaks scored per view
+  // Candidates (docs/method.md §6): every local maximum of the smoothed quality map at least
+  // `candidate_spacing_px` apart and above `candidate_threshold`, at most `candidates_per_view`
+  // (best q first). Chosen on validation objects (docs/results.md, "Candidate sweep"): with the
+  // reference spacing of 20 px the peaks on a small object are suppressed by stronger ones on
+  // the textured table beside it.
+  int candidates_per_view = 200;
+  int candidate_spacing_px = 2;
+  double candidate_threshold = 0.2;
   bool execute_grasp = true;     // false: stop at the decision (no physics / no real motion)
   uint64_t seed = 0;
 };
@@ -32,6 +39,8 @@ struct LoopSettings {
 nlohmann::json ToJson(const LoopSettings& settings);
 // Missing keys keep the defaults; bad values throw Error(kParse / kInvalid) naming the key.
 LoopSettings LoopSettingsFromJson(const nlohmann::json& json);
+// Error(kInvalid) naming the field when a candidate setting is out of range.
+void ValidateCandidateSettings(const LoopSettings& settings);
 
 struct StepTimings {
   double move_ms = 0, capture_ms = 0, detect_ms = 0, segment_ms = 0, assess_ms = 0, execute_ms = 0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <system_error>
 
@@ -71,32 +72,108 @@ std::optional<ImageEncoder> LoadEncoderFor(bool use_knowledge, const fs::path& p
   return ImageEncoder::Load(path);
 }
 
-ObjectOutcome FirstViewOutcome(const BenchEnvironment& env, const std::string& object,
-                               uint64_t scenario_seed, GraspDetector& detector) {
+namespace {
+
+fs::path CacheDir(const BenchEnvironment& env) {
+  return env.cache.empty() ? env.out / "cache" : env.cache;
+}
+
+Scenario MakeTargetScenario(const BenchEnvironment& env, const std::string& object,
+                            uint64_t scenario_seed) {
   ScenarioSettings settings;
   settings.domain = Domain::kTarget;
   settings.object = object;
   settings.seed = scenario_seed;
   settings.gripper_max_opening_m = env.loop.assess.embodied.gripper_max_opening_m;
-  Scenario scenario(*env.catalogue, *env.meshes, settings);
+  return Scenario(*env.catalogue, *env.meshes, settings);
+}
+
+// A dataset folder generated once (the marker file "complete" says so; a partial one is redone).
+GraspDataset CachedDataset(const fs::path& folder, const DatasetSettings& settings,
+                           const BenchEnvironment& env, const std::string& label) {
+  std::error_code ec;
+  if (!fs::is_regular_file(folder / "complete", ec)) {
+    fs::remove_all(folder, ec);
+    ProgressBar bar("  " + label, settings.count, env.progress);
+    const auto report = GenerateDataset(*env.catalogue, *env.meshes, settings, folder,
+                                        [&](int done, int) { bar.Update(done); });
+    if (report.written == 0) {
+      Fail(ErrorKind::kRuntime, folder.string(), "no ground-truth sample could be generated");
+    }
+    WriteFileAtomic(folder / "complete", std::to_string(report.written) + " samples\n");
+  }
+  return GraspDataset::Open(folder);
+}
+
+TrainingSample SampleFrom(const DatasetSample& sample, int channels) {
+  std::vector<ImageGrasp> labels;
+  for (const auto& rectangle : sample.rectangles) labels.push_back(FromRectangle(rectangle));
+  return MakeTrainingSample(sample.depth, CentredCropOrigin(sample.depth.size()), sample.rgb,
+                            channels, labels);
+}
+
+// Top-1 accuracy on dataset samples (the reference post-processing, centred crop).
+double DatasetAccuracy(GraspDetector& detector, const std::vector<DatasetSample>& samples) {
+  if (samples.empty()) return 0.0;
+  int correct = 0;
+  for (const auto& sample : samples) {
+    const auto top = detector.Predict(sample.depth, std::nullopt, sample.rgb, 1);
+    if (!top.empty() && MatchGrasp(top.front(), sample.rectangles).correct) ++correct;
+  }
+  return static_cast<double>(correct) / static_cast<double>(samples.size());
+}
+
+double ParseNumber(const std::string& text, const std::string& field, const std::string& all) {
+  try {
+    size_t used = 0;
+    const double value = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(value)) return value;
+  } catch (const std::exception&) {
+  }
+  Fail(ErrorKind::kInvalid, "adaptation configuration '" + all + "'",
+       field + ": expected a number, got '" + text + "'");
+}
+
+}  // namespace
+
+std::vector<std::string> ValidationSequence(const ObjectCatalogue& catalogue, int count) {
+  std::vector<std::string> names;
+  for (const auto& entry : catalogue.InSet(ObjectSet::kSource)) names.push_back(entry.name);
+  if (count < 1 || static_cast<size_t>(count) > names.size()) {
+    Fail(ErrorKind::kInvalid, "--objects",
+         "the catalogue has " + std::to_string(names.size()) +
+             " validation (source-set) objects; asked for " + std::to_string(count));
+  }
+  names.resize(static_cast<size_t>(count));
+  return names;
+}
+
+ObjectOutcome FirstViewOutcome(const BenchEnvironment& env, const std::string& object,
+                               uint64_t scenario_seed, GraspDetector& detector) {
+  Scenario scenario = MakeTargetScenario(env, object, scenario_seed);
   ObjectOutcome outcome;
   outcome.object = object;
   outcome.category = scenario.object().category;
-  const auto truth = ScenarioTruthGrasps(scenario, scenario_seed);
+  const auto truth = ScenarioTruthGrasps(scenario, scenario_seed, env.truth);
   const auto viewpoints = MakeViewpoints(env.loop.viewpoints, scenario.ObjectCentre());
   Robot& robot = scenario.robot();
-  if (viewpoints.empty() || !robot.MoveCameraTo(viewpoints.front().pose).ok) return outcome;
-  const Frame frame = robot.camera().Capture();
-  const auto grasps = detector.Predict(frame.depth, std::nullopt, frame.rgb, 1);
+  const Evaluation evaluation = CaptureEvaluation(robot, viewpoints, truth, env.eval_views);
+  const NetworkScore score = ScoreNetwork(detector, evaluation);
+  outcome.eval_views = score.views;
+  outcome.correct = outcome.correct_before = score.correct;
+  if (evaluation.views.empty()) return outcome;  // no reachable view: wrong, nothing executed
+  outcome.truth_rectangles = static_cast<int>(evaluation.views.front().truth.size());
+  // Robot level: GG-CNN as published executes its top-1 on t1.
   outcome.steps = 1;
-  if (grasps.empty()) return outcome;  // no peak above the threshold: wrong, nothing to execute
+  const ImageGrasp& top = score.top1.front();
+  if (!(top.width > 0.0)) return outcome;  // no peak above the threshold
   outcome.decided = true;
   outcome.ee = 1.0;
-  const auto rectangles = ProjectTruthGrasps(truth, frame.intrinsics, frame.pose);
-  outcome.rect_correct = MatchGrasp(grasps.front(), rectangles).correct;
+  outcome.rect_correct = score.view_correct.front();
+  const Frame& frame = evaluation.views.front().frame;
   const double depth =
-      DepthAtPixel(frame.depth, grasps.front().centre(), env.loop.assess.quality.depth_window_px);
-  const auto camera_grasp = ToCameraGrasp(grasps.front(), depth, frame.intrinsics);
+      DepthAtPixel(frame.depth, top.centre(), env.loop.assess.quality.depth_window_px);
+  const auto camera_grasp = ToCameraGrasp(top, depth, frame.intrinsics);
   if (!camera_grasp) return outcome;
   const WorldGrasp world = CameraGraspInWorld(*camera_grasp, frame.pose);
   if (!robot.GraspReachable(world)) return outcome;
@@ -109,86 +186,203 @@ GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit
   const std::string labels = env.finetune_geometric_labels > 0
                                  ? "_geom" + std::to_string(env.finetune_geometric_labels)
                                  : "_checked";
+  // One network per setting and object count: the training placements do not depend on the seed.
   const std::string name = std::string("finetune-gt_") + ToString(unit.setting) + "_n" +
-                           std::to_string(unit.objects) + "_s" + std::to_string(unit.seed) + labels;
-  const fs::path cache = env.out / "cache";
+                           std::to_string(unit.objects) + labels + "_v" +
+                           std::to_string(env.finetune_views_per_object);
+  const fs::path cache = CacheDir(env);
   const fs::path weights = cache / (name + ".pt");
   std::error_code ec;
   if (fs::is_regular_file(weights, ec)) {
     return GraspDetector::Load(weights, detector.peak_settings());
   }
-  // Annotated target-environment views: the test objects at placements of another seed stream
-  // (dataset seeds never coincide with ObjectScenarioSeed's, which the tests use).
-  const fs::path data = cache / name;
-  if (!fs::is_regular_file(data / "complete", ec)) {
-    fs::remove_all(data, ec);
-    DatasetSettings settings;
-    settings.domain = Domain::kTarget;
-    settings.objects = TargetSequence(*env.catalogue, unit.objects);
-    settings.count = unit.objects * env.finetune_views_per_object;
-    settings.seed = 0x5eed0000ULL + unit.seed;
-    settings.geometric_labels = env.finetune_geometric_labels;
-    ProgressBar bar("  finetune-gt data", settings.count, env.progress);
-    const auto report = GenerateDataset(*env.catalogue, *env.meshes, settings, data,
-                                        [&](int done, int) { bar.Update(done); });
-    if (report.written == 0) {
-      Fail(ErrorKind::kRuntime, data.string(), "no ground-truth sample could be generated");
-    }
-    WriteFileAtomic(data / "complete", std::to_string(report.written) + " samples\n");
-  }
-  const GraspDataset dataset = GraspDataset::Open(data);
+  // Annotated target-environment views of the test objects at placements of other seed streams
+  // (dataset seeds never coincide with ObjectSeed's): training views and held-out placements.
+  DatasetSettings settings;
+  settings.domain = Domain::kTarget;
+  settings.objects = TargetSequence(*env.catalogue, unit.objects);
+  settings.count = unit.objects * env.finetune_views_per_object;
+  settings.seed = 0x5eed0000ULL;
+  settings.geometric_labels = env.finetune_geometric_labels;
+  const GraspDataset train_set = CachedDataset(cache / name, settings, env, "finetune-gt data");
+  settings.count = unit.objects;
+  settings.seed = 0x5eed1000ULL;
+  const GraspDataset heldout_set =
+      CachedDataset(cache / (name + "_heldout"), settings, env, "finetune-gt held-out");
   GraspDetector tuned = detector.Clone();
   const int channels = tuned.network().info().input_channels;
   std::vector<TrainingSample> samples;
-  for (size_t i = 0; i < dataset.size(); ++i) {
-    const DatasetSample sample = dataset.Load(i, channels == 4);
-    std::vector<ImageGrasp> labels;
-    for (const auto& rectangle : sample.rectangles) labels.push_back(FromRectangle(rectangle));
-    samples.push_back(MakeTrainingSample(sample.depth, CentredCropOrigin(sample.depth.size()),
-                                         sample.rgb, channels, labels));
+  std::vector<DatasetSample> train_views, heldout_views;
+  for (size_t i = 0; i < train_set.size(); ++i) {
+    train_views.push_back(train_set.Load(i, channels == 4));
+    samples.push_back(SampleFrom(train_views.back(), channels));
   }
+  for (size_t i = 0; i < heldout_set.size(); ++i)
+    heldout_views.push_back(heldout_set.Load(i, channels == 4));
+
   TrainerSettings trainer_settings;
   trainer_settings.learning_rate = env.finetune_learning_rate;
-  trainer_settings.seed = unit.seed;
+  trainer_settings.seed = 0;
   GnetTrainer trainer(tuned.network(), trainer_settings);
-  ProgressBar bar("  finetune-gt training", env.finetune_steps, env.progress);
-  trainer.Fit(samples, env.finetune_steps, [&](int step, const LossTerms& loss) {
-    char note[64];
-    std::snprintf(note, sizeof(note), "loss %.4f", loss.total);
-    bar.Update(step + 1, note);
-    return true;
-  });
-  auto& info = tuned.network().mutable_info();
-  info.training_data = info.training_data + " + finetune on " + data.string();
-  tuned.network().Save(weights);
-  return tuned;
+  nlohmann::json curve = nlohmann::json::array();
+  const double start = DatasetAccuracy(tuned, heldout_views);
+  curve.push_back({{"steps", 0}, {"heldout_accuracy", start},
+                   {"train_accuracy", DatasetAccuracy(tuned, train_views)}});
+  double best = start;
+  int best_steps = 0, since_best = 0;
+  GraspNetwork best_network = tuned.network().Clone();
+  ProgressBar bar("  finetune-gt training", env.finetune_max_steps, env.progress);
+  for (int steps = 0; steps < env.finetune_max_steps && since_best < env.finetune_patience;) {
+    const int round = std::min(env.finetune_round_steps, env.finetune_max_steps - steps);
+    trainer.Fit(samples, round, [&](int step, const LossTerms& loss) {
+      char note[64];
+      std::snprintf(note, sizeof(note), "loss %.4f, best held-out %.3f", loss.total, best);
+      bar.Update(steps + step + 1, note);
+      return true;
+    });
+    steps += round;
+    const double heldout = DatasetAccuracy(tuned, heldout_views);
+    curve.push_back({{"steps", steps}, {"heldout_accuracy", heldout},
+                     {"train_accuracy", DatasetAccuracy(tuned, train_views)}});
+    if (heldout > best) {
+      best = heldout;
+      best_steps = steps;
+      since_best = 0;
+      best_network = tuned.network().Clone();
+    } else {
+      ++since_best;
+    }
+  }
+  GraspDetector chosen(std::move(best_network), detector.peak_settings());
+  auto& info = chosen.network().mutable_info();
+  info.training_data = info.training_data + " + finetune on " + (cache / name).string() + " (" +
+                       std::to_string(best_steps) + " steps)";
+  WriteFileAtomic(cache / (name + ".curve.json"),
+                  nlohmann::json({{"chosen_steps", best_steps},
+                                  {"heldout_accuracy", best},
+                                  {"train_accuracy", DatasetAccuracy(chosen, train_views)},
+                                  {"curve", curve}})
+                          .dump(1) +
+                      "\n");
+  chosen.network().Save(weights);
+  return chosen;
 }
 
-std::vector<ObjectOutcome> EtaOutcomes(const BenchEnvironment& env, DomainSetting setting,
-                                       uint64_t seed, const std::vector<std::string>& objects,
-                                       AdaptViews views, StartStrategy strategy, double epsilon) {
+SourceSamples LoadSourceSamples(const BenchEnvironment& env, int channels) {
+  DatasetSettings settings;
+  settings.domain = Domain::kSource;
+  settings.count = env.source_replay_samples + env.source_split_samples;
+  settings.seed = 0x50c0000ULL;
+  settings.geometric_labels = env.finetune_geometric_labels > 0 ? env.finetune_geometric_labels : 80;
+  const fs::path folder =
+      CacheDir(env) / ("source_samples_" + std::to_string(settings.count) + "_geom" +
+                       std::to_string(settings.geometric_labels));
+  const GraspDataset dataset = CachedDataset(folder, settings, env, "source samples");
+  SourceSamples out;
+  for (size_t i = 0; i < dataset.size(); ++i) {
+    DatasetSample sample = dataset.Load(i, true);
+    if (static_cast<int>(i) < env.source_replay_samples) {
+      out.replay.push_back(SampleFrom(sample, channels));
+    } else {
+      Frame frame;
+      frame.depth = sample.depth;
+      frame.rgb = sample.rgb;
+      out.split_frames.push_back(frame);
+      out.split_truth.push_back(sample.rectangles);
+    }
+  }
+  return out;
+}
+
+double SourceSplitAccuracy(GraspDetector& detector, const SourceSamples& samples) {
+  if (samples.split_frames.empty()) return 0.0;
+  int correct = 0;
+  for (size_t i = 0; i < samples.split_frames.size(); ++i) {
+    const Frame& frame = samples.split_frames[i];
+    const auto top = detector.Predict(frame.depth, std::nullopt, frame.rgb, 1);
+    if (!top.empty() && MatchGrasp(top.front(), samples.split_truth[i]).correct) ++correct;
+  }
+  return static_cast<double>(correct) / static_cast<double>(samples.split_frames.size());
+}
+
+AdaptSettings ParseAdaptConfiguration(const std::string& text, const AdaptSettings& base) {
+  AdaptSettings adapt = base;
+  if (text == "none") {
+    adapt.enabled = false;
+    return adapt;
+  }
+  std::vector<std::string> fields;
+  size_t start = 0;
+  while (true) {
+    const size_t slash = text.find('/', start);
+    fields.push_back(text.substr(start, slash == std::string::npos ? std::string::npos
+                                                                    : slash - start));
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  if (fields.size() != 7) {
+    Fail(ErrorKind::kInvalid, "adaptation configuration '" + text + "'",
+         "expected none or trainable/lr/steps/replay/labels/guard/negatives (7 fields), got " +
+             std::to_string(fields.size()));
+  }
+  adapt.enabled = true;
+  adapt.trainable = ParseTrainableSet(fields[0]);
+  adapt.learning_rate = ParseNumber(fields[1], "learning rate", text);
+  adapt.steps = static_cast<int>(ParseNumber(fields[2], "steps", text));
+  adapt.replay_samples = static_cast<int>(ParseNumber(fields[3], "replay", text));
+  adapt.max_labels_per_view = static_cast<int>(ParseNumber(fields[4], "labels", text));
+  adapt.source_guard_tolerance = ParseNumber(fields[5], "guard", text);
+  adapt.negatives = ParsePseudoNegatives(fields[6]);
+  if (!(adapt.learning_rate > 0) || adapt.steps < 1 || adapt.replay_samples < 0 ||
+      adapt.max_labels_per_view < 1) {
+    Fail(ErrorKind::kInvalid, "adaptation configuration '" + text + "'",
+         "need lr > 0, steps >= 1, replay >= 0, labels >= 1");
+  }
+  return adapt;
+}
+
+UnitResult EtaOutcomes(const BenchEnvironment& env, DomainSetting setting, uint64_t seed,
+                       const std::vector<std::string>& objects, const EtaRun& run) {
   ContinualSettings settings;
   settings.domain = Domain::kTarget;
   settings.seed = seed;
-  settings.loop = env.loop;
-  if (epsilon >= 0) settings.loop.assess.quality.epsilon = epsilon;
-  settings.use_knowledge = strategy == StartStrategy::kKnowledge;
-  if (!settings.use_knowledge) settings.loop.strategy = strategy;
-  settings.adapt.views = views;
+  settings.loop = run.loop;
+  settings.use_knowledge = run.strategy == StartStrategy::kKnowledge;
+  if (!settings.use_knowledge) settings.loop.strategy = run.strategy;
+  settings.adapt = run.adapt;
+  settings.adapt.views = run.method == Method::kEtaSingle ? AdaptViews::kSingle : AdaptViews::kMulti;
   settings.adapt.seed = seed;
-  settings.gripper_max_opening_m = env.loop.assess.embodied.gripper_max_opening_m;
+  settings.oracle = run.method == Method::kEtaOracle;
+  settings.eval_views = env.eval_views;
+  settings.truth = env.truth;
+  settings.gripper_max_opening_m = run.loop.assess.embodied.gripper_max_opening_m;
   ContinualRunner runner(*env.catalogue, *env.meshes,
                          GraspDetector::Load(PretrainedWeights(env, setting)),
                          LoadEncoderFor(settings.use_knowledge, env.encoder_weights), settings);
-  ProgressBar bar(std::string("  eta ") + ToString(views) + " " + std::string(ToString(strategy)),
+  UnitResult result;
+  std::optional<SourceSamples> source;
+  const bool replays = settings.adapt.enabled && (settings.adapt.replay_samples > 0 ||
+                                                  settings.adapt.source_guard_tolerance >= 0);
+  if (replays || run.measure_forgetting) {
+    source = LoadSourceSamples(env, runner.detector().network().info().input_channels);
+    if (replays) runner.SetReplaySamples(source->replay);
+    if (run.measure_forgetting)
+      result.source_accuracy_before = SourceSplitAccuracy(runner.detector(), *source);
+  }
+  ProgressBar bar(std::string("  ") + ToString(run.method) + " " +
+                      std::string(ToString(run.strategy)),
                   static_cast<int>(objects.size()), env.progress);
-  std::vector<ObjectOutcome> outcomes;
   std::map<std::string, int> visits;
   runner.Run(objects, [&](const ObjectEpisode& r) {
     ObjectOutcome o;
     o.object = r.object;
     o.category = r.category;
     o.visit = ++visits[r.object];
+    o.eval_views = r.after.views;
+    o.correct = r.after.correct;
+    o.correct_before = r.before.correct;
+    o.top1_changed = r.top1_changed;
+    o.truth_rectangles = r.truth_rectangles_t1;
     o.rect_correct = r.rect_correct;
     o.success = r.summary.grasp_success;
     o.decided = r.summary.decided_grasp;
@@ -199,21 +393,27 @@ std::vector<ObjectOutcome> EtaOutcomes(const BenchEnvironment& env, DomainSettin
       o.similarity = r.retrieval.similarity;
       o.predicted_group = r.retrieval.predicted_group;
     }
+    o.adapted = r.adapt.attempted && !r.adapt.rolled_back;
     o.adapt_loss_before = r.adapt.loss_before;
     o.adapt_loss_after = r.adapt.loss_after;
     o.adapt_rolled_back = r.adapt.rolled_back;
-    outcomes.push_back(o);
-    bar.Update(static_cast<int>(outcomes.size()), r.object);
+    o.pseudo_labels = r.pseudo_labels;
+    o.pseudo_labels_correct = r.pseudo_labels_correct;
+    o.adapt_ms = r.adapt.ms;
+    result.objects.push_back(o);
+    bar.Update(static_cast<int>(result.objects.size()), r.object);
   });
-  return outcomes;
+  if (run.measure_forgetting)
+    result.source_accuracy_after = SourceSplitAccuracy(runner.detector(), *source);
+  return result;
 }
 
 UnitResult RunUnit(const BenchEnvironment& env, const BenchUnit& unit, int number, int total) {
   const auto start = std::chrono::steady_clock::now();
-  const auto objects = TargetSequence(*env.catalogue, unit.objects);
+  const auto objects = unit.validation ? ValidationSequence(*env.catalogue, unit.objects)
+                                       : TargetSequence(*env.catalogue, unit.objects);
   std::fprintf(stderr, "unit %d/%d %s\n", number, total, unit.id().c_str());
   UnitResult result;
-  result.unit = unit;
   switch (unit.method) {
     case Method::kBaseline:
     case Method::kFinetuneGt: {
@@ -231,22 +431,30 @@ UnitResult RunUnit(const BenchEnvironment& env, const BenchUnit& unit, int numbe
       break;
     }
     case Method::kEtaSingle:
-    case Method::kEtaMulti: {
-      const AdaptViews views =
-          unit.method == Method::kEtaSingle ? AdaptViews::kSingle : AdaptViews::kMulti;
+    case Method::kEtaMulti:
+    case Method::kEtaOracle: {
       std::vector<std::string> sequence = objects;
       if (unit.kind == ExperimentKind::kRevisit) {
         sequence.insert(sequence.end(), objects.begin(), objects.end());
       }
-      const StartStrategy strategy = unit.kind == ExperimentKind::kStrategies
-                                         ? ParseStartStrategy(unit.value)
-                                         : StartStrategy::kKnowledge;
-      const double epsilon = unit.kind == ExperimentKind::kEpsilon ? std::stod(unit.value) : -1.0;
-      result.objects =
-          EtaOutcomes(env, unit.setting, unit.seed, sequence, views, strategy, epsilon);
+      EtaRun run;
+      run.method = unit.method;
+      run.loop = env.loop;
+      run.adapt = env.adapt;
+      if (unit.kind == ExperimentKind::kStrategies) run.strategy = ParseStartStrategy(unit.value);
+      if (unit.kind == ExperimentKind::kEpsilon)
+        run.loop.assess.quality.epsilon = std::stod(unit.value);
+      if (unit.kind == ExperimentKind::kWidth)
+        run.loop.assess.embodied.width_rule = ParseWidthRule(unit.value, "width ablation value");
+      if (unit.kind == ExperimentKind::kAdaptation) {
+        run.adapt = ParseAdaptConfiguration(unit.value, env.adapt);
+        run.measure_forgetting = true;
+      }
+      result = EtaOutcomes(env, unit.setting, unit.seed, sequence, run);
       break;
     }
   }
+  result.unit = unit;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
@@ -256,7 +464,13 @@ void CheckRunConfig(const BenchEnvironment& env) {
                            {"source_weights", env.source_weights.filename().string()},
                            {"same_domain_weights", env.same_domain_weights.filename().string()},
                            {"encoder", env.encoder_weights.filename().string()},
-                           {"finetune_steps", env.finetune_steps},
+                           {"eval_views", ToString(env.eval_views)},
+                           {"truth", {{"max_checked", env.truth.max_checked},
+                                      {"max_kept", env.truth.max_kept}}},
+                           {"adapt", ToJson(env.adapt)},
+                           {"finetune_round_steps", env.finetune_round_steps},
+                           {"finetune_patience", env.finetune_patience},
+                           {"finetune_max_steps", env.finetune_max_steps},
                            {"finetune_views_per_object", env.finetune_views_per_object},
                            {"finetune_learning_rate", env.finetune_learning_rate},
                            {"finetune_geometric_labels", env.finetune_geometric_labels}};

@@ -99,3 +99,52 @@ LineBatch FrustumLines(const Intrinsics& k, const CameraPose& pose, double depth
 }
 
 }  // namespace eta::sim
+
+namespace eta::sim {
+namespace {
+
+cv::Point ToPoint(const Eigen::Vector2d& p) {
+  return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))};
+}
+
+}  // namespace
+
+void DrawRectangle(cv::Mat& rgb, const GraspRectangle& r, const cv::Scalar& colour,
+                   int thickness) {
+  for (int i = 0; i < 4; ++i) {
+    // Edges 1->2 and 3->0 run across the closing axis: the finger ends.
+    const bool finger = i == 1 || i == 3;
+    cv::line(rgb, ToPoint(r.corners[static_cast<size_t>(i)]),
+             ToPoint(r.corners[static_cast<size_t>((i + 1) % 4)]), colour,
+             finger ? thickness + 1 : std::max(1, thickness - 1), cv::LINE_AA);
+  }
+}
+
+cv::Mat DrawViewReport(const cv::Mat& rgb, const std::vector<GraspRectangle>& truth,
+                       const ViewDecision* decision, const std::vector<LabelledGrasp>& extra) {
+  cv::Mat out = rgb.clone();
+  for (const auto& rectangle : truth) DrawRectangle(out, rectangle, {70, 110, 255}, 1);
+  if (decision != nullptr) {
+    if (!decision->hull.polygon.empty()) {
+      cv::polylines(out, decision->hull.polygon, true, {0, 230, 230}, 1, cv::LINE_AA);
+      cv::circle(out, ToPoint(decision->hull.centroid), 3, {0, 230, 230}, cv::FILLED);
+    }
+    for (const auto& c : decision->candidates) {
+      if (!c.kept) DrawRectangle(out, c.rectangle, {150, 40, 40}, 1);
+    }
+    for (const auto& c : decision->candidates) {
+      if (c.kept) DrawRectangle(out, c.rectangle, {40, 220, 60}, 1);
+    }
+    if (const CandidateRecord* best = decision->best_candidate())
+      DrawRectangle(out, best->rectangle, {255, 230, 0}, 2);
+  }
+  for (const auto& e : extra) {
+    if (!(e.grasp.width > 0.0)) continue;
+    DrawRectangle(out, ToRectangle(e.grasp), e.colour, 2);
+    cv::putText(out, e.label, ToPoint(e.grasp.centre()) + cv::Point(8, -8),
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, e.colour, 1, cv::LINE_AA);
+  }
+  return out;
+}
+
+}  // namespace eta::sim

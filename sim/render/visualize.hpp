@@ -4,7 +4,12 @@
 #include <filesystem>
 #include <opencv2/core.hpp>
 
+#include <string>
+#include <vector>
+
+#include "engine/assess/assessor.hpp"
 #include "engine/geometry/camera.hpp"
+#include "engine/grasp/grasp.hpp"
 #include "sim/render/renderer.hpp"
 
 namespace eta::sim {
@@ -22,5 +27,24 @@ void WritePng(const std::filesystem::path& path, const cv::Mat& image);
 // The camera's viewing pyramid out to `depth_m`, as line segments.
 LineBatch FrustumLines(const Intrinsics& intrinsics, const CameraPose& pose, double depth_m,
                        const Eigen::Vector3f& colour);
+
+}  // namespace eta::sim
+
+namespace eta::sim {
+
+// Draws a grasp rectangle onto an RGB image: the two closing edges (finger ends) thick, the jaw
+// edges thin, as the workbench's camera view does.
+void DrawRectangle(cv::Mat& rgb, const GraspRectangle& rectangle, const cv::Scalar& colour,
+                   int thickness = 2);
+// A view's picture for reports: the truth rectangles (thin blue), the hull (cyan) and its
+// centroid, every assessed candidate (kept green, dropped dim red), the best candidate (yellow)
+// and, when given, extra labelled grasps (e.g. the network's top-1 before / after adapting).
+struct LabelledGrasp {
+  ImageGrasp grasp;
+  cv::Scalar colour;
+  std::string label;
+};
+cv::Mat DrawViewReport(const cv::Mat& rgb, const std::vector<GraspRectangle>& truth,
+                       const ViewDecision* decision, const std::vector<LabelledGrasp>& extra);
 
 }  // namespace eta::sim

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "engine/assess/reachability.hpp"
 #include "engine/core/error.hpp"
@@ -49,8 +50,9 @@ nlohmann::json ToJson(const ContinualSettings& s) {
             {"steps", s.opnet.steps}}},
           {"adapt", ToJson(s.adapt)},
           {"evaluate", s.evaluate},
-          {"truth_max_checked", s.truth_max_checked},
-          {"truth_max_kept", s.truth_max_kept},
+          {"eval_views", ToString(s.eval_views)},
+          {"truth", {{"max_checked", s.truth.max_checked}, {"max_kept", s.truth.max_kept}}},
+          {"oracle", s.oracle},
           {"position_jitter_m", s.position_jitter_m},
           {"gripper_max_opening_m", s.gripper_max_opening_m}};
 }
@@ -76,6 +78,13 @@ nlohmann::json ToJson(const ObjectEpisode& r) {
           {"rect_correct", r.rect_correct},
           {"first_view_correct", r.first_view_correct},
           {"truth_grasps", r.truth_grasps},
+          {"truth_rectangles_t1", r.truth_rectangles_t1},
+          {"correct_before", r.before.correct},
+          {"correct_after", r.after.correct},
+          {"eval_views", r.after.views},
+          {"top1_changed", r.top1_changed},
+          {"pseudo_labels", r.pseudo_labels},
+          {"pseudo_labels_correct", r.pseudo_labels_correct},
           {"grasp_view", r.summary.grasp_view},
           {"grasp_group", r.summary.grasp_group},
           {"best_group", r.summary.best_group},
@@ -172,14 +181,24 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
   hooks.on_step = [&](const StepRecord& step) {
     if (recorder_) recorder_->Record(step, result.object, result.index);
   };
-  // Evaluation only, before GNet adapts: physics-checked antipodal ground truth, projected into
-  // the views.
+  // Evaluation only: the truth and the evaluation views before anything moves, GNet's top-1 on
+  // them before the episode.
+  Evaluation evaluation;
+  std::vector<TruthGrasp> truth;
+  if (settings_.evaluate) {
+    const auto t0 = Clock::now();
+    truth = ScenarioTruthGrasps(scenario, result.seed, object_pose, settings_.truth);
+    result.truth_grasps = static_cast<int>(truth.size());
+    evaluation = CaptureEvaluation(
+        scenario.robot(), MakeViewpoints(settings_.loop.viewpoints, scenario.ObjectCentre()), truth,
+        settings_.eval_views);
+    if (!evaluation.views.empty())
+      result.truth_rectangles_t1 = static_cast<int>(evaluation.views.front().truth.size());
+    result.before = ScoreNetwork(detector_, evaluation);
+    result.timings.truth_ms = Ms(t0, Clock::now());
+  }
   hooks.before_adapt = [&](const std::vector<StepRecord>& steps) {
     if (!settings_.evaluate) return;
-    const auto t0 = Clock::now();
-    const auto truth = ScenarioTruthGrasps(scenario, result.seed, object_pose,
-                                           {settings_.truth_max_checked, settings_.truth_max_kept});
-    result.truth_grasps = static_cast<int>(truth.size());
     for (const StepRecord& step : steps) {
       if (step.kind != StepKind::kView || step.frame.rgb.empty()) continue;
       // GNet's top-1 on the first captured view, before anything adapted.
@@ -192,8 +211,38 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
       break;
     }
     result.rect_correct = DecidedGraspMatchesTruth(truth, steps);
-    result.timings.truth_ms = Ms(t0, Clock::now());
+    // Pseudo-label precision: the labels the adaptation would use, against the truth of their view.
+    for (const PseudoLabelView& view :
+         CollectPseudoLabels(steps, settings_.adapt.views, settings_.adapt.max_labels_per_view)) {
+      const StepRecord* step = nullptr;
+      for (const StepRecord& s : steps)
+        if (s.index == view.step_index) step = &s;
+      if (step == nullptr) continue;
+      const auto rectangles = ProjectTruthGrasps(truth, step->frame.intrinsics, step->frame.pose);
+      for (const ImageGrasp& label : view.labels) {
+        ++result.pseudo_labels;
+        if (MatchGrasp(label, rectangles).correct) ++result.pseudo_labels_correct;
+      }
+    }
   };
+  if (settings_.oracle) {
+    if (!settings_.evaluate)
+      Fail(ErrorKind::kInvalid, "continual runner", "the oracle needs evaluate (ground truth)");
+    // The views the method would adapt on, labelled with their own ground truth.
+    hooks.relabel = [&](std::vector<PseudoLabelView>& views) {
+      std::map<int, const StepRecord*> by_index;
+      for (const StepRecord& step : episode_steps_) by_index[step.index] = &step;
+      for (PseudoLabelView& view : views) {
+        view.labels.clear();
+        const auto found = by_index.find(view.step_index);
+        if (found == by_index.end()) continue;
+        const Frame& frame = found->second->frame;
+        for (const GraspRectangle& rectangle :
+             ProjectTruthGrasps(truth, frame.intrinsics, frame.pose))
+          view.labels.push_back(FromRectangle(rectangle));
+      }
+    };
+  }
   InstanceMaskSegmenter segmenter(static_cast<int32_t>(scenario.object_id()));
   Episode episode(scenario.robot(), detector_, segmenter,
                   std::make_shared<IkReachability>(scenario.robot().arm()), knowledge_.get(),
@@ -208,7 +257,13 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
                       std::string(ToString(settings_.domain)) + " domain)";
   episode.Begin(object);
   while (!episode.done()) episode.Step();
+  episode_steps_ = episode.steps();
   const EpisodeResult finished = episode.Finish(replay_);
+  episode_steps_.clear();
+  if (settings_.evaluate) {
+    result.after = ScoreNetwork(detector_, evaluation);
+    result.top1_changed = Top1Changed(result.before, result.after);
+  }
 
   result.summary = finished.summary;
   result.retrieval = finished.retrieval;
@@ -234,6 +289,7 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
       session_->WriteAuxFile("knowledge/opnet.pt", knowledge_->opnet().SerializeToBytes());
     }
   }
+  if (after_object_) after_object_(scenario, result, episode.steps(), evaluation);
   result.timings.total_ms = Ms(t_start, Clock::now());
   results_.push_back(result);
   if (session_) {

@@ -6,9 +6,13 @@
 // Per object (index i, scenario seed ObjectSeed(seed, i)) it sets up the object in the domain
 // (sim::Scenario) and runs one engine Episode on the scenario's robot (knowledge -> exploration
 // with GNet frozen -> adaptation -> pool and OPNet update; the KR start when knowledge is on). Its
-// hooks record the steps into a session and, for evaluation only, score the episode against the
-// antipodal ground truth before GNet adapts (rect_correct, first_view_correct): the episode never
-// reads it. With knowledge and adaptation disabled the same runner is the no-adaptation baseline.
+// hooks record the steps into a session. For evaluation only (the episode never reads it), the
+// object's ground truth is computed and its evaluation views captured before anything moves
+// (sim/scenario/evaluation.hpp); GNet's top-1 on them is scored before the episode and right after
+// its adaptation (correct_before / correct_after), and the executed grasp against the truth of
+// its view (rect_correct). With knowledge and adaptation disabled the same runner is the
+// no-adaptation baseline; with `oracle` the views it adapts on carry their ground truth as labels
+// (a diagnostic, docs/method.md §7).
 //
 // Deterministic for a seed (same settings + seed -> same results). The caller must hold a current
 // GL context (sim::CreateHeadlessContext) on the calling thread for the runner's lifetime.
@@ -26,6 +30,7 @@
 #include "engine/loop/episode.hpp"
 #include "engine/loop/step_recorder.hpp"
 #include "engine/session/session.hpp"
+#include "sim/scenario/evaluation.hpp"
 #include "sim/scenario/scenario.hpp"
 #include "sim/truth/scenario_truth.hpp"
 
@@ -39,9 +44,10 @@ struct ContinualSettings {
   double novelty_threshold = kDefaultNoveltyThreshold;
   OpNetSettings opnet;
   AdaptSettings adapt;   // adapt.enabled = false: GNet stays as given
-  bool evaluate = true;  // ground truth for rect_correct (evaluation only)
-  int truth_max_checked = ScenarioTruthSettings{}.max_checked;  // physics checks per object
-  int truth_max_kept = ScenarioTruthSettings{}.max_kept;
+  bool evaluate = true;  // ground truth and evaluation views (evaluation only)
+  EvalViews eval_views = EvalViews::kFirst;
+  ScenarioTruthSettings truth;
+  bool oracle = false;  // adapt on each used view's ground-truth rectangles (diagnostic)
   double position_jitter_m = 0.02;
   double gripper_max_opening_m = 0.085;
 };
@@ -65,6 +71,10 @@ struct ObjectEpisode {
   bool rect_correct = false;        // the executed grasp vs ground truth in its view
   bool first_view_correct = false;  // GNet's top-1 on the first visited view (before adapting)
   int truth_grasps = 0;
+  int truth_rectangles_t1 = 0;  // truth rectangles in the first evaluation view
+  NetworkScore before, after;   // GNet on the evaluation views before the episode / after adapting
+  bool top1_changed = false;
+  int pseudo_labels = 0, pseudo_labels_correct = 0;  // the adaptation's labels against the truth
   RetrievalResult retrieval;
   AdaptReport adapt;
   bool pool_added = false;
@@ -97,6 +107,13 @@ class ContinualRunner {
   OpNet* opnet() { return knowledge_ ? &knowledge_->opnet() : nullptr; }
   ImageEncoder* encoder() { return knowledge_ ? &knowledge_->encoder() : nullptr; }
   const std::vector<ObjectEpisode>& results() const { return results_; }
+  // Called with each object's scenario after its episode, before the next object (the demo
+  // renders its pictures there); the scenario is gone afterwards.
+  void SetAfterObject(std::function<void(Scenario&, const ObjectEpisode&,
+                                         const std::vector<StepRecord>&, const Evaluation&)>
+                          after_object) {
+    after_object_ = std::move(after_object);
+  }
   const ContinualSettings& settings() const { return settings_; }
 
  private:
@@ -109,7 +126,11 @@ class ContinualRunner {
   std::vector<TrainingSample> replay_;
   SessionWriter* session_ = nullptr;
   std::optional<StepRecorder> recorder_;
+  std::vector<StepRecord> episode_steps_;  // the running episode's steps, for the oracle
   std::vector<ObjectEpisode> results_;
+  std::function<void(Scenario&, const ObjectEpisode&, const std::vector<StepRecord>&,
+                     const Evaluation&)>
+      after_object_;
 };
 
 }  // namespace eta::sim

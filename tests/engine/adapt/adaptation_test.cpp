@@ -148,5 +148,81 @@ TEST(AdaptGnet, ReplaySamplesJoinEveryStep) {
   EXPECT_EQ(report.steps, 2);
 }
 
+PseudoLabelView BlockView() {
+  PseudoLabelView view;
+  const Frame frame = BlockFrame();
+  view.depth = frame.depth;
+  view.rgb = frame.rgb;
+  view.crop_origin = cv::Point(170, 90);
+  view.labels = {{320.0, 240.0, 45.0, 1.5707963, 1.0, 0.0}};
+  view.mask = cv::Mat::zeros(480, 640, CV_8UC1);
+  view.mask(cv::Rect(270, 215, 100, 50)).setTo(255);  // the block
+  return view;
+}
+
+TEST(PseudoLabels, OffObjectNegativesLeaveTheUnlabelledObjectOut) {
+  const PseudoLabelView view = BlockView();
+  const TrainingSample off = MakePseudoLabelSamples({view}, 1, PseudoNegatives::kOffObject)[0];
+  ASSERT_FALSE(off.loss_weight.empty());
+  // Crop pixel (x, y) = full image (x + 170, y + 90).
+  EXPECT_EQ(off.loss_weight.at<float>(10, 10), 1.0f);                // table: "no grasp" here
+  EXPECT_EQ(off.loss_weight.at<float>(215 - 90 + 5, 360 - 170), 0.0f);  // block, off the label
+  EXPECT_EQ(off.loss_weight.at<float>(240 - 90, 320 - 170), 1.0f);      // the label's centre
+  const TrainingSample everywhere =
+      MakePseudoLabelSamples({view}, 1, PseudoNegatives::kEverywhere)[0];
+  EXPECT_TRUE(everywhere.loss_weight.empty());
+  EXPECT_EQ(ParsePseudoNegatives("off-object"), PseudoNegatives::kOffObject);
+  EXPECT_THROW(ParsePseudoNegatives("table"), Error);
+}
+
+TEST(AdaptOnEpisode, RelabelReplacesTheLabelsOfTheViewsItWouldUse) {
+  GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 15);
+  const std::vector<StepRecord> steps = {ViewStep(
+      0, ViewAction::kGrasp, {Candidate(0, 330, 5.0, true), Candidate(1, 300, 4.5, true)})};
+  AdaptSettings settings;
+  settings.steps = 1;
+  int views_seen = 0;
+  const AdaptReport relabelled = AdaptOnEpisode(
+      network, steps, {}, settings, [&](std::vector<PseudoLabelView>& views) {
+        views_seen = static_cast<int>(views.size());
+        for (auto& v : views) v.labels = {v.labels.front(), v.labels.front(), v.labels.front()};
+      });
+  EXPECT_EQ(views_seen, 1);
+  EXPECT_TRUE(relabelled.attempted);
+  EXPECT_EQ(relabelled.labels, 3);
+  // A view left without labels (no truth in it) drops out: nothing to adapt on.
+  const AdaptReport emptied = AdaptOnEpisode(
+      network, steps, {}, settings, [](std::vector<PseudoLabelView>& views) {
+        for (auto& v : views) v.labels.clear();
+      });
+  EXPECT_FALSE(emptied.attempted);
+}
+
+TEST(AdaptGnet, SourceGuardRollsBackWhenTheSourceLossRises) {
+  // "Source" samples that say "grasp everywhere": fitting the pseudo-labels (grasp only on the
+  // labels) must raise their loss, and the guard restores the weights.
+  std::vector<TrainingSample> source = BlockSamples();
+  source[0].targets.quality.setTo(1.0f);
+  AdaptSettings settings;
+  settings.steps = 10;
+  settings.learning_rate = 3e-3;
+  settings.trainable = TrainableSet::kAll;
+  settings.replay_samples = 0;  // the guard reads the source samples, the update does not
+  settings.source_guard_tolerance = 0.0;
+  GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 16);
+  const StateDict before = network.ExportStateDict();
+  const AdaptReport report = AdaptGnet(network, BlockSamples(), source, settings);
+  ASSERT_TRUE(report.attempted);
+  EXPECT_GT(report.source_loss_after, report.source_loss_before);
+  EXPECT_TRUE(report.rolled_back) << report.note;
+  EXPECT_NE(report.note.find("source"), std::string::npos) << report.note;
+  EXPECT_EQ(network.ExportStateDict().Find("conv1.weight")->values,
+            before.Find("conv1.weight")->values);
+  // Without the guard the same update is kept.
+  settings.source_guard_tolerance = -1.0;
+  GraspNetwork unguarded = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 16);
+  EXPECT_FALSE(AdaptGnet(unguarded, BlockSamples(), source, settings).rolled_back);
+}
+
 }  // namespace
 }  // namespace eta

@@ -29,12 +29,18 @@ cv::Mat BarMask() {
   return mask;
 }
 ImageGrasp Across(double x, double y, double width) { return {x, y, width, 0.0, 0.9, 0.0}; }
+// The hand-computed figures below bound the full opening (docs/method.md §5, the opening rule).
+AssessSettings OpeningRuleSettings() {
+  AssessSettings settings = OpeningRuleSettings();
+  settings.embodied.width_rule = WidthRule::kOpening;
+  return settings;
+}
 
 TEST(GraspAssessor, EveryCriterionAndTheDecision) {
   // Reachable unless the TCP is more than 2 cm below the optical axis.
   auto reach = std::make_shared<FunctionReachability>(
       [](const Eigen::Isometry3d& tcp) { return tcp.translation().y() <= 0.02; }, "test-zone");
-  GraspAssessor assessor(AssessSettings{}, reach);
+  GraspAssessor assessor(OpeningRuleSettings(), reach);
   const std::vector<ImageGrasp> candidates = {
       Across(319.5, 249.5, 20),           // 0: good: 20 px at 0.5 m = 16.3 mm, d = 10 px
       Across(319.5, 239.5, 60),           // 1: 48.8 mm > W_max / 4
@@ -90,7 +96,7 @@ TEST(GraspAssessor, EveryCriterionAndTheDecision) {
 
 TEST(GraspAssessor, ExploresWhenTheBestScoreIsBelowEpsilon) {
   // 2F-140 (widths up to 35 mm = 43 px at 0.5 m): a kept candidate far from the centroid.
-  AssessSettings settings;
+  AssessSettings settings = OpeningRuleSettings();
   settings.embodied.gripper_max_opening_m = 0.140;
   GraspAssessor assessor(settings);
   cv::Mat long_bar = cv::Mat::zeros(480, 640, CV_8UC1);
@@ -108,7 +114,7 @@ TEST(GraspAssessor, ExploresWhenTheBestScoreIsBelowEpsilon) {
 }
 
 TEST(GraspAssessor, EmptyMaskNeverCrashes) {
-  GraspAssessor assessor;
+  GraspAssessor assessor(OpeningRuleSettings());
   for (const cv::Mat& mask : {cv::Mat(cv::Mat::zeros(480, 640, CV_8UC1)), cv::Mat()}) {
     const ViewDecision d = assessor.Assess(BarFrame(), {Across(320, 240, 20)}, mask);
     EXPECT_TRUE(d.hull.empty());
@@ -138,7 +144,7 @@ TEST(GraspAssessor, NanDepthAtTheCentre) {
   EXPECT_TRUE(r.score.valid);
   EXPECT_EQ(d.action, ViewAction::kExplore);
   // A median window bridges the hole.
-  AssessSettings windowed;
+  AssessSettings windowed = OpeningRuleSettings();
   windowed.quality.depth_window_px = 2;
   EXPECT_TRUE(GraspAssessor(windowed).Assess(frame, {g}, BarMask()).candidates[0].kept);
 }
@@ -164,7 +170,7 @@ TEST(GraspAssessor, ReachabilitySkippedWithoutAModelOrWhenDisabled) {
   EXPECT_EQ(d.candidates[0].reachable.verdict, Verdict::kSkipped);
   EXPECT_EQ(d.candidates[0].reachable.detail, "no reachability model");
   EXPECT_TRUE(d.candidates[0].kept);
-  AssessSettings off;
+  AssessSettings off = OpeningRuleSettings();
   off.embodied.check_reachability = false;
   auto never = std::make_shared<FunctionReachability>([](const auto&) { return false; }, "never");
   const ViewDecision skipped =
@@ -247,13 +253,34 @@ TEST(GraspAssessor, JsonRecordsEveryCriterion) {
 }
 
 TEST(GraspAssessor, MalformedFramesAndMasksThrow) {
-  GraspAssessor assessor;
+  GraspAssessor assessor(OpeningRuleSettings());
   EXPECT_THROW(assessor.Assess(Frame{}, {}, cv::Mat()), Error);
   EXPECT_THROW(assessor.Assess(BarFrame(), {}, cv::Mat::zeros(240, 320, CV_8UC1)), Error);
   EXPECT_THROW(assessor.Assess(BarFrame(), {}, cv::Mat::zeros(480, 640, CV_32FC1)), Error);
   AssessSettings bad;
   bad.quality.lambda1 = std::nan("");
   EXPECT_THROW(GraspAssessor{bad}, Error);
+}
+
+
+TEST(GraspAssessor, WidthRulesBoundTheirOwnQuantityAndScoreIt) {
+  // 30 px at 0.5 m (fx 615) = 24.4 mm opening: too wide for the opening rule (W_max/4 = 21.25 mm),
+  // a 12.2 mm half-opening within [8.5, 21.25] mm for ggcnn, inside [5, 85] mm for gripper.
+  const std::vector<ImageGrasp> wide = {Across(319.5, 249.5, 30)};
+  AssessSettings settings;
+  for (WidthRule rule : {WidthRule::kGgcnn, WidthRule::kOpening, WidthRule::kGripper}) {
+    settings.embodied.width_rule = rule;
+    const CandidateRecord r = GraspAssessor(settings).Assess(BarFrame(), wide, BarMask()).candidates[0];
+    SCOPED_TRACE(ToString(rule));
+    EXPECT_EQ(r.width.verdict, rule == WidthRule::kOpening ? Verdict::kFail : Verdict::kPass);
+    EXPECT_NE(r.width.detail.find(ToString(rule)), std::string::npos) << r.width.detail;
+    const double quantity_px = rule == WidthRule::kGgcnn ? 15.0 : 30.0;
+    EXPECT_NEAR(r.width.value, quantity_px * 0.5 / 615.0, 1e-7);
+    EXPECT_NEAR(r.score.width_term, 122.0 / quantity_px, 1e-9);
+  }
+  EXPECT_EQ(AssessSettings{}.embodied.width_rule, WidthRule::kGgcnn);  // the default
+  EXPECT_EQ(ParseWidthRule("gripper"), WidthRule::kGripper);
+  EXPECT_THROW(ParseWidthRule("half"), Error);
 }
 
 }  // namespace

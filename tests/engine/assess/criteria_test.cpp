@@ -18,17 +18,32 @@ cv::Mat BarMask() {  // a vertical bar: x 314..325, y 200..279
 }
 
 TEST(Criteria, WidthRange) {
-  const EmbodiedParameters p;  // 2F-85: [0.0085, 0.02125] m
+  EmbodiedParameters p;  // 2F-85: [0.0085, 0.02125] m
+  p.width_rule = WidthRule::kOpening;
   EXPECT_EQ(CheckWidth(0.015, p).verdict, Verdict::kPass);
   EXPECT_DOUBLE_EQ(CheckWidth(0.015, p).value, 0.015);
   EXPECT_EQ(CheckWidth(0.0084, p).verdict, Verdict::kFail);
   EXPECT_EQ(CheckWidth(0.0214, p).verdict, Verdict::kFail);
   EXPECT_NE(CheckWidth(0.0214, p).detail.find("W_max/4"), std::string::npos);
   EXPECT_EQ(CheckWidth(std::nan(""), p).verdict, Verdict::kFail);
-  EmbodiedParameters wide;
+  EmbodiedParameters wide = p;
   wide.gripper_max_opening_m = 0.140;  // 2F-140: [0.014, 0.035] m
   EXPECT_EQ(CheckWidth(0.0214, wide).verdict, Verdict::kPass);
   EXPECT_EQ(CheckWidth(0.012, wide).verdict, Verdict::kFail);
+}
+
+TEST(Criteria, GgcnnWidthRuleBoundsHalfTheOpening) {
+  const EmbodiedParameters p;  // ggcnn: opening in [0.017, 0.0425] m
+  EXPECT_EQ(CheckWidth(0.016, p).verdict, Verdict::kFail);
+  EXPECT_EQ(CheckWidth(0.018, p).verdict, Verdict::kPass);
+  EXPECT_DOUBLE_EQ(CheckWidth(0.018, p).value, 0.009);
+  EXPECT_EQ(CheckWidth(0.042, p).verdict, Verdict::kPass);
+  EXPECT_EQ(CheckWidth(0.043, p).verdict, Verdict::kFail);
+  EmbodiedParameters gripper;
+  gripper.width_rule = WidthRule::kGripper;  // [0.005, 0.085] m
+  EXPECT_EQ(CheckWidth(0.004, gripper).verdict, Verdict::kFail);
+  EXPECT_EQ(CheckWidth(0.080, gripper).verdict, Verdict::kPass);
+  EXPECT_EQ(CheckWidth(0.090, gripper).verdict, Verdict::kFail);
 }
 
 TEST(Criteria, DepthRange) {

@@ -8,6 +8,8 @@
 
 #include "engine/core/error.hpp"
 #include "engine/experiment/bar_chart.hpp"
+#include "engine/experiment/units.hpp"
+#include <nlohmann/json.hpp>
 
 namespace eta {
 namespace {
@@ -29,7 +31,12 @@ UnitResult MakeResult(Method method, uint64_t seed, std::vector<bool> correct) {
   for (size_t i = 0; i < correct.size(); ++i) {
     ObjectOutcome o;
     o.object = "object" + std::to_string(i);
-    o.rect_correct = correct[i];
+    o.eval_views = 1;
+    o.correct = correct[i] ? 1 : 0;
+    o.correct_before = i == 0 ? 1 : 0;
+    o.top1_changed = o.correct != o.correct_before;
+    o.rect_correct = correct[i] && i % 2 == 0;  // the executed grasp: a robot-level column
+    o.decided = i != 1;
     o.success = i % 2 == 0;
     o.steps = static_cast<int>(i + 1);
     o.ee = 1.0 / o.steps;
@@ -64,9 +71,39 @@ TEST(Experiment, NamesRoundTripAndUnknownNamesAreRefused) {
 
 TEST(Experiment, AccuracySuccessAndEeFromObjects) {
   const UnitResult r = MakeResult(Method::kBaseline, 0, {true, false, true, true});
-  EXPECT_DOUBLE_EQ(r.accuracy(), 0.75);
+  EXPECT_DOUBLE_EQ(r.accuracy(), 0.75);  // the network's top-1, not the executed grasp
+  EXPECT_DOUBLE_EQ(r.executed_correct(), 0.5);
+  EXPECT_DOUBLE_EQ(r.accuracy_before(), 0.25);
+  EXPECT_DOUBLE_EQ(r.transfer(), 0.0);  // objects 2..4 before their own adaptation
+  EXPECT_DOUBLE_EQ(r.changed(), 0.5);
+  EXPECT_DOUBLE_EQ(r.decided(), 0.75);
   EXPECT_DOUBLE_EQ(r.success(), 0.5);
   EXPECT_NEAR(r.mean_ee(), (1.0 + 0.5 + 1.0 / 3 + 0.25) / 4, 1e-12);
+}
+
+TEST(Experiment, AllEvaluationViewsCountOneEach) {
+  UnitResult r = MakeResult(Method::kEtaMulti, 0, {true, false});
+  r.objects[0].eval_views = 12;
+  r.objects[0].correct = 9;
+  r.objects[1].eval_views = 12;
+  r.objects[1].correct = 3;
+  EXPECT_DOUBLE_EQ(r.accuracy(), 0.5);
+  EXPECT_THROW(ObjectOutcomeFromJson(nlohmann::json::parse(R"({"object": "a", "eval_views": 1,
+      "correct": 2, "rect_correct": false, "success": false})"), "x"), Error);
+}
+
+TEST(Experiment, OracleRowIsLabelledAsADiagnosticAndJsonLineHasTheSpread) {
+  const std::vector<UnitResult> results = {MakeResult(Method::kBaseline, 0, {true, false}),
+                                           MakeResult(Method::kBaseline, 1, {false, false}),
+                                           MakeResult(Method::kEtaOracle, 0, {true, true})};
+  const std::string md = MarkdownTables(Summarise(results));
+  EXPECT_NE(md.find("eta-oracle (diagnostic)"), std::string::npos) << md;
+  const auto line = nlohmann::json::parse(JsonSummaryLine(results));
+  const auto& baseline = line.at("cross-domain").at("baseline");
+  EXPECT_DOUBLE_EQ(baseline.at("accuracy").get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(baseline.at("accuracy_std").get<double>(), 0.25);
+  for (const char* key : {"success", "decided", "ee", "seeds"}) EXPECT_TRUE(baseline.contains(key));
+  EXPECT_EQ(ParseMethod("eta-oracle", "m"), Method::kEtaOracle);
 }
 
 TEST(Experiment, MergedFilesGiveTheSameCsvAsInMemoryResults) {
@@ -117,12 +154,15 @@ TEST(Experiment, MissingUnitIsNulloptCorruptUnitIsAnError) {
     EXPECT_EQ(e.kind(), ErrorKind::kParse);
     EXPECT_NE(std::string(e.what()).find(unit.id()), std::string::npos) << e.what();
   }
-  std::ofstream(UnitResultPath(dir, unit)) << R"({"format": "eta-bench-unit", "version": 9})";
-  try {
-    ReadUnitResult(dir, unit);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUnsupported);
+  for (const char* old_or_new : {R"({"format": "eta-bench-unit", "version": 9})",
+                                  R"({"format": "eta-bench-unit", "version": 1})"}) {
+    std::ofstream(UnitResultPath(dir, unit)) << old_or_new;
+    try {
+      ReadUnitResult(dir, unit);
+      FAIL() << "expected an error for " << old_or_new;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kUnsupported);
+    }
   }
   fs::remove_all(dir);
 }

@@ -65,6 +65,37 @@ TEST(Trainer, FrozenParametersStayFixed) {
                     ErrorKind::kInvalid, {"no parameter"});
 }
 
+TEST(Trainer, BiasesOnlyTrainsEveryBiasAndNothingElse) {
+  GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 7);
+  int64_t biases = 0;
+  for (const auto& t : network.ExportStateDict().tensors) {
+    if (t.name.size() > 5 && t.name.compare(t.name.size() - 5, 5, ".bias") == 0)
+      biases += static_cast<int64_t>(t.values.size());
+  }
+  GnetTrainer trainer(network, {.trainable = TrainableSet::kBiases});
+  EXPECT_GT(biases, 0);
+  EXPECT_EQ(static_cast<int64_t>(trainer.TrainableParameterCount()), biases);
+  EXPECT_EQ(ParseTrainableSet("biases"), TrainableSet::kBiases);
+}
+
+TEST(Trainer, PixelWeightsScaleTheLossAndZeroRemovesAPixel) {
+  GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 7);
+  GnetTrainer trainer(network, {});
+  TrainingSample sample = Synthetic(150, 150, 0.3);
+  const double plain = trainer.Evaluate({&sample}).total;
+  sample.loss_weight = cv::Mat::ones(300, 300, CV_32FC1);
+  EXPECT_NEAR(trainer.Evaluate({&sample}).total, plain, 1e-6);  // all ones = Eq. 1
+  sample.loss_weight = cv::Mat::zeros(300, 300, CV_32FC1);
+  EXPECT_EQ(trainer.Evaluate({&sample}).total, 0.0);
+  sample.loss_weight = cv::Mat::ones(300, 300, CV_32FC1);
+  sample.loss_weight(cv::Rect(0, 0, 150, 300)).setTo(0.0f);  // the left half out
+  const double half = trainer.Evaluate({&sample}).total;
+  EXPECT_GT(half, 0.0);
+  EXPECT_LT(half, plain);
+  sample.loss_weight = cv::Mat::ones(10, 10, CV_32FC1);
+  test::ExpectError([&] { trainer.Evaluate({&sample}); }, ErrorKind::kInvalid, {"loss weight"});
+}
+
 TEST(Trainer, SameSeedSameWeights) {
   const std::vector<TrainingSample> samples = {Synthetic(150, 150, 0.3), Synthetic(100, 200, -1.0),
                                                Synthetic(200, 90, 1.2)};

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/core/error.hpp"
 #include "sim/gl/context.hpp"
 #include "tests/support/golden.hpp"
 
@@ -105,6 +106,44 @@ TEST(ContinualRunner, SameSeedSameResults) {
     return out;
   };
   EXPECT_EQ(run(), run());
+}
+
+TEST(ContinualRunner, ScoresTheNetworkOnItsEvaluationViewsBeforeAndAfterAdapting) {
+  Rig rig;
+  sim::ContinualSettings s = Settings();
+  s.use_knowledge = false;
+  s.evaluate = true;
+  s.adapt.enabled = false;
+  sim::ContinualRunner frozen(rig.catalogue, rig.meshes, Detector(), std::nullopt, s);
+  const auto r = frozen.RunObject("box");
+  ASSERT_EQ(r.before.views, 1);  // t1
+  EXPECT_GE(r.truth_rectangles_t1, 10);
+  EXPECT_EQ(r.after.correct, r.before.correct);  // nothing adapted: the same top-1
+  EXPECT_FALSE(r.top1_changed);
+  s.eval_views = sim::EvalViews::kAll;
+  sim::ContinualRunner all(rig.catalogue, rig.meshes, Detector(), std::nullopt, s);
+  EXPECT_GT(all.RunObject("box").before.views, 6);  // every reachable viewpoint
+}
+
+TEST(ContinualRunner, OracleAdaptsOnTheTruthOfTheViewsTheMethodWouldUse) {
+  Rig rig;
+  sim::ContinualSettings s = Settings();
+  s.use_knowledge = false;
+  s.evaluate = true;
+  s.oracle = true;
+  sim::ContinualRunner runner(rig.catalogue, rig.meshes, Detector(), std::nullopt, s);
+  for (const char* object : {"box", "can"}) {
+    const auto r = runner.RunObject(object);
+    SCOPED_TRACE(object);
+    if (!r.summary.decided_grasp) continue;  // no view the method would adapt on
+    EXPECT_TRUE(r.adapt.attempted) << r.adapt.note;
+    // Truth rectangles, not the accepted candidates (at most 10 per view).
+    EXPECT_GT(r.adapt.labels, 10);
+  }
+  s.evaluate = false;
+  EXPECT_THROW(sim::ContinualRunner(rig.catalogue, rig.meshes, Detector(), std::nullopt, s)
+                   .RunObject("box"),
+               Error);
 }
 
 }  // namespace

@@ -1,0 +1,40 @@
+#include "app/method_options.hpp"
+
+#include <string>
+
+#include "engine/assess/settings.hpp"
+#include "engine/core/error.hpp"
+
+namespace eta::app {
+
+void ReadLoopOptions(Args& args, LoopSettings& settings) {
+  if (const auto rule = args.Value("--width-rule"))
+    settings.assess.embodied.width_rule = ParseWidthRule(*rule, "--width-rule");
+  settings.candidates_per_view = args.Int("--candidates", settings.candidates_per_view);
+  settings.candidate_spacing_px = args.Int("--peak-spacing", settings.candidate_spacing_px);
+  settings.candidate_threshold = args.Double("--peak-threshold", settings.candidate_threshold);
+  settings.assess.quality.epsilon = args.Double("--epsilon", settings.assess.quality.epsilon);
+  ValidateCandidateSettings(settings);
+}
+
+void ReadAdaptOptions(Args& args, AdaptSettings& settings) {
+  if (args.Flag("--no-adapt")) settings.enabled = false;
+  if (const auto views = args.Value("--views")) settings.views = ParseAdaptViews(*views);
+  if (const auto trainable = args.Value("--adapt-trainable"))
+    settings.trainable = ParseTrainableSet(*trainable);
+  settings.learning_rate = args.Double("--adapt-lr", settings.learning_rate);
+  settings.steps = args.Int("--adapt-steps", settings.steps);
+  settings.replay_samples = args.Int("--adapt-replay", settings.replay_samples);
+  settings.max_labels_per_view = args.Int("--adapt-labels", settings.max_labels_per_view);
+  settings.source_guard_tolerance = args.Double("--adapt-guard", settings.source_guard_tolerance);
+  if (const auto negatives = args.Value("--adapt-negatives"))
+    settings.negatives = ParsePseudoNegatives(*negatives);
+  if (args.Flag("--no-rollback")) settings.rollback = false;
+  if (!(settings.learning_rate > 0) || settings.steps < 1 || settings.replay_samples < 0 ||
+      settings.max_labels_per_view < 1) {
+    Fail(ErrorKind::kInvalid, args.command(),
+         "need --adapt-lr > 0, --adapt-steps >= 1, --adapt-replay >= 0, --adapt-labels >= 1");
+  }
+}
+
+}  // namespace eta::app
