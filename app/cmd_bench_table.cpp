@@ -81,7 +81,7 @@ int Finish(const std::vector<UnitResult>& results, const RunOptions& options) {
   }
   const std::string md = WriteOutputs(results, options.env.out);
   std::printf("%s", md.c_str());
-  std::printf("wrote %s/{units.csv,objects.csv,summary.csv,tables.md,results.json,*.png}\n",
+  std::printf("wrote %s/{units.csv,objects.csv,summary.csv,tables.md,per_object.md,results.json,*.png}\n",
               options.env.out.string().c_str());
   if (options.json) std::printf("%s\n", JsonSummaryLine(results).c_str());
   return 0;

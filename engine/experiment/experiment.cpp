@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <map>
 #include <system_error>
+#include <tuple>
 
 #include "engine/core/error.hpp"
 #include "engine/core/files.hpp"
@@ -683,6 +684,61 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
     }
     md += std::string("| ") + ToString(r.setting) + " | " + Label(r.method) + " | " +
           Percent(r.first_visit_accuracy) + " | " + Percent(r.second_visit_accuracy) + " |\n";
+  }
+  return md;
+}
+
+std::string PerObjectTable(const std::vector<UnitResult>& results) {
+  // Per (setting, object): truth rectangles in t1 and each method's top-1 accuracy, means over
+  // seeds; where a stage loses an object shows here (no truth, never decided, wrong before and
+  // after adapting).
+  struct Cell {
+    std::vector<double> accuracy, decided;
+  };
+  std::map<DomainSetting, std::vector<std::string>> object_order;
+  std::map<DomainSetting, std::vector<Method>> methods;
+  std::map<std::tuple<DomainSetting, std::string, Method>, Cell> cells;
+  std::map<std::pair<DomainSetting, std::string>, std::vector<double>> truth;
+  for (const auto& r : results) {
+    if (r.unit.kind != ExperimentKind::kTable) continue;
+    auto& order = object_order[r.unit.setting];
+    auto& m = methods[r.unit.setting];
+    if (std::find(m.begin(), m.end(), r.unit.method) == m.end()) m.push_back(r.unit.method);
+    for (const auto& o : r.objects) {
+      if (o.visit != 1) continue;
+      if (std::find(order.begin(), order.end(), o.object) == order.end()) order.push_back(o.object);
+      Cell& cell = cells[{r.unit.setting, o.object, r.unit.method}];
+      cell.accuracy.push_back(o.eval_views > 0 ? static_cast<double>(o.correct) / o.eval_views : 0);
+      cell.decided.push_back(o.decided ? 1.0 : 0.0);
+      truth[{r.unit.setting, o.object}].push_back(o.truth_rectangles);
+    }
+  }
+  std::string md;
+  for (auto& [setting, m] : methods) {
+    std::sort(m.begin(), m.end());
+    md += std::string(md.empty() ? "" : "\n") + "| " + ToString(setting) +
+          " | truth rects in t1 |";
+    std::string rule = "|---|---|";
+    for (Method method : m) {
+      md += " " + Label(method) + " |";
+      rule += "---|";
+    }
+    for (Method method : m) {
+      if (method != Method::kBaseline && method != Method::kFinetuneGt) {
+        md += " " + std::string(ToString(method)) + " decided |";
+        rule += "---|";
+      }
+    }
+    md += "\n" + rule + "\n";
+    for (const auto& object : object_order[setting]) {
+      md += "| " + object + " | " + Fixed(Mean(truth[{setting, object}]), 1) + " |";
+      for (Method method : m) md += " " + Percent(Mean(cells[{setting, object, method}].accuracy)) + " |";
+      for (Method method : m) {
+        if (method != Method::kBaseline && method != Method::kFinetuneGt)
+          md += " " + Percent(Mean(cells[{setting, object, method}].decided)) + " |";
+      }
+      md += "\n";
+    }
   }
   return md;
 }

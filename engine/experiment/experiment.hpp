@@ -153,6 +153,10 @@ std::optional<double> PaperAccuracy(DomainSetting setting, Method method);
 // paper accuracy), strategies (accuracy and EE), epsilon (per setting and average), revisit.
 std::string MarkdownTables(const std::vector<SummaryRow>& rows);
 
+// Per setting and object (first visits): the truth rectangles of its t1 view and each method's
+// top-1 accuracy, means over seeds; empty when the results hold no main-table unit.
+std::string PerObjectTable(const std::vector<UnitResult>& results);
+
 // Population standard deviation helper (0 for fewer than two values).
 double StdDev(const std::vector<double>& values);
 

@@ -291,6 +291,7 @@ std::string WriteOutputs(const std::vector<UnitResult>& results, const fs::path&
   WriteFileAtomic(out / "objects.csv", ObjectsCsv(results));
   WriteFileAtomic(out / "summary.csv", SummaryCsv(rows));
   WriteFileAtomic(out / "tables.md", md);
+  WriteFileAtomic(out / "per_object.md", PerObjectTable(results));
   nlohmann::json json = nlohmann::json::array();
   for (const auto& r : results) json.push_back(ToJson(r));
   WriteFileAtomic(out / "results.json", json.dump(1) + "\n");

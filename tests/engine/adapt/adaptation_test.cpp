@@ -199,17 +199,23 @@ TEST(AdaptOnEpisode, RelabelReplacesTheLabelsOfTheViewsItWouldUse) {
 }
 
 TEST(AdaptGnet, SourceGuardRollsBackWhenTheSourceLossRises) {
-  // "Source" samples that say "grasp everywhere": fitting the pseudo-labels (grasp only on the
-  // labels) must raise their loss, and the guard restores the weights.
+  // "Source" samples that say "grasp everywhere", which the network first learns: fitting the
+  // pseudo-labels (grasp only on the labels) then raises their loss, and the guard restores the
+  // weights.
   std::vector<TrainingSample> source = BlockSamples();
   source[0].targets.quality.setTo(1.0f);
+  auto network_knowing_the_source = [&] {
+    GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 16);
+    GnetTrainer(network, {.learning_rate = 3e-3}).Fit({source[0]}, 15);
+    return network;
+  };
   AdaptSettings settings;
-  settings.steps = 10;
+  settings.steps = 5;
   settings.learning_rate = 3e-3;
   settings.trainable = TrainableSet::kAll;
   settings.replay_samples = 0;  // the guard reads the source samples, the update does not
   settings.source_guard_tolerance = 0.0;
-  GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 16);
+  GraspNetwork network = network_knowing_the_source();
   const StateDict before = network.ExportStateDict();
   const AdaptReport report = AdaptGnet(network, BlockSamples(), source, settings);
   ASSERT_TRUE(report.attempted);
@@ -220,7 +226,7 @@ TEST(AdaptGnet, SourceGuardRollsBackWhenTheSourceLossRises) {
             before.Find("conv1.weight")->values);
   // Without the guard the same update is kept.
   settings.source_guard_tolerance = -1.0;
-  GraspNetwork unguarded = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 16);
+  GraspNetwork unguarded = network_knowing_the_source();
   EXPECT_FALSE(AdaptGnet(unguarded, BlockSamples(), source, settings).rolled_back);
 }
 

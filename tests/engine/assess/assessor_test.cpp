@@ -31,7 +31,7 @@ cv::Mat BarMask() {
 ImageGrasp Across(double x, double y, double width) { return {x, y, width, 0.0, 0.9, 0.0}; }
 // The hand-computed figures below bound the full opening (docs/method.md §5, the opening rule).
 AssessSettings OpeningRuleSettings() {
-  AssessSettings settings = OpeningRuleSettings();
+  AssessSettings settings;
   settings.embodied.width_rule = WidthRule::kOpening;
   return settings;
 }
@@ -165,8 +165,25 @@ TEST(GraspAssessor, BadCandidatesAreRecordedNotThrown) {
   EXPECT_EQ(GraspAssessor().Assess(BarFrame(), {}, BarMask()).reason, "no grasp candidates");
 }
 
+TEST(GraspAssessor, InverseKinematicsOnlyForCandidatesThatPassEverythingElse) {
+  int solved = 0;
+  auto counting = std::make_shared<FunctionReachability>(
+      [&](const Eigen::Isometry3d&) {
+        ++solved;
+        return true;
+      },
+      "counting");
+  const ViewDecision d = GraspAssessor(OpeningRuleSettings(), counting)
+                             .Assess(BarFrame(), {Across(319.5, 249.5, 20), Across(400, 240, 20)},
+                                     BarMask());
+  EXPECT_EQ(solved, 1);  // the second candidate's centre is off the mask
+  EXPECT_EQ(d.candidates[1].reachable.verdict, Verdict::kSkipped);
+  EXPECT_EQ(d.candidates[1].drop_reason, "centre: centre off the object mask");
+}
+
 TEST(GraspAssessor, ReachabilitySkippedWithoutAModelOrWhenDisabled) {
-  const ViewDecision d = GraspAssessor().Assess(BarFrame(), {Across(319.5, 249.5, 20)}, BarMask());
+  const ViewDecision d =
+      GraspAssessor(OpeningRuleSettings()).Assess(BarFrame(), {Across(319.5, 249.5, 20)}, BarMask());
   EXPECT_EQ(d.candidates[0].reachable.verdict, Verdict::kSkipped);
   EXPECT_EQ(d.candidates[0].reachable.detail, "no reachability model");
   EXPECT_TRUE(d.candidates[0].kept);
@@ -193,7 +210,7 @@ TEST(GraspAssessor, UrArmIkDecidesReachability) {
   arm.set_flange_to_tcp(gripper);
   const ImageGrasp g = Across(319.5, 239.5, 20);
   const auto reach = std::make_shared<IkReachability>(arm);
-  const ViewDecision near = GraspAssessor({}, reach).Assess(frame, {g}, BarMask());
+  const ViewDecision near = GraspAssessor(OpeningRuleSettings(), reach).Assess(frame, {g}, BarMask());
   EXPECT_EQ(near.candidates[0].reachable.verdict, Verdict::kPass);
   ASSERT_TRUE(near.candidates[0].tcp_in_world.has_value());
   EXPECT_LT((near.candidates[0].tcp_in_world->translation() - object).norm(), 0.01);
@@ -201,7 +218,8 @@ TEST(GraspAssessor, UrArmIkDecidesReachability) {
   far_base.translation() = Eigen::Vector3d(-3.0, 0.0, 0.0);
   arm.set_base_to_world(far_base);
   const ViewDecision far =
-      GraspAssessor({}, std::make_shared<IkReachability>(arm)).Assess(frame, {g}, BarMask());
+      GraspAssessor(OpeningRuleSettings(), std::make_shared<IkReachability>(arm))
+          .Assess(frame, {g}, BarMask());
   EXPECT_EQ(far.candidates[0].reachable.verdict, Verdict::kFail);
   EXPECT_EQ(far.action, ViewAction::kExplore);
 }
@@ -224,8 +242,9 @@ TEST(GraspAssessor, TcpPoseFollowsTheCameraGrasp) {
 
 TEST(GraspAssessor, JsonRecordsEveryCriterion) {
   auto reach = std::make_shared<FunctionReachability>([](const auto&) { return true; }, "all");
-  const ViewDecision d = GraspAssessor({}, reach).Assess(
-      BarFrame(), {Across(319.5, 249.5, 20), Across(560, 240, 20)}, BarMask());
+  const ViewDecision d = GraspAssessor(OpeningRuleSettings(), reach)
+                             .Assess(BarFrame(), {Across(319.5, 249.5, 20), Across(560, 240, 20)},
+                                     BarMask());
   const nlohmann::json j = nlohmann::json::parse(ToJson(d).dump());
   EXPECT_EQ(j.at("action"), "grasp");
   EXPECT_EQ(j.at("best"), 0);

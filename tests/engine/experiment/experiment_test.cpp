@@ -141,6 +141,16 @@ TEST(Experiment, SummaryAveragesSeedsInPaperOrder) {
   EXPECT_NE(md.find("18.52 %"), std::string::npos) << md;  // the paper's baseline beside ours
 }
 
+TEST(Experiment, PerObjectTableShowsTruthAndEachMethodPerObject) {
+  std::vector<UnitResult> results = {MakeResult(Method::kBaseline, 0, {true, false}),
+                                     MakeResult(Method::kEtaMulti, 0, {false, true})};
+  results[0].objects[0].truth_rectangles = 12;
+  results[1].objects[0].truth_rectangles = 12;
+  const std::string md = PerObjectTable(results);
+  EXPECT_NE(md.find("| object0 | 12.0 | 100.00 % | 0.00 % | 100.00 % |"), std::string::npos) << md;
+  EXPECT_NE(md.find("eta-multi decided"), std::string::npos) << md;
+}
+
 TEST(Experiment, MissingUnitIsNulloptCorruptUnitIsAnError) {
   const fs::path dir = TempDir("corrupt");
   BenchUnit unit;
