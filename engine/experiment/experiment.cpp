@@ -651,7 +651,7 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
       const auto ee = r.object_ee.find(n);
       md += acc == r.object_accuracy.end()
                 ? std::string(" — |")
-                : " " + Percent(acc->second) + " / " + Fixed(ee->second, 3) + " |";
+                : std::string(" ") + Percent(acc->second) + " / " + Fixed(ee->second, 3) + " |";
     }
     md += "\n";
   }
@@ -720,22 +720,23 @@ std::string PerObjectTable(const std::vector<UnitResult>& results) {
           " | truth rects in t1 |";
     std::string rule = "|---|---|";
     for (Method method : m) {
-      md += " " + Label(method) + " |";
+      md.append(" ").append(Label(method)).append(" |");
       rule += "---|";
     }
     for (Method method : m) {
       if (method != Method::kBaseline && method != Method::kFinetuneGt) {
-        md += " " + std::string(ToString(method)) + " decided |";
+        md.append(" ").append(ToString(method)).append(" decided |");
         rule += "---|";
       }
     }
     md += "\n" + rule + "\n";
     for (const auto& object : object_order[setting]) {
       md += "| " + object + " | " + Fixed(Mean(truth[{setting, object}]), 1) + " |";
-      for (Method method : m) md += " " + Percent(Mean(cells[{setting, object, method}].accuracy)) + " |";
+      for (Method method : m)
+        md.append(" ").append(Percent(Mean(cells[{setting, object, method}].accuracy))).append(" |");
       for (Method method : m) {
         if (method != Method::kBaseline && method != Method::kFinetuneGt)
-          md += " " + Percent(Mean(cells[{setting, object, method}].decided)) + " |";
+          md.append(" ").append(Percent(Mean(cells[{setting, object, method}].decided))).append(" |");
       }
       md += "\n";
     }
