@@ -17,6 +17,25 @@
 
 namespace eta::sim {
 
+// The simulated 2F gripper's fingers for the clearance check, in its grasp frame (x = closing
+// axis, z = approach): the numbers of sim/robot/sim_robot.cpp, where the Bullet gripper is built.
+// The palm is left out, as an annotator leaves it out: the simulated palm sits 32 mm above the
+// grasp centre, which would rule out the equator of a 67 mm ball and all but the top of a standing
+// bottle.
+struct GripperBody {
+  double finger_thickness_m = 0.012;  // along the closing axis
+  double finger_width_m = 0.022;      // the jaw pad, across the closing axis
+  double fingertip_reach_m = 0.012;   // fingertips reach this far past the grasp centre
+  // A finger stands this far outside its contact: nearer surfaces count as the contact's own, not
+  // as obstacles. A flat pad meets a concave wall at its edges first (1.6 mm before the contact
+  // in a tape roll's 38 mm hole, 1.8 mm in a mug), and a ball bulges 3 mm under a pad 24 degrees
+  // off its equator; 1 mm left the tape roll and the mug without any truth.
+  double contact_gap_m = 0.003;
+  // Fingertips may come down to this height above the table top (z = 0). The Bullet gripper keeps
+  // 3 mm, so it misses the 2.5 mm high contacts of a 5 mm comb that an annotator still draws.
+  double table_clearance_m = 0.001;
+};
+
 struct AntipodalSettings {
   int surface_samples = 800;   // points drawn on the surface (area-weighted)
   double friction = 0.8;       // Coulomb coefficient of the object-finger pair
@@ -30,6 +49,20 @@ struct AntipodalSettings {
   double duplicate_distance_m = 0.008;  // non-maximum suppression radius ...
   double duplicate_angle_deg = 15;      // ... and angle
   uint64_t seed = 0;
+
+  // What an annotator checks besides the cone and the opening (AnnotatorAntipodalSettings turns
+  // these on; off by default, so the candidates the physics checks and the dataset generator draw
+  // from stay what they were).
+  //
+  // Top-down planar grasps, the form GG-CNN predicts: the closing line is the horizontal part of
+  // the inward normal (exactly horizontal, approach straight down) and only faces whose normal
+  // can lie in the friction cone of a horizontal line are sampled, so the samples of a comb or a
+  // wrench land on its edges rather than its flat top.
+  bool horizontal_closing = false;
+  // The gripper swept down its approach from above the object to the grasp depth must not meet
+  // the object anywhere but at the contacts, nor go below the table (GripperBody).
+  bool check_finger_clearance = false;
+  GripperBody gripper;
 };
 
 struct TruthGrasp {
@@ -45,10 +78,16 @@ struct TruthGrasp {
 // Geometric candidates for the mesh at `mesh_pose` (world), best antipodality first, duplicates
 // suppressed. Each surface sample pairs with the first surface behind it along its inward normal
 // (a wall pinch) and, when it faces outward along that line, also with the last one (fingers
-// closing from outside across a hollow). Deterministic for a seed.
+// closing from outside across a hollow). With check_finger_clearance, a grasp the gripper cannot
+// reach neither is kept nor suppresses its neighbours. Deterministic for a seed.
 std::vector<TruthGrasp> SampleAntipodalGrasps(const TriangleMesh& mesh,
                                               const Eigen::Isometry3d& mesh_pose,
                                               const AntipodalSettings& settings);
+
+// The settings of annotator-like ground truth (docs/method.md §8): every check above on, a
+// sample count that gives small objects dozens of grasps, and the table check instead of a
+// minimum centre height. `friction` is the object-finger pair's coefficient.
+AntipodalSettings AnnotatorAntipodalSettings(double friction, uint64_t seed);
 
 // What the physics checks of a set of candidates came to (for reports: which grasps fail, why).
 struct PhysicsCheckTally {

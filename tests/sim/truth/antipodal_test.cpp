@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/assets/primitives.hpp"
@@ -128,6 +129,56 @@ TEST(Antipodal, TopGraspsStayNearVerticalForARoundObject) {
   ASSERT_GT(grasps.size(), 5u);
   const double max_tilt = std::sin(settings.max_approach_tilt_deg * 3.14159265358979 / 180.0);
   for (const auto& g : grasps) EXPECT_LE(std::abs(g.closing_axis.z()), max_tilt + 1e-9);
+}
+
+TEST(Antipodal, AnnotatorGraspsCloseHorizontallyAcrossAThinPlate) {
+  // A 100 x 20 x 4 mm plate lying on the table, like a comb or a wrench: the sampler's defaults
+  // (6 mm minimum centre height) give it no grasp, the annotator's give it grasps across its
+  // 20 mm width, straight down, with the fingertips above the table.
+  const TriangleMesh plate = MakeBox(Eigen::Vector3f(0.05f, 0.01f, 0.002f));
+  const Eigen::Isometry3d pose(Eigen::Translation3d(0.0, 0.0, 0.002));
+  EXPECT_TRUE(SampleAntipodalGrasps(plate, pose, AntipodalSettings{}).empty());
+  const AntipodalSettings annotator = AnnotatorAntipodalSettings(0.6, 1);
+  const auto grasps = SampleAntipodalGrasps(plate, pose, annotator);
+  ASSERT_GE(grasps.size(), 8u);  // 100 mm of plate at 8 mm spacing
+  for (const auto& g : grasps) {
+    EXPECT_EQ(g.closing_axis.z(), 0.0);
+    EXPECT_EQ(g.approach, -Eigen::Vector3d::UnitZ());
+    EXPECT_NEAR(std::abs(g.closing_axis.y()), 1.0, 1e-9);
+    EXPECT_NEAR(g.width_m, 0.020, 1e-6);
+    // The fingertips stop 1 mm above the table and must still reach the contacts.
+    EXPECT_GE(g.centre.z(), annotator.gripper.table_clearance_m - 1e-9);
+  }
+}
+
+TEST(Antipodal, FingersMustFitBesideBothContacts) {
+  // A 20 x 60 x 30 mm block with a 10 mm thick, 60 mm high wall 6 mm beside its +x face: a
+  // 12 mm finger fits on the -x side only, so nothing may close across the block in x.
+  TriangleMesh mesh = MakeBox(Eigen::Vector3f(0.01f, 0.03f, 0.015f));
+  AppendMesh(mesh, Translated(MakeBox(Eigen::Vector3f(0.005f, 0.05f, 0.03f)),
+                              Eigen::Vector3f(0.021f, 0.0f, 0.015f)));
+  const Eigen::Isometry3d pose(Eigen::Translation3d(0.0, 0.0, 0.015));
+  AntipodalSettings annotator = AnnotatorAntipodalSettings(0.6, 2);
+  const auto across_block_in_x = [](const TruthGrasp& g) {
+    return std::abs(g.closing_axis.x()) > 0.99 && std::abs(g.width_m - 0.020) < 1e-4;
+  };
+  annotator.check_finger_clearance = false;
+  const auto unchecked = SampleAntipodalGrasps(mesh, pose, annotator);
+  EXPECT_TRUE(std::any_of(unchecked.begin(), unchecked.end(), across_block_in_x));
+  annotator.check_finger_clearance = true;
+  const auto checked = SampleAntipodalGrasps(mesh, pose, annotator);
+  int wall_pinches = 0;
+  for (const auto& g : checked) {
+    EXPECT_FALSE(across_block_in_x(g)) << g.centre.transpose();
+    if (std::abs(g.closing_axis.x()) > 0.99 && std::abs(g.width_m - 0.010) < 1e-4) {
+      ++wall_pinches;
+      // The finger between block and wall must pass above the block (its tip 12 mm below the
+      // centre, the block's top at 30 mm) or beside it (its 22 mm pad beyond the block's 30 mm).
+      EXPECT_TRUE(g.centre.z() - 0.012 >= 0.030 - 1e-6 || std::abs(g.centre.y()) >= 0.041 - 1e-6)
+          << g.centre.transpose();
+    }
+  }
+  EXPECT_GT(wall_pinches, 0);
 }
 
 TEST(Antipodal, ProjectionMatchesThePinholeModel) {
