@@ -1,0 +1,135 @@
+// Ground truth as the evaluation computes it: annotator-like geometric truth for every target
+// object at its benchmark placement, deterministic, and the physics-checked kind kept.
+#include "sim/truth/scenario_truth.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "engine/core/error.hpp"
+#include "engine/explore/viewpoints.hpp"
+#include "sim/scenario/continual_runner.hpp"
+
+namespace eta::sim {
+namespace {
+
+struct Library {
+  ObjectCatalogue catalogue = ObjectCatalogue::Load(DefaultCataloguePath());
+  MeshLibrary meshes;
+};
+
+// Object `index` of a continual run with seed 0, placed as ContinualRunner::RunObject places it.
+ScenarioSettings RunnerPlacement(const std::string& object, int index) {
+  const ContinualSettings run;
+  ScenarioSettings s;
+  s.domain = run.domain;
+  s.object = object;
+  s.seed = ObjectSeed(run.seed, index);
+  s.position_jitter_m = run.position_jitter_m;
+  s.gripper_max_opening_m = run.gripper_max_opening_m;
+  return s;
+}
+
+ScenarioTruthSettings RunnerTruthSettings() {
+  const ContinualSettings run;
+  return {run.truth_max_checked, run.truth_max_kept};
+}
+
+void ExpectSameGrasps(const std::vector<TruthGrasp>& a, const std::vector<TruthGrasp>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].centre, b[i].centre) << i;
+    EXPECT_EQ(a[i].closing_axis, b[i].closing_axis) << i;
+    EXPECT_EQ(a[i].approach, b[i].approach) << i;
+    EXPECT_EQ(a[i].width_m, b[i].width_m) << i;
+    EXPECT_EQ(a[i].quality, b[i].quality) << i;
+    EXPECT_EQ(a[i].checked, b[i].checked) << i;
+    EXPECT_EQ(a[i].held, b[i].held) << i;
+  }
+}
+
+TEST(ScenarioTruth, KindNamesRoundTripAndBadNamesSayWhatWasExpected) {
+  for (TruthKind kind : {TruthKind::kGeometric, TruthKind::kChecked}) {
+    EXPECT_EQ(ParseTruthKind(ToString(kind)), kind);
+  }
+  try {
+    ParseTruthKind("physics");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalid);
+    EXPECT_NE(std::string(e.what()).find("\"geometric\" or \"checked\""), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("physics"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ScenarioTruthSettings{}.kind, TruthKind::kGeometric);
+  EXPECT_NE(TruthSettingsKey({}), TruthSettingsKey({40, 100, TruthKind::kChecked}));
+}
+
+TEST(ScenarioTruth, EveryTargetObjectHasTruthInItsFirstView) {
+  Library library;
+  const auto targets = library.catalogue.InSet(ObjectSet::kTarget);
+  ASSERT_GE(targets.size(), 27u);
+  const ContinualSettings run;
+  std::printf("%-14s %6s %6s %8s\n", "object", "truth", "t1", "ms");
+  double total_ms = 0.0;
+  for (int i = 0; i < 27; ++i) {
+    const std::string& name = targets[static_cast<size_t>(i)].name;
+    Scenario scenario(library.catalogue, library.meshes, RunnerPlacement(name, i));
+    const Eigen::Isometry3d pose = scenario.scene().ObjectPose(scenario.object_id());
+    const auto start = std::chrono::steady_clock::now();
+    const auto truth =
+        ScenarioTruthGrasps(scenario, scenario.settings().seed, pose, RunnerTruthSettings());
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    total_ms += ms;
+    const auto viewpoints = MakeViewpoints(run.loop.viewpoints, scenario.ObjectCentre());
+    ASSERT_FALSE(viewpoints.empty());
+    ASSERT_TRUE(scenario.robot().MoveCameraTo(viewpoints.front().pose).ok) << name;
+    const auto& camera = scenario.robot().sim_camera();
+    const auto rectangles = ProjectTruthGrasps(truth, camera.intrinsics(), camera.pose());
+    std::printf("%-14s %6zu %6zu %8.1f\n", name.c_str(), truth.size(), rectangles.size(), ms);
+    EXPECT_GE(rectangles.size(), 10u) << name;
+    for (const auto& g : truth) {
+      EXPECT_FALSE(g.checked) << name;  // geometric: no physics
+      EXPECT_NEAR(g.closing_axis.z(), 0.0, 1e-12) << name;
+      EXPECT_LE(g.width_m, run.gripper_max_opening_m - 0.010 + 1e-6) << name;
+    }
+  }
+  std::printf("mean %.1f ms per object placement\n", total_ms / 27);
+}
+
+TEST(ScenarioTruth, GeometricTruthIsTheSameForTheSameSeed) {
+  Library library;
+  const auto compute = [&](uint64_t seed) {
+    ScenarioSettings settings = RunnerPlacement("scissors", 7);
+    settings.seed = seed;
+    Scenario scenario(library.catalogue, library.meshes, settings);
+    return ScenarioTruthGrasps(scenario, seed);
+  };
+  const auto a = compute(ObjectSeed(0, 7));
+  ASSERT_GE(a.size(), 10u);
+  ExpectSameGrasps(a, compute(ObjectSeed(0, 7)));
+  // Another seed places the scissors elsewhere: other truth.
+  const auto other = compute(ObjectSeed(0, 8));
+  ASSERT_FALSE(other.empty());
+  EXPECT_NE(a.front().centre, other.front().centre);
+}
+
+TEST(ScenarioTruth, CheckedKindKeepsOnlyGraspsThatHeld) {
+  Library library;
+  Scenario scenario(library.catalogue, library.meshes, RunnerPlacement("box", 15));
+  ScenarioTruthSettings settings;
+  settings.kind = TruthKind::kChecked;
+  settings.max_checked = 6;
+  const auto truth = ScenarioTruthGrasps(scenario, scenario.settings().seed, settings);
+  ASSERT_FALSE(truth.empty());
+  EXPECT_LE(truth.size(), 6u);
+  for (const auto& g : truth) {
+    EXPECT_TRUE(g.checked);
+    EXPECT_TRUE(g.held);
+  }
+}
+
+}  // namespace
+}  // namespace eta::sim
