@@ -12,6 +12,9 @@
 // without any truth, so no method could be right on them, and the checks were most of the
 // benchmark's time. TruthKind::kChecked keeps that older truth for comparisons.
 #include <cstdint>
+#include <filesystem>
+#include <map>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,6 +54,31 @@ std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,
 std::vector<TruthGrasp> ScenarioTruthGrasps(Scenario& scenario, uint64_t seed,
                                             const Eigen::Isometry3d& object_pose,
                                             const ScenarioTruthSettings& settings = {});
+
+// Truth computed once per key and kept in memory and, when a directory is given, in JSON files
+// there (DIR/<object>_<seed>_<hash>.json, with a format version), so that reruns and other methods
+// on the same placements skip the work. The key is the object's name, the scenario seed and the
+// truth settings, and also what the truth is computed from (the object's mesh and pose, the
+// sampler's numbers), so a changed catalogue or placement never returns stale truth. A file that
+// does not parse, is of another version or describes another key is recomputed with a warning on
+// stderr. Thread-safe.
+class TruthCache {
+ public:
+  static constexpr int kFileVersion = 1;
+  explicit TruthCache(std::filesystem::path directory = {});
+
+  std::vector<TruthGrasp> Get(Scenario& scenario, uint64_t seed,
+                              const Eigen::Isometry3d& object_pose,
+                              const ScenarioTruthSettings& settings = {});
+  // How many truths were computed rather than found in memory or a file.
+  int computed() const;
+
+ private:
+  std::filesystem::path directory_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::vector<TruthGrasp>> memory_;
+  int computed_ = 0;
+};
 
 // Evaluation: whether the episode's decided grasp matches `truth` projected into the view it was
 // decided in (the rectangle metric). False when no view decided a grasp.

@@ -1,11 +1,12 @@
 // Ground truth as the evaluation computes it: annotator-like geometric truth for every target
-// object at its benchmark placement, deterministic, and the physics-checked kind kept.
+// object at its benchmark placement, deterministic, the physics-checked kind kept, and the cache.
 #include "sim/truth/scenario_truth.hpp"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 
 #include "engine/core/error.hpp"
 #include "engine/explore/viewpoints.hpp"
@@ -13,6 +14,8 @@
 
 namespace eta::sim {
 namespace {
+
+namespace fs = std::filesystem;
 
 struct Library {
   ObjectCatalogue catalogue = ObjectCatalogue::Load(DefaultCataloguePath());
@@ -129,6 +132,79 @@ TEST(ScenarioTruth, CheckedKindKeepsOnlyGraspsThatHeld) {
     EXPECT_TRUE(g.checked);
     EXPECT_TRUE(g.held);
   }
+}
+
+class TruthCacheTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ =
+        fs::temp_directory_path() /
+        ("eta_truth_cache_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+         "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+  // The one file the cache wrote.
+  fs::path OnlyFile() const {
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(directory_)) files.push_back(entry.path());
+    EXPECT_EQ(files.size(), 1u);
+    return files.empty() ? fs::path() : files.front();
+  }
+  fs::path directory_;
+  Library library_;
+};
+
+TEST_F(TruthCacheTest, ReturnsTheSameGraspsFromMemoryAndFromItsFile) {
+  Scenario scenario(library_.catalogue, library_.meshes, RunnerPlacement("comb", 2));
+  const uint64_t seed = scenario.settings().seed;
+  const Eigen::Isometry3d pose = scenario.scene().ObjectPose(scenario.object_id());
+  const auto direct = ScenarioTruthGrasps(scenario, seed, pose);
+  ASSERT_FALSE(direct.empty());
+  TruthCache cache(directory_);
+  ExpectSameGrasps(cache.Get(scenario, seed, pose), direct);
+  ExpectSameGrasps(cache.Get(scenario, seed, pose), direct);  // memory
+  EXPECT_EQ(cache.computed(), 1);
+  TruthCache reopened(directory_);
+  ExpectSameGrasps(reopened.Get(scenario, seed, pose), direct);  // file
+  EXPECT_EQ(reopened.computed(), 0);
+  EXPECT_EQ(OnlyFile().extension(), ".json");
+  // Other settings or another pose are other keys.
+  ScenarioTruthSettings fewer;
+  fewer.max_kept = 5;
+  EXPECT_EQ(reopened.Get(scenario, seed, pose, fewer).size(), 5u);
+  Eigen::Isometry3d moved = pose;
+  moved.translation().x() += 0.01;
+  const auto shifted = reopened.Get(scenario, seed, moved);
+  ASSERT_FALSE(shifted.empty());
+  EXPECT_NE(shifted.front().centre, direct.front().centre);
+  EXPECT_EQ(reopened.computed(), 2);
+}
+
+TEST_F(TruthCacheTest, CorruptOrOldFilesAreRecomputedWithAWarning) {
+  Scenario scenario(library_.catalogue, library_.meshes, RunnerPlacement("wrench", 22));
+  const uint64_t seed = scenario.settings().seed;
+  const Eigen::Isometry3d pose = scenario.scene().ObjectPose(scenario.object_id());
+  const auto direct = TruthCache(directory_).Get(scenario, seed, pose);
+  const fs::path file = OnlyFile();
+  const auto rewrite = [&](const std::string& text) { std::ofstream(file) << text; };
+  for (const std::string& bad :
+       {std::string("{\"version\": 1, \"key\": "), std::string("{\"version\": 0}"),
+        std::string("[1, 2, 3]"), std::string()}) {
+    rewrite(bad);
+    TruthCache cache(directory_);
+    ::testing::internal::CaptureStderr();
+    const auto recomputed = cache.Get(scenario, seed, pose);
+    const std::string warning = ::testing::internal::GetCapturedStderr();
+    EXPECT_NE(warning.find("recomputing"), std::string::npos) << "file: " << bad;
+    EXPECT_NE(warning.find(file.string()), std::string::npos) << warning;
+    EXPECT_EQ(cache.computed(), 1);
+    ExpectSameGrasps(recomputed, direct);
+  }
+  // The recomputed file is good again.
+  TruthCache again(directory_);
+  ExpectSameGrasps(again.Get(scenario, seed, pose), direct);
+  EXPECT_EQ(again.computed(), 0);
 }
 
 }  // namespace
