@@ -44,6 +44,7 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
       args.ValueOr("--encoder", DefaultModelPath(kDefaultEncoderFile).string());
   if (const auto cache = args.Value("--cache")) options.env.cache = *cache;
   options.env.eval_views = sim::ParseEvalViews(args.ValueOr("--eval-views", "t1"));
+  if (const auto truth = args.Value("--truth")) options.env.truth.kind = sim::ParseTruthKind(*truth);
   ReadLoopOptions(args, options.env.loop);
   ReadAdaptOptions(args, options.env.adapt);
   options.env.finetune_views_per_object =
@@ -91,9 +92,15 @@ int Finish(const std::vector<UnitResult>& results, const RunOptions& options) {
 int RunAndFinish(const std::vector<BenchUnit>& units, const RunOptions& options) {
   sim::CheckRunConfig(options.env);
   auto context = sim::CreateHeadlessContext();
+  // One truth per object placement for every unit of the run (docs/method.md §8), kept on disk
+  // beside the other caches so shards, resumes and sweeps share it.
+  const fs::path cache = options.env.cache.empty() ? options.env.out / "cache" : options.env.cache;
+  sim::TruthCache truth_cache(cache / "truth");
+  sim::BenchEnvironment env = options.env;
+  env.truth_cache = &truth_cache;
   auto results = RunUnits(units, options.shard, options.env.out,
                           [&](const BenchUnit& unit, int number, int total) {
-                            return sim::RunUnit(options.env, unit, number, total);
+                            return sim::RunUnit(env, unit, number, total);
                           });
   return Finish(results, options);
 }

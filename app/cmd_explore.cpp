@@ -78,7 +78,8 @@ int RunExplore(Args& args) {
   episode.Begin(object);
   const LoopSettings& loop_settings = episode.loop().settings();
 
-  // Ground truth before anything touches the object: antipodal grasps that held in physics.
+  // Ground truth before anything touches the object: the annotator-like geometric antipodal
+  // rectangles (docs/method.md §8).
   const auto truth = !backend.simulated()
                          ? std::vector<sim::TruthGrasp>{}  // a real cell has no simulator truth
                          : sim::ScenarioTruthGrasps(scenario, scenario_settings.seed);

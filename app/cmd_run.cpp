@@ -30,6 +30,7 @@ ContinualOptions ReadContinualOptions(Args& args) {
   ReadAdaptOptions(args, s.adapt);
   s.oracle = args.Flag("--oracle");
   s.eval_views = sim::ParseEvalViews(args.ValueOr("--eval-views", "t1"));
+  if (const auto truth = args.Value("--truth")) s.truth.kind = sim::ParseTruthKind(*truth);
   s.novelty_threshold = args.Double("--novelty", s.novelty_threshold);
   s.evaluate = !args.Flag("--no-eval");
   s.gripper_max_opening_m = ReadGripperOpening(args);

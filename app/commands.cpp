@@ -77,7 +77,7 @@ const std::vector<Command>& AllCommands() {
       {"bench table",
        "--out DIR [--setting cross-domain|same-domain|both] [--objects 27] [--seed S|0-9] "
        "[--methods baseline,finetune-gt,eta-single,eta-multi,eta-oracle] [--validation] "
-       "[--eval-views t1|all] [--cache DIR] [--shard I/N] [--weights W] "
+       "[--eval-views t1|all] [--truth geometric|checked] [--cache DIR] [--shard I/N] [--weights W] "
        "[--same-domain-weights W] [--encoder E] [--gripper 2f85|2f140] [--finetune-views 4] "
        "[--finetune-round-steps 100] [--finetune-patience 2] [--finetune-max-steps 1000] "
        "[--finetune-lr 1e-4] [--finetune-labels geometric|checked] [--json] plus the loop and "
@@ -107,7 +107,7 @@ const std::vector<Command>& AllCommands() {
       {"run",
        "--objects a,b,c [--seed S] [--session DIR] [--json] [--domain source|target] "
        "[--no-knowledge] [--strategy SE|RV|RO|SO] [--novelty 0.95] [--no-eval] "
-       "[--eval-views t1|all] [--oracle] [--weights W] [--encoder E] [--width-rule "
+       "[--eval-views t1|all] [--truth geometric|checked] [--oracle] [--weights W] [--encoder E] [--width-rule "
        "ggcnn|opening|gripper] [--candidates 200] [--peak-spacing 2] [--peak-threshold 0.2] "
        "[--epsilon 4] [--no-adapt] [--views single|multi] [--adapt-trainable "
        "decoder|heads|all|biases] [--adapt-lr 0.001] [--adapt-steps 10] [--adapt-replay 2] "

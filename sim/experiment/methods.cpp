@@ -154,7 +154,9 @@ ObjectOutcome FirstViewOutcome(const BenchEnvironment& env, const std::string& o
   ObjectOutcome outcome;
   outcome.object = object;
   outcome.category = scenario.object().category;
-  const auto truth = ScenarioTruthGrasps(scenario, scenario_seed, env.truth);
+  const Eigen::Isometry3d pose = scenario.scene().ObjectPose(scenario.object_id());
+  const auto truth = env.truth_cache ? env.truth_cache->Get(scenario, scenario_seed, pose, env.truth)
+                                     : ScenarioTruthGrasps(scenario, scenario_seed, env.truth);
   const auto viewpoints = MakeViewpoints(env.loop.viewpoints, scenario.ObjectCentre());
   Robot& robot = scenario.robot();
   const Evaluation evaluation = CaptureEvaluation(robot, viewpoints, truth, env.eval_views);
@@ -359,6 +361,7 @@ UnitResult EtaOutcomes(const BenchEnvironment& env, DomainSetting setting, uint6
   ContinualRunner runner(*env.catalogue, *env.meshes,
                          GraspDetector::Load(PretrainedWeights(env, setting)),
                          LoadEncoderFor(settings.use_knowledge, env.encoder_weights), settings);
+  runner.SetTruthCache(env.truth_cache);
   UnitResult result;
   std::optional<SourceSamples> source;
   const bool replays = settings.adapt.enabled && (settings.adapt.replay_samples > 0 ||
@@ -465,8 +468,7 @@ void CheckRunConfig(const BenchEnvironment& env) {
                            {"same_domain_weights", env.same_domain_weights.filename().string()},
                            {"encoder", env.encoder_weights.filename().string()},
                            {"eval_views", ToString(env.eval_views)},
-                           {"truth", {{"max_checked", env.truth.max_checked},
-                                      {"max_kept", env.truth.max_kept}}},
+                           {"truth", TruthSettingsKey(env.truth)},
                            {"adapt", ToJson(env.adapt)},
                            {"finetune_round_steps", env.finetune_round_steps},
                            {"finetune_patience", env.finetune_patience},

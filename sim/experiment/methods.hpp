@@ -36,6 +36,7 @@ struct BenchEnvironment {
   LoopSettings loop;                          // the paper's defaults unless the run changes them
   EvalViews eval_views = EvalViews::kFirst;
   ScenarioTruthSettings truth;
+  TruthCache* truth_cache = nullptr;  // shared by every unit of a run (may be null)
   AdaptSettings adapt;                // ETA's test-time adaptation (views and seed set per unit)
   int finetune_views_per_object = 4;  // Finetune (GT): annotated views per target object
   // Finetune (GT) trains in rounds of `finetune_round_steps` Adam steps (batch 8) and keeps the

@@ -51,7 +51,7 @@ nlohmann::json ToJson(const ContinualSettings& s) {
           {"adapt", ToJson(s.adapt)},
           {"evaluate", s.evaluate},
           {"eval_views", ToString(s.eval_views)},
-          {"truth", {{"max_checked", s.truth.max_checked}, {"max_kept", s.truth.max_kept}}},
+          {"truth", TruthSettingsKey(s.truth)},
           {"oracle", s.oracle},
           {"position_jitter_m", s.position_jitter_m},
           {"gripper_max_opening_m", s.gripper_max_opening_m}};
@@ -187,7 +187,8 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
   std::vector<TruthGrasp> truth;
   if (settings_.evaluate) {
     const auto t0 = Clock::now();
-    truth = ScenarioTruthGrasps(scenario, result.seed, object_pose, settings_.truth);
+    truth = truth_cache_ ? truth_cache_->Get(scenario, result.seed, object_pose, settings_.truth)
+                         : ScenarioTruthGrasps(scenario, result.seed, object_pose, settings_.truth);
     result.truth_grasps = static_cast<int>(truth.size());
     evaluation = CaptureEvaluation(
         scenario.robot(), MakeViewpoints(settings_.loop.viewpoints, scenario.ObjectCentre()), truth,

@@ -95,6 +95,8 @@ class ContinualRunner {
 
   // Records every step, the pool, OPNet and each adapted GNet into `session` (must outlive use).
   void AttachSession(SessionWriter* session);
+  // Ground truth from (and into) `cache` instead of computing it per object (must outlive use).
+  void SetTruthCache(TruthCache* cache) { truth_cache_ = cache; }
   // Source samples mixed into adaptation steps when settings.adapt.replay_samples > 0.
   void SetReplaySamples(std::vector<TrainingSample> samples);
 
@@ -125,6 +127,7 @@ class ContinualRunner {
   const KnowledgePool no_pool_{1};
   std::vector<TrainingSample> replay_;
   SessionWriter* session_ = nullptr;
+  TruthCache* truth_cache_ = nullptr;
   std::optional<StepRecorder> recorder_;
   std::vector<StepRecord> episode_steps_;  // the running episode's steps, for the oracle
   std::vector<ObjectEpisode> results_;

@@ -35,8 +35,7 @@ ScenarioSettings RunnerPlacement(const std::string& object, int index) {
 }
 
 ScenarioTruthSettings RunnerTruthSettings() {
-  const ContinualSettings run;
-  return {run.truth_max_checked, run.truth_max_kept};
+  return ContinualSettings{}.truth;
 }
 
 void ExpectSameGrasps(const std::vector<TruthGrasp>& a, const std::vector<TruthGrasp>& b) {
