@@ -186,7 +186,7 @@ ObjectOutcome FirstViewOutcome(const BenchEnvironment& env, const std::string& o
 GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit& unit,
                                     const GraspDetector& detector) {
   const std::string labels = env.finetune_geometric_labels > 0
-                                 ? "_geom" + std::to_string(env.finetune_geometric_labels)
+                                 ? "_annot" + std::to_string(env.finetune_geometric_labels)
                                  : "_checked";
   // One network per setting and object count: the training placements do not depend on the seed.
   const std::string name = std::string("finetune-gt_") + ToString(unit.setting) + "_n" +
@@ -206,6 +206,7 @@ GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit
   settings.count = unit.objects * env.finetune_views_per_object;
   settings.seed = 0x5eed0000ULL;
   settings.geometric_labels = env.finetune_geometric_labels;
+  settings.annotator_labels = true;
   const GraspDataset train_set = CachedDataset(cache / name, settings, env, "finetune-gt data");
   settings.count = unit.objects;
   settings.seed = 0x5eed1000ULL;
@@ -276,8 +277,9 @@ SourceSamples LoadSourceSamples(const BenchEnvironment& env, int channels) {
   settings.count = env.source_replay_samples + env.source_split_samples;
   settings.seed = 0x50c0000ULL;
   settings.geometric_labels = env.finetune_geometric_labels > 0 ? env.finetune_geometric_labels : 80;
+  settings.annotator_labels = true;
   const fs::path folder =
-      CacheDir(env) / ("source_samples_" + std::to_string(settings.count) + "_geom" +
+      CacheDir(env) / ("source_samples_" + std::to_string(settings.count) + "_annot" +
                        std::to_string(settings.geometric_labels));
   const GraspDataset dataset = CachedDataset(folder, settings, env, "source samples");
   SourceSamples out;

@@ -1,5 +1,7 @@
 #include "sim/truth/dataset_generator.hpp"
 
+#include "sim/truth/scenario_truth.hpp"
+
 #include <algorithm>
 
 #include <cstdio>
@@ -74,8 +76,13 @@ DatasetReport GenerateDataset(const ObjectCatalogue& catalogue, MeshLibrary& mes
     const auto candidates = SampleAntipodalGrasps(*object.spec.mesh, pose, antipodal);
     SimRobotSettings robot;
     // The grasps are checked once per scene (world frame) and projected into every view.
+    ScenarioTruthSettings annotator;
+    annotator.kind = TruthKind::kGeometric;
+    annotator.max_kept = settings.geometric_labels;
     const auto held =
-        settings.geometric_labels > 0
+        settings.geometric_labels > 0 && settings.annotator_labels
+            ? ScenarioTruthGrasps(scenario, scenario_settings.seed, pose, annotator)
+        : settings.geometric_labels > 0
             ? std::vector<TruthGrasp>(
                   candidates.begin(),
                   candidates.begin() +

@@ -28,6 +28,10 @@ struct DatasetSettings {
   // > 0: the labels are instead the best this many geometric antipodal grasps (friction cone,
   // duplicates suppressed), not executed in physics: denser training labels, weaker truth.
   int geometric_labels = 0;
+  // With geometric_labels > 0: label with the evaluation's annotator-like truth
+  // (ScenarioTruthGrasps, kind geometric: horizontal closing, fingers clear of object and table),
+  // so that finetune-gt trains on what the benchmarks score against (docs/method.md §8).
+  bool annotator_labels = false;
 };
 
 struct DatasetReport {
