@@ -44,7 +44,7 @@ const std::vector<Command>& AllCommands() {
        "[--robot sim|ros [--config FILE] [--confirm-all]] "
        "[--session DIR [--resume]] [--json] [--width-rule ggcnn|opening|gripper] "
        "[--candidates 200] [--peak-spacing 2] [--peak-threshold 0.2] [--epsilon 4] "
-       "[--adapt [--views single|multi] [--adapt-trainable decoder|heads|all|biases] "
+       "[--adapt [--views single|multi] [--adapt-trainable heads|decoder|all|biases] "
        "[--adapt-lr 0.001] [--adapt-steps 10] [--adapt-labels 10]]",
        "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
       {"bench explore", "[--episodes N] [--object NAME] [--weights W] [--json]",
@@ -110,7 +110,7 @@ const std::vector<Command>& AllCommands() {
        "[--eval-views t1|all] [--truth geometric|checked] [--oracle] [--weights W] [--encoder E] [--width-rule "
        "ggcnn|opening|gripper] [--candidates 200] [--peak-spacing 2] [--peak-threshold 0.2] "
        "[--epsilon 4] [--no-adapt] [--views single|multi] [--adapt-trainable "
-       "decoder|heads|all|biases] [--adapt-lr 0.001] [--adapt-steps 10] [--adapt-replay 2] "
+       "heads|decoder|all|biases] [--adapt-lr 0.001] [--adapt-steps 10] [--adapt-replay 2] "
        "[--adapt-labels 10] [--adapt-guard 0.1] [--adapt-negatives off-object|everywhere] "
        "[--no-rollback]",
        "a sequence of objects continually: retrieval, exploration, grasp, adaptation, knowledge "

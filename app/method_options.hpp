@@ -12,7 +12,7 @@ inline constexpr const char* kLoopFlagsUsage =
     "[--width-rule ggcnn|opening|gripper] [--candidates 200] [--peak-spacing 2] "
     "[--peak-threshold 0.2] [--epsilon 4]";
 inline constexpr const char* kAdaptFlagsUsage =
-    "[--no-adapt] [--views single|multi] [--adapt-trainable decoder|heads|all|biases] "
+    "[--no-adapt] [--views single|multi] [--adapt-trainable heads|decoder|all|biases] "
     "[--adapt-lr 0.001] [--adapt-steps 10] [--adapt-replay 2] [--adapt-labels 10] "
     "[--adapt-guard 0.1] [--adapt-negatives off-object|everywhere] [--no-rollback]";
 

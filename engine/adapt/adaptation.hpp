@@ -48,7 +48,7 @@ struct AdaptSettings {
   // (docs/results.md, "Adaptation sweep"; the reasons in docs/method.md §7).
   double learning_rate = 1e-3;  // Adam
   int steps = 10;               // full-batch steps per object
-  TrainableSet trainable = TrainableSet::kDecoder;
+  TrainableSet trainable = TrainableSet::kHeads;
   int replay_samples = 2;        // source samples mixed into every step (0 = none)
   bool rollback = true;          // restore the previous weights when L_act rises / is non-finite
   int max_labels_per_view = 10;  // accepted candidates used per view, best S first

@@ -717,7 +717,7 @@ std::string PerObjectTable(const std::vector<UnitResult>& results) {
   for (auto& [setting, m] : methods) {
     std::sort(m.begin(), m.end());
     md += std::string(md.empty() ? "" : "\n") + "| " + ToString(setting) +
-          " | truth rects in t1 |";
+          " object | truth rects in t1 |";
     std::string rule = "|---|---|";
     for (Method method : m) {
       md.append(" ").append(Label(method)).append(" |");

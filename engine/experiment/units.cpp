@@ -129,8 +129,9 @@ UnitRequest AblationRequest(const std::string& kind, const std::optional<std::st
 }
 
 const std::vector<std::string>& DefaultAdaptationSweep() {
-  // trainable/lr/steps/replay/labels/guard/negatives; the first is the default, each other row
-  // changes one thing; "none" is the frozen network on the same sequence.
+  // trainable/lr/steps/replay/labels/guard/negatives: every row changes one thing from the
+  // second (the centre of the sweep); "none" is the frozen network on the same sequence. The
+  // defaults it chose are in docs/results.md, "Adaptation sweep".
   static const std::vector<std::string> values = {
       "none",
       "decoder/1e-3/10/2/10/0.1/off-object",

@@ -148,6 +148,7 @@ TEST(Experiment, PerObjectTableShowsTruthAndEachMethodPerObject) {
   results[1].objects[0].truth_rectangles = 12;
   const std::string md = PerObjectTable(results);
   EXPECT_NE(md.find("| object0 | 12.0 | 100.00 % | 0.00 % | 100.00 % |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| cross-domain object | truth rects in t1 |"), std::string::npos) << md;
   EXPECT_NE(md.find("eta-multi decided"), std::string::npos) << md;
 }
 
