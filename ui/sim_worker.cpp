@@ -11,6 +11,7 @@
 #include "engine/perception/instance_segmenter.hpp"
 #include "sim/gl/context.hpp"
 #include "sim/render/visualize.hpp"
+#include "sim/truth/antipodal.hpp"
 #include "sim/truth/scenario_truth.hpp"
 
 namespace eta::ui {
@@ -189,6 +190,7 @@ void SimWorker::SetBackend(bool real, WorkbenchSnapshot& state) {
     state.backend = "simulated (Bullet)";
   }
   state.real_robot_active = real_active_;
+  ShowTruth(nullptr, state);  // the real robot has none; the simulated one's returns next view
   BeginEpisode(state);
   state.status = "backend: " + state.backend;
   Log(state, state.status);
@@ -208,6 +210,9 @@ void SimWorker::Publish(const WorkbenchSnapshot& state) {
 void SimWorker::Run() {
   WorkbenchSnapshot state;
   state.real_robot_available = static_cast<bool>(options_.real_robot);
+  state.source_status = options_.source_cache.empty()
+                            ? "no source samples (no cache folder): no replay, no forgetting"
+                            : "source samples load at the first adaptation";
   current_ = &state;
   std::unique_ptr<sim::GlContext> context;
   try {
@@ -302,6 +307,7 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       next.backend = state.backend;
       next.real_robot_available = state.real_robot_available;
       next.real_robot_active = state.real_robot_active;
+      next.source_status = state.source_status;
       state = std::move(next);
       state.auto_adapt = options_.auto_adapt;
       state.scenario = command.scenario;
@@ -313,6 +319,7 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
         state.reachable.push_back(scenario_->robot().CameraPoseReachable(v.pose));
       }
       state.intrinsics = scenario_->robot().camera().intrinsics();
+      SetUpObject(state);
       BeginEpisode(state);
       state.status = "loaded " + command.scenario.object + " (" + state.category + "), " +
                      std::string(sim::ToString(command.scenario.domain)) + " domain, seed " +
@@ -340,6 +347,7 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
           frame.instance_ids.empty()
               ? cv::Mat()  // a real camera has no instance ids
               : sim::MaskToRgb(frame.instance_ids == static_cast<int>(scenario_->object_id()));
+      ShowTruth(&frame, state);
       state.has_decision = false;
       state.session_step = -1;
       state.status = "view t" + std::to_string(command.view + 1) + " (o" +
@@ -352,6 +360,7 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
     case WorkerCommand::Kind::kSetSettings: {
       command.settings.assess.Validate();
       command.settings.viewpoints.Validate();
+      ValidateCandidateSettings(command.settings);
       options_.loop_settings = command.settings;
       if (episode_) {
         EpisodeSettings applied = episode_->settings();
@@ -417,18 +426,78 @@ void SimWorker::LoadKnowledge(WorkbenchSnapshot& state) {
   }
 }
 
-void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
-  episode_.reset();
-  state.loop_available = false;
+bool SimWorker::EnsureDetector(WorkbenchSnapshot& state) {
+  if (detector_) return true;
   if (options_.weights.empty() || !std::filesystem::exists(options_.weights)) {
     state.loop_unavailable_reason = options_.weights.empty()
                                         ? "no GG-CNN weights given (start with --weights FILE)"
                                         : "weights not found: " + options_.weights.string();
-    return;
+    return false;
   }
-  if (!detector_) {
-    detector_ = std::make_unique<GraspDetector>(GraspDetector::Load(options_.weights));
+  detector_ = std::make_unique<GraspDetector>(GraspDetector::Load(options_.weights));
+  return true;
+}
+
+// Evaluation only, once per object and before anything moves it (docs/method.md §8): the ground
+// truth at its pose, the t1 evaluation view and the network's top-1 there. The episode never
+// reads any of it; the camera view draws the truth, the plots tab what the adaptation changed.
+void SimWorker::SetUpObject(WorkbenchSnapshot& state) {
+  episode_object_pose_ = scenario_->scene().ObjectPose(scenario_->object_id());
+  truth_.clear();
+  truth_valid_ = false;
+  t1_evaluation_ = sim::Evaluation{};
+  t1_before_ = sim::NetworkScore{};
+  effect_ = AdaptationEffect{};
+  state.current_effect = effect_;
+  state.truth_grasps = 0;
+  if (options_.evaluate && !real_active_) {
+    // The truth can take seconds: say so while the worker computes it.
+    state.status =
+        "computing the ground truth of " + scenario_->object().name + " (evaluation only)";
+    state.drawables = scenario_->Drawables();
+    Publish(state);
+    try {
+      truth_ = sim::ScenarioTruthGrasps(*scenario_, state.scenario.seed, episode_object_pose_);
+      truth_valid_ = true;
+    } catch (const std::exception& e) {
+      // An object without truth still loads; the toggle says why there is none.
+      state.truth_unavailable_reason = std::string("no ground truth: ") + e.what();
+      Log(state, state.truth_unavailable_reason);
+    }
+    state.truth_grasps = static_cast<int>(truth_.size());
   }
+  ShowTruth(nullptr, state);
+  if (!truth_valid_ || !EnsureDetector(state)) return;
+  t1_evaluation_ =
+      sim::CaptureEvaluation(scenario_->robot(), state.viewpoints, truth_, sim::EvalViews::kFirst);
+  if (t1_evaluation_.views.empty()) return;  // no reachable viewpoint
+  t1_before_ = sim::ScoreNetwork(*detector_, t1_evaluation_);
+  effect_.t1_scored = true;
+  effect_.t1_truth_rectangles = static_cast<int>(t1_evaluation_.views.front().truth.size());
+  effect_.top1_before = t1_before_.top1.front();
+  effect_.correct_before = t1_before_.view_correct.front();
+  state.current_effect = effect_;
+}
+
+void SimWorker::ShowTruth(const Frame* frame, WorkbenchSnapshot& state) {
+  state.truth_rectangles.clear();
+  state.truth_available = truth_valid_ && !real_active_;
+  if (real_active_) {
+    state.truth_unavailable_reason = "real robot: no ground truth";
+  } else if (!options_.evaluate) {
+    state.truth_unavailable_reason = "evaluation off: no ground truth";
+  } else if (truth_valid_) {
+    state.truth_unavailable_reason.clear();
+  }
+  if (state.truth_available && frame != nullptr) {
+    state.truth_rectangles = sim::ProjectTruthGrasps(truth_, frame->intrinsics, frame->pose);
+  }
+}
+
+void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
+  episode_.reset();
+  state.loop_available = false;
+  if (!EnsureDetector(state)) return;
   // The robot the loop drives: the simulated one, or the real one (its own segmenter, IK and
   // target; the simulated scenario stays loaded as the 3D view's twin).
   const bool real = real_active_ && real_;
@@ -445,20 +514,17 @@ void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
     for (const auto& v : state.viewpoints)
       state.reachable.push_back(robot.CameraPoseReachable(v.pose));
   }
-  episode_object_pose_ = scenario_->scene().ObjectPose(scenario_->object_id());
   // Knowledge (when an encoder is available) runs inside the episode: I_t1 -> f_I -> top entry
   // -> OPNet's start group, which steers the loop under the knowledge strategy.
   LoadKnowledge(state);
   EpisodeSettings settings{options_.loop_settings, options_.adapt};
   settings.adapt.enabled = options_.auto_adapt;
   EpisodeHooks hooks;
-  // Evaluation only, before GNet adapts: the decided grasp against physics-checked ground truth
-  // in its view (a real cell has no simulator truth).
-  const uint64_t truth_seed = state.scenario.seed;
-  hooks.before_adapt = [this, truth_seed](const std::vector<StepRecord>& steps) {
-    if (!options_.evaluate || !episode_->loop().summary().decided_grasp || real_active_) return;
-    const auto truth = sim::ScenarioTruthGrasps(*scenario_, truth_seed, episode_object_pose_);
-    pending_object_.rect_correct = sim::DecidedGraspMatchesTruth(truth, steps);
+  // Evaluation only, before GNet adapts: the decided grasp against the object's ground truth in
+  // its view (a real cell has no simulator truth).
+  hooks.before_adapt = [this](const std::vector<StepRecord>& steps) {
+    if (!truth_valid_ || real_active_ || !episode_->loop().summary().decided_grasp) return;
+    pending_object_.rect_correct = sim::DecidedGraspMatchesTruth(truth_, steps);
     pending_object_.evaluated = true;
   };
   episode_ = std::make_unique<Episode>(robot, *detector_, segmenter, reachability, knowledge_.get(),
@@ -519,6 +585,7 @@ void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
     state.depth = step.frame.depth;
     state.depth_rgb = sim::ColouriseDepth(step.frame.depth);
     state.mask_rgb = sim::MaskToRgb(step.mask);
+    ShowTruth(&step.frame, state);
     state.decision = step.decision;
     state.has_decision = true;
     StepScore score;
@@ -546,8 +613,12 @@ void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
 
 void SimWorker::FinishEpisode(WorkbenchSnapshot& state) {
   pending_object_ = FinishedObject{};
-  const EpisodeResult finished = episode_->Finish();  // evaluation hook, adaptation, knowledge
+  const std::vector<TrainingSample> replay =
+      options_.auto_adapt ? PrepareAdaptation(state) : std::vector<TrainingSample>{};
+  // The evaluation hook, the adaptation (replaying source samples), the knowledge update.
+  const EpisodeResult finished = episode_->Finish(replay);
   FinishedObject result = pending_object_;
+  result.effect = effect_;
   result.object = state.summary.object;
   result.category = state.summary.category;
   result.views_visited = state.summary.views_visited;
@@ -581,15 +652,77 @@ void SimWorker::AdaptNow(WorkbenchSnapshot& state) {
   if (!episode_) {
     Fail(ErrorKind::kRuntime, "adapt", "the loop is unavailable: " + state.loop_unavailable_reason);
   }
-  ReportAdaptation(episode_->Adapt(), state);
+  const std::vector<TrainingSample> replay = PrepareAdaptation(state);
+  ReportAdaptation(episode_->Adapt(replay), state);
+}
+
+// Before an adaptation: the source samples (generated once into the cache folder; replayed
+// against forgetting, their held-out split scores it) and the split accuracy the object's
+// adaptations start from. Returns the replay samples (none without a cache folder).
+std::vector<TrainingSample> SimWorker::PrepareAdaptation(WorkbenchSnapshot& state) {
+  if (!source_tried_ && !options_.source_cache.empty() && detector_) {
+    source_tried_ = true;
+    state.status = "loading the source samples (generated once into " +
+                   options_.source_cache.string() + ") ...";
+    Publish(state);
+    try {
+      sim::BenchEnvironment env;
+      env.catalogue = &catalogue_;
+      env.meshes = &meshes_;
+      env.out = options_.source_cache;
+      env.cache = options_.source_cache;
+      env.source_replay_samples = options_.source_replay_samples;
+      env.source_split_samples = options_.source_split_samples;
+      env.progress = false;
+      source_ = sim::LoadSourceSamples(env, detector_->network().info().input_channels);
+      state.source_status = std::to_string(source_->split_frames.size()) +
+                            " held-out source views, " + std::to_string(source_->replay.size()) +
+                            " replay samples";
+    } catch (const std::exception& e) {
+      // Adaptation still runs, without replay and without the forgetting measure.
+      state.source_status = std::string("no source samples: ") + e.what();
+    }
+    Log(state, state.source_status);
+  }
+  if (source_ && !std::isfinite(effect_.source_before)) {
+    effect_.source_before = SourceAccuracy();
+    effect_.source_views = static_cast<int>(source_->split_frames.size());
+  }
+  return source_ ? source_->replay : std::vector<TrainingSample>{};
+}
+
+double SimWorker::SourceAccuracy() {
+  if (!source_ || !detector_) return std::numeric_limits<double>::quiet_NaN();
+  if (!source_accuracy_) source_accuracy_ = sim::SourceSplitAccuracy(*detector_, *source_);
+  return *source_accuracy_;
 }
 
 void SimWorker::ReportAdaptation(const AdaptReport& report, WorkbenchSnapshot& state) {
   state.last_adaptation = report;
   if (report.attempted) ++state.adaptations_total;
-  // The adaptation belongs to the finished object, or to the next one while this one runs.
-  if (state.episode_done && !state.objects.empty())
+  // What it changed, on the object's t1 view and on the source split (evaluation only).
+  if (report.attempted) {
+    ++effect_.adaptations;
+    if (!report.rolled_back) {
+      effect_.weights_changed = true;
+      source_accuracy_.reset();
+    }
+    if (effect_.t1_scored) {
+      const sim::NetworkScore after = sim::ScoreNetwork(*detector_, t1_evaluation_);
+      effect_.scored_after = true;
+      effect_.top1_after = after.top1.front();
+      effect_.correct_after = after.view_correct.front();
+      effect_.moved = sim::Top1Changed(t1_before_, after);
+    }
+    if (source_) effect_.source_after = SourceAccuracy();
+  }
+  state.current_effect = effect_;
+  // The adaptation belongs to the finished object; while an episode runs, to the current one
+  // (its FinishedObject takes the effect when it finishes).
+  if (state.episode_done && !state.objects.empty()) {
     state.objects.back().adaptations.push_back(report);
+    state.objects.back().effect = effect_;
+  }
   char text[240];
   if (!report.attempted) {
     std::snprintf(text, sizeof(text), "adaptation skipped: %s", report.note.c_str());
@@ -602,6 +735,17 @@ void SimWorker::ReportAdaptation(const AdaptReport& report, WorkbenchSnapshot& s
   }
   Log(state, text);
   state.status = text;
+  if (report.attempted && effect_.scored_after) {
+    std::snprintf(text, sizeof(text), "  t1 top-1 %s -> %s (%s)",
+                  effect_.correct_before ? "right" : "wrong",
+                  effect_.correct_after ? "right" : "wrong", effect_.moved ? "moved" : "unchanged");
+    Log(state, text);
+  }
+  if (report.attempted && std::isfinite(effect_.source_after)) {
+    std::snprintf(text, sizeof(text), "  source split top-1 %.3f -> %.3f (%d views)",
+                  effect_.source_before, effect_.source_after, effect_.source_views);
+    Log(state, text);
+  }
 }
 
 void SimWorker::SaveAnnotation(const AnnotationRequest& request, WorkbenchSnapshot& state) {

@@ -25,6 +25,8 @@
 #include "engine/robot_binding.hpp"
 #include "engine/session/session.hpp"
 #include "sim/assets/catalogue.hpp"
+#include "sim/experiment/methods.hpp"
+#include "sim/scenario/evaluation.hpp"
 #include "sim/scenario/scenario.hpp"
 
 namespace eta::ui {
@@ -36,6 +38,27 @@ struct StepScore {
   int group = -1;
   double best_score = std::numeric_limits<double>::quiet_NaN();  // NaN: no kept candidate
   bool grasp = false;                                            // the view decided "grasp"
+};
+
+// What adapting on one object did to the network (docs/method.md §7, "Change and forgetting"):
+// its top-1 on the object's t1 evaluation view (captured at setup, scored against the truth)
+// when the object was set up and after its latest adaptation, and the top-1 accuracy on the
+// held-out source split before its first adaptation and after its latest.
+struct AdaptationEffect {
+  bool t1_scored = false;  // a t1 view with ground truth was captured at setup
+  int t1_truth_rectangles = 0;
+  ImageGrasp top1_before;
+  bool correct_before = false;
+  int adaptations = 0;           // attempted on this object (automatic and "Adapt now")
+  bool weights_changed = false;  // some adaptation was kept (not rolled back)
+  bool scored_after = false;     // the t1 view was scored after an adaptation
+  ImageGrasp top1_after;
+  bool correct_after = false;
+  bool moved = false;  // the top-1 moved (centre, angle or width) between before and after
+  // Top-1 accuracy on the held-out source split (NaN: no source samples).
+  double source_before = std::numeric_limits<double>::quiet_NaN();
+  double source_after = std::numeric_limits<double>::quiet_NaN();
+  int source_views = 0;
 };
 
 // One finished object of the sequence (EE, accuracy, loss and retrieval plots).
@@ -55,6 +78,7 @@ struct FinishedObject {
   double l_know = std::numeric_limits<double>::quiet_NaN();  // OPNet after its update
   // The adaptations run on this object (automatic after the episode, or "Adapt now").
   std::vector<AdaptReport> adaptations;
+  AdaptationEffect effect;
 };
 
 // What the rectangle metric says about a step once ground truth exists for it.
@@ -82,6 +106,12 @@ struct WorkbenchSnapshot {
   cv::Mat depth;         // CV_32F metres
   cv::Mat depth_rgb;     // colour-mapped with scale bar
   cv::Mat mask_rgb;      // the mask the loop used (or the exact instance mask)
+  // The object's ground truth (evaluation only, computed once at setup) projected into the
+  // current view, for the camera view's truth toggle; nothing in the episode reads it.
+  bool truth_available = false;
+  std::string truth_unavailable_reason;
+  int truth_grasps = 0;  // in the world
+  std::vector<GraspRectangle> truth_rectangles;
   sim::ScenarioSettings scenario;
   std::string category;
   std::string backend = "simulated (Bullet)";
@@ -113,6 +143,8 @@ struct WorkbenchSnapshot {
   bool auto_adapt = true;  // adapt GNet after every finished episode (the method)
   std::optional<AdaptReport> last_adaptation;
   int adaptations_total = 0;
+  AdaptationEffect current_effect;  // of the current object, so far
+  std::string source_status;        // the source split's state ("16 held-out views", why none)
   std::vector<std::string> step_log;
   EpisodeSummary summary;
   // The live session every step is recorded into (empty: not recording) and the current view's
@@ -170,7 +202,12 @@ struct WorkerOptions {
   std::filesystem::path encoder;  // knowledge encoder; empty or missing: no retrieval / OPNet
   AdaptSettings adapt;            // test-time adaptation of GNet (docs/method.md §7)
   bool auto_adapt = true;         // adapt after every finished episode, as the method does
-  bool evaluate = true;  // ground truth per object (physics-checked, evaluation only) for accuracy
+  bool evaluate = true;  // ground truth per object (evaluation only): accuracy, truth, t1 top-1
+  // Source-domain samples, generated once into this folder: replayed by the adaptation and the
+  // held-out split scored for forgetting. Empty: none (no replay, no forgetting measure).
+  std::filesystem::path source_cache;
+  int source_replay_samples = 16;
+  int source_split_samples = 16;
   // The real-robot backend, built on the worker thread when the operator switches to it (empty:
   // none in this build). The simulated scenario stays loaded as the 3D view's twin.
   std::function<RobotBinding(sim::Scenario&)> real_robot;
@@ -205,6 +242,9 @@ class SimWorker {
   void Apply(const WorkerCommand& command, WorkbenchSnapshot& state);
   void Publish(const WorkbenchSnapshot& state);
 
+  void SetUpObject(WorkbenchSnapshot& state);
+  bool EnsureDetector(WorkbenchSnapshot& state);
+  void ShowTruth(const Frame* frame, WorkbenchSnapshot& state);
   void BeginEpisode(WorkbenchSnapshot& state);
   void ApplyStep(WorkbenchSnapshot& state);
   void Record(const StepRecord& step, WorkbenchSnapshot& state);
@@ -215,6 +255,8 @@ class SimWorker {
   bool AskOperator(const std::string& description);
   void FinishEpisode(WorkbenchSnapshot& state);
   void AdaptNow(WorkbenchSnapshot& state);
+  std::vector<TrainingSample> PrepareAdaptation(WorkbenchSnapshot& state);
+  double SourceAccuracy();
   void ReportAdaptation(const AdaptReport& report, WorkbenchSnapshot& state);
 
   const sim::ObjectCatalogue catalogue_;
@@ -229,8 +271,20 @@ class SimWorker {
   bool real_active_ = false;
   WorkbenchSnapshot* current_ = nullptr;  // the worker's state, for publishing from inside a step
   bool knowledge_tried_ = false;
-  // Where the object was when the episode began (the evaluation's ground truth is taken there).
+  // Where the object was when it was set up (the evaluation's ground truth is taken there).
   Eigen::Isometry3d episode_object_pose_ = Eigen::Isometry3d::Identity();
+  // Evaluation only, once per object at setup: its ground truth, its t1 evaluation view and the
+  // network's top-1 there; what the adaptations did to it.
+  std::vector<sim::TruthGrasp> truth_;
+  bool truth_valid_ = false;
+  sim::Evaluation t1_evaluation_;
+  sim::NetworkScore t1_before_;
+  AdaptationEffect effect_;
+  // Source samples, loaded at the first adaptation; the current weights' split accuracy (reset
+  // when an adaptation changes them).
+  std::optional<sim::SourceSamples> source_;
+  bool source_tried_ = false;
+  std::optional<double> source_accuracy_;
   FinishedObject pending_object_;  // filled by the episode's evaluation hook
   std::optional<SessionWriter> session_;
   std::optional<StepRecorder> recorder_;
