@@ -43,6 +43,9 @@ DisplayedView LiveView(const WorkbenchSnapshot& snapshot) {
   view.mask_rgb = snapshot.mask_rgb;
   view.decision = snapshot.decision;
   view.has_decision = snapshot.has_decision;
+  view.has_truth = snapshot.truth_available;
+  view.truth = snapshot.truth_rectangles;
+  view.truth_unavailable = snapshot.truth_unavailable_reason;
   if (snapshot.session_step >= 0) {
     view.session = snapshot.session_dir;
     view.session_step = snapshot.session_step;
@@ -117,6 +120,7 @@ DisplayedView LoadSessionView(const SessionReader& reader, int step) {
   view.session_step = step;
   const std::string name = reader.name().empty() ? reader.dir().filename().string() : reader.name();
   view.title = name + ", step " + std::to_string(step);
+  view.truth_unavailable = "recorded step: no simulator truth (annotations: Annotate tab)";
   if (data.meta.contains("viewpoint") && data.meta.at("viewpoint").is_number_integer()) {
     view.title += "  t" + std::to_string(data.meta.at("viewpoint").get<int>() + 1);
   }

@@ -6,6 +6,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "engine/assess/assessor.hpp"
 #include "engine/session/session.hpp"
@@ -19,6 +20,10 @@ struct DisplayedView {
   cv::Mat rgb, depth, depth_rgb, mask_rgb;
   ViewDecision decision;
   bool has_decision = false;
+  // The simulator's ground truth projected into this view (live views of the simulated robot).
+  bool has_truth = false;
+  std::vector<GraspRectangle> truth;
+  std::string truth_unavailable;  // why there is none
   std::filesystem::path session;  // the session holding this view, empty when none
   int session_step = -1;          // its step index there, -1 when it is not a recorded step
 };

@@ -32,6 +32,7 @@ namespace eta::ui {
 namespace {
 
 constexpr int kKeyF1 = 290;  // GLFW_KEY_F1: Dear ImGui 1.86 has no named F keys
+constexpr int kKeyT = 'T';   // GLFW letter codes are ASCII
 constexpr float kSplitter = 5.0f;
 constexpr float kStatusHeight = 24.0f;
 
@@ -95,6 +96,7 @@ class WorkbenchUi {
     handler.UserData = &layout_;
     ImGui::GetCurrentContext()->SettingsHandlers.push_back(handler);
     if (!options.annotator.empty()) annotation_.SetAnnotator(options.annotator);
+    camera_.SetShowTruth(options.show_truth);
     if (!options.session.empty()) {
       session_.OpenNow(options.session, options.session_step >= 0 ? options.session_step : 0);
     }
@@ -156,6 +158,8 @@ class WorkbenchUi {
     }
 
     if (ImGui::IsKeyPressed(kKeyF1)) show_help_ = !show_help_;
+    // Here, not in the camera panel: the toggle works whichever camera tab is shown.
+    if (keyboard_free && ImGui::IsKeyPressed(kKeyT)) camera_.ToggleTruth();
     if (show_help_) DrawHelp(width, height);
     DrawStatus(*snapshot, worker, width, body);
     first_frame_ = false;
@@ -243,6 +247,7 @@ class WorkbenchUi {
         {"R", "reset the object (reload the scenario)"},
         {"N", "next object of the catalogue"},
         {"A", "adapt GNet now on the episode's pseudo-labels"},
+        {"T", "show / hide the ground-truth rectangles in the camera view"},
         {"Esc", "STOP the real robot (when it is the active backend)"},
         {"F1", "this help"},
         {"3D view", "left drag orbit, right or shift+left drag pan, scroll zoom,"},
@@ -336,6 +341,9 @@ void ClearToWindowBackground() {
 WorkerOptions MakeWorkerOptions(const WorkbenchOptions& options) {
   WorkerOptions worker;
   worker.weights = options.weights;
+  worker.loop_settings = options.loop;
+  worker.adapt = options.adapt;
+  worker.source_cache = options.source_cache;
   worker.record_session = options.record_session;
   worker.encoder = options.encoder;
   worker.auto_adapt = options.auto_adapt;
@@ -519,6 +527,17 @@ void RenderWorkbenchScreenshot(const sim::ObjectCatalogue& catalogue,
   io.DisplaySize = ImVec2(static_cast<float>(w), static_cast<float>(h));
   SetUpStyle();
   ImGui_ImplOpenGL3_Init("#version 330");
+  // Torn down however the screenshot ends (a bad --session throws from inside it), so the next
+  // screenshot in the same process starts from a clean ImGui.
+  struct Teardown {
+    GLuint framebuffer, colour;
+    ~Teardown() {
+      ImGui_ImplOpenGL3_Shutdown();
+      ImGui::DestroyContext();
+      glDeleteTextures(1, &colour);
+      glDeleteFramebuffers(1, &framebuffer);
+    }
+  } teardown{framebuffer, colour};
   cv::Mat rgb;
   {
     SimWorker worker(catalogue, options.scenario, MakeWorkerOptions(options));
@@ -550,10 +569,6 @@ void RenderWorkbenchScreenshot(const sim::ObjectCatalogue& catalogue,
     glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, bottom_up.data);
     cv::flip(bottom_up, rgb, 0);
   }
-  ImGui_ImplOpenGL3_Shutdown();
-  ImGui::DestroyContext();
-  glDeleteTextures(1, &colour);
-  glDeleteFramebuffers(1, &framebuffer);
   sim::WritePng(png_path, rgb);
 }
 

@@ -7,6 +7,8 @@
 #include <functional>
 #include <string>
 
+#include "engine/adapt/adaptation.hpp"
+#include "engine/loop/exploration_loop.hpp"
 #include "engine/robot_binding.hpp"
 #include "sim/assets/catalogue.hpp"
 #include "sim/scenario/scenario.hpp"
@@ -19,7 +21,12 @@ struct WorkbenchOptions {
   std::string encoder;  // knowledge encoder (empty: no retrieval / OPNet)
   std::function<RobotBinding(sim::Scenario&)> real_robot;  // the backend switch's real robot
   bool auto_adapt = true;                                  // adapt GNet after every finished object
+  LoopSettings loop;    // the method's loop flags (width rule, peaks, epsilon); KR with an encoder
+  AdaptSettings adapt;  // the adaptation flags (what is updated, rate, steps, replay, ...)
+  // Source samples for replay and the forgetting measure (empty: none).
+  std::filesystem::path source_cache;
   bool show_help = false;
+  bool show_truth = false;   // the camera view's ground-truth toggle at start (key T)
   int screenshot_steps = 0;  // loop steps to take before a screenshot
   int width = 1280;
   int height = 720;

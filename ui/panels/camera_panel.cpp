@@ -11,6 +11,9 @@
 namespace eta::ui {
 namespace {
 
+// Magenta: no candidate, hull or annotator colour uses it.
+constexpr ImU32 kTruthColour = IM_COL32(255, 60, 230, 235);
+
 ImU32 CandidateColour(const CandidateRecord& c, bool best) {
   if (best) return IM_COL32(255, 220, 40, 255);
   return c.kept ? IM_COL32(60, 220, 90, 255) : IM_COL32(235, 70, 60, 210);
@@ -99,6 +102,39 @@ void DrawOverlay(const ViewDecision& decision, const ImagePlacement& at_image, i
   }
 }
 
+// The ground-truth rectangles over the image, jaw edges darker as for the candidates.
+void DrawTruth(const std::vector<GraspRectangle>& truth, const ImagePlacement& at_image) {
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  for (const GraspRectangle& r : truth) {
+    ImVec2 corners[4];
+    for (int k = 0; k < 4; ++k) {
+      corners[k] = ImVec2(at_image.x + static_cast<float>(r.corners[k].x() + 0.5) * at_image.scale,
+                          at_image.y + static_cast<float>(r.corners[k].y() + 0.5) * at_image.scale);
+    }
+    draw->AddPolyline(corners, 4, kTruthColour, ImDrawFlags_Closed, 1.6f);
+    draw->AddLine(corners[1], corners[2], IM_COL32(90, 0, 80, 230), 2.0f);
+    draw->AddLine(corners[3], corners[0], IM_COL32(90, 0, 80, 230), 2.0f);
+  }
+}
+
+// The truth toggle's line: the checkbox and what it would draw (or why nothing).
+void TruthToggle(const DisplayedView& view, bool* show) {
+  ImGui::Checkbox("ground truth [T]", show);
+  ImGui::SameLine();
+  if (view.has_truth) {
+    ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(kTruthColour), "truth: %zu rectangles",
+                       view.truth.size());
+    if (ImGui::IsItemHovered()) {
+      ImGui::SetTooltip(
+          "the object's ground truth (evaluation only, computed at setup) projected into this\n"
+          "view; a top-1 is correct when it matches one (angle < 30 deg, Jaccard > 0.25)");
+    }
+  } else {
+    ImGui::TextDisabled(
+        "%s", view.truth_unavailable.empty() ? "no ground truth" : view.truth_unavailable.c_str());
+  }
+}
+
 }  // namespace
 
 ImagePlacement ShowTexture(const GlTexture& texture, float width) {
@@ -141,12 +177,15 @@ void CameraPanel::Draw(const DisplayedView& view, const AnnotationMetric* metric
           "dark edges are the jaws; blue: the object's convex hull, + its centroid");
     }
   }
+  TruthToggle(view, &show_truth_);
   const float image_width = std::min(width, (height * 0.45f) * 4.0f / 3.0f);
   const ImagePlacement rgb = ShowTexture(rgb_, image_width);
   const bool hovered_image = ImGui::IsItemHovered();
   if (rgb.valid && view.has_decision) {
     DrawOverlay(view.decision, rgb, highlighted_, metric, hovered_image);
   }
+  // Over the candidates, so what is scored stays visible among 200 of them.
+  if (rgb.valid && show_truth_ && view.has_truth) DrawTruth(view.truth, rgb);
   // Depth and mask side by side; the depth under the cursor in a tooltip.
   const float small = (image_width - ImGui::GetStyle().ItemSpacing.x) / 2;
   const ImagePlacement depth = ShowTexture(depth_, small);
@@ -176,11 +215,12 @@ void CameraPanel::Draw(const DisplayedView& view, const AnnotationMetric* metric
                             ImGuiTableFlags_Sortable | ImGuiTableFlags_SizingStretchProp,
                         ImVec2(0, std::max(80.0f, ImGui::GetContentRegionAvail().y)))) {
     ImGui::TableSetupScrollFreeze(0, 1);
-    ImGui::TableSetupColumn("#", ImGuiTableColumnFlags_DefaultSort, 0.4f);
-    ImGui::TableSetupColumn("S", 0, 0.6f);
-    ImGui::TableSetupColumn("q", 0, 0.6f);
+    // The result gets most of the width: a width reason starts with the rule's name.
+    ImGui::TableSetupColumn("#", ImGuiTableColumnFlags_DefaultSort, 0.35f);
+    ImGui::TableSetupColumn("S", 0, 0.55f);
+    ImGui::TableSetupColumn("q", 0, 0.5f);
     ImGui::TableSetupColumn("w px", 0, 0.6f);
-    ImGui::TableSetupColumn("result", 0, 2.0f);
+    ImGui::TableSetupColumn("result", 0, 3.0f);
     if (with_truth) ImGui::TableSetupColumn("GT", 0, 0.6f);
     ImGui::TableHeadersRow();
     std::vector<int> rows(candidates.size());
