@@ -72,12 +72,153 @@ void DrawLineChart(const char* id, const std::vector<Series>& series, float lo, 
 constexpr ImU32 kBlue = IM_COL32(90, 160, 255, 255);
 constexpr ImU32 kGreen = IM_COL32(90, 220, 120, 255);
 constexpr ImU32 kOrange = IM_COL32(255, 150, 60, 255);
+constexpr ImU32 kRed = IM_COL32(240, 90, 80, 255);
+
+void RightWrong(bool correct) {
+  ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(correct ? kGreen : kRed), "%s",
+                     correct ? "right" : "wrong");
+}
+
+void Top1Line(const char* when, const ImageGrasp& g) {
+  ImGui::Text("%s: (%.0f, %.0f) w %.0f px, %.0f deg, q %.2f", when, g.x, g.y, g.width,
+              g.angle * 57.29578, g.quality);
+}
+
+// One row's cells: object, t1 top-1 before -> after, what changed, source split before -> after.
+void AdaptationCells(const AdaptationRow& r) {
+  const AdaptationEffect& e = r.effect;
+  ImGui::TableNextColumn();
+  ImGui::Text("%s%s", r.object.c_str(), r.current ? " *" : "");
+  const bool hovered = ImGui::IsItemHovered();
+  ImGui::TableNextColumn();
+  if (e.t1_scored) {
+    RightWrong(e.correct_before);
+    ImGui::SameLine(0, 4);
+    ImGui::TextUnformatted("->");
+    ImGui::SameLine(0, 4);
+    if (e.scored_after) {
+      RightWrong(e.correct_after);
+    } else {
+      ImGui::TextDisabled("-");
+    }
+  } else {
+    ImGui::TextDisabled("no t1 truth");
+  }
+  ImGui::TableNextColumn();
+  if (!r.note.empty()) {
+    ImGui::TextDisabled("not adapted");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", r.note.c_str());
+  } else if (!e.weights_changed) {
+    ImGui::TextDisabled("rolled back");
+  } else if (e.scored_after) {
+    ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(e.moved ? kOrange : kBlue), "%s",
+                       e.moved ? "moved" : "same");
+  } else {
+    ImGui::TextDisabled("adapted");
+  }
+  ImGui::TableNextColumn();
+  if (std::isfinite(e.source_before) && std::isfinite(e.source_after)) {
+    const double change = e.source_after - e.source_before;
+    const ImU32 colour = change < -1e-9 ? kRed : (change > 1e-9 ? kGreen : kBlue);
+    ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(colour), "%.2f -> %.2f", e.source_before,
+                       e.source_after);
+  } else {
+    ImGui::TextDisabled("-");
+  }
+  if (hovered) {
+    ImGui::BeginTooltip();
+    ImGui::Text("%s%s: %d adaptation(s), %d truth rectangle(s) on t1", r.object.c_str(),
+                r.current ? " (current object)" : "", e.adaptations, e.t1_truth_rectangles);
+    if (e.t1_scored) Top1Line("top-1 before", e.top1_before);
+    if (e.scored_after) Top1Line("top-1 after ", e.top1_after);
+    if (!r.note.empty()) ImGui::Text("not adapted: %s", r.note.c_str());
+    if (e.source_views > 0) ImGui::Text("source split: %d held-out views", e.source_views);
+    ImGui::EndTooltip();
+  }
+}
+
+// Per object: the t1 top-1 before / after its adaptation and the source split before / after.
+void DrawAdaptationTable(const WorkbenchSnapshot& snapshot, float width, float height) {
+  const std::vector<AdaptationRow> rows = AdaptationRows(snapshot);
+  int scored = 0, right_before = 0, right_after = 0;
+  double first_source = NAN, last_source = NAN;
+  for (const AdaptationRow& r : rows) {
+    const AdaptationEffect& e = r.effect;
+    if (e.t1_scored) {
+      ++scored;
+      right_before += e.correct_before ? 1 : 0;
+      right_after += (e.scored_after ? e.correct_after : e.correct_before) ? 1 : 0;
+    }
+    if (!std::isfinite(first_source) && std::isfinite(e.source_before))
+      first_source = e.source_before;
+    if (std::isfinite(e.source_after)) last_source = e.source_after;
+  }
+  if (scored == 0) {
+    ImGui::TextUnformatted("adaptation per object");
+  } else if (std::isfinite(first_source) && std::isfinite(last_source)) {
+    ImGui::Text("t1 right %d -> %d of %d, source %.2f -> %.2f", right_before, right_after, scored,
+                first_source, last_source);
+  } else {
+    ImGui::Text("t1 top-1 right %d -> %d of %d", right_before, right_after, scored);
+  }
+  if (ImGui::IsItemHovered()) {
+    ImGui::SetTooltip(
+        "per object: GNet's top-1 on its t1 view (captured at setup) against the ground truth,\n"
+        "when the object was set up and after its latest adaptation, whether it moved; and the\n"
+        "top-1 accuracy on the held-out source split before and after (forgetting).\n%s",
+        snapshot.source_status.c_str());
+  }
+  const ImGuiTableFlags flags = ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg |
+                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
+  if (!ImGui::BeginTable("adaptation", 4, flags, ImVec2(width, height))) return;
+  ImGui::TableSetupScrollFreeze(0, 1);
+  ImGui::TableSetupColumn("object", 0, 1.3f);
+  ImGui::TableSetupColumn("t1 top-1", 0, 1.5f);
+  ImGui::TableSetupColumn("change", 0, 1.0f);
+  ImGui::TableSetupColumn("source", 0, 1.3f);
+  ImGui::TableHeadersRow();
+  for (const AdaptationRow& r : rows) {
+    ImGui::TableNextRow();
+    AdaptationCells(r);
+  }
+  if (rows.empty()) {
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    ImGui::TextDisabled("no object yet");
+  }
+  ImGui::EndTable();
+}
 
 }  // namespace
 
+std::vector<AdaptationRow> AdaptationRows(const WorkbenchSnapshot& snapshot) {
+  std::vector<AdaptationRow> rows;
+  for (const FinishedObject& o : snapshot.objects) {
+    AdaptationRow row;
+    row.object = o.object;
+    row.effect = o.effect;
+    if (o.effect.adaptations == 0) {
+      row.note = o.adaptations.empty()
+                     ? "automatic adaptation off"
+                     : (o.adaptations.back().note.empty() ? "no pseudo-labels"
+                                                          : o.adaptations.back().note);
+    }
+    rows.push_back(row);
+  }
+  if (!snapshot.episode_done && snapshot.current_effect.adaptations > 0) {
+    AdaptationRow row;
+    row.object = snapshot.scenario.object;
+    row.current = true;
+    row.effect = snapshot.current_effect;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 void PlotsPanel::Draw(const WorkbenchSnapshot& snapshot, float width, float height) {
-  // Five plots side by side, each at least kMinColumn wide; a narrower panel scrolls sideways.
-  constexpr int kColumns = 5;
+  // Five plots and the adaptation table (two columns wide) side by side, each column at least
+  // kMinColumn wide; a narrower panel scrolls sideways.
+  constexpr int kColumns = 7;
   constexpr float kMinColumn = 200.0f;
   const float scrollbar = ImGui::GetStyle().ScrollbarSize;
   const float spacing = ImGui::GetStyle().ItemSpacing.x;
@@ -109,7 +250,13 @@ void PlotsPanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
   }
   ImGui::EndGroup();
 
-  // 2. EE per object.
+  // 2. What each object's adaptation did: t1 top-1 and source split, before and after.
+  ImGui::SameLine();
+  ImGui::BeginGroup();
+  DrawAdaptationTable(snapshot, std::max(360.0f, 1.8f * column), plot_height);
+  ImGui::EndGroup();
+
+  // 3. EE per object.
   std::vector<float> ee;
   for (const FinishedObject& o : snapshot.objects) ee.push_back(static_cast<float>(o.ee));
   double mean_ee = 0.0;
@@ -132,7 +279,7 @@ void PlotsPanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
   }
   ImGui::EndGroup();
 
-  // 3. Accuracy (rectangle metric; an object without a decided grasp counts as wrong) and
+  // 4. Accuracy (rectangle metric; an object without a decided grasp counts as wrong) and
   // physical success over the sequence, cumulative.
   Series accuracy{{}, kGreen, "accuracy"}, success{{}, kBlue, "success"};
   int correct = 0, successes = 0;
@@ -148,7 +295,7 @@ void PlotsPanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
   DrawLineChart("##accuracy", {accuracy, success}, 0.0f, 1.0f, size, "no object finished");
   ImGui::EndGroup();
 
-  // 4. Losses: L_act per step of the last adaptation; L_know per object in the tooltip.
+  // 5. Losses: L_act per step of the last adaptation; L_know per object in the tooltip.
   Series act{{}, kOrange, "L_act"};
   float loss_top = 1e-3f;
   if (snapshot.last_adaptation) {
@@ -179,7 +326,7 @@ void PlotsPanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
   }
   ImGui::EndGroup();
 
-  // 5. Retrieval similarity of each object's first view to the pool's top entry.
+  // 6. Retrieval similarity of each object's first view to the pool's top entry.
   Series similarity{{}, kGreen, nullptr};
   for (const FinishedObject& o : snapshot.objects)
     similarity.values.push_back(static_cast<float>(o.retrieval_similarity));
