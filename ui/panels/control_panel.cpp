@@ -248,9 +248,35 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
     slider("epsilon", &settings_.assess.quality.epsilon, 0.5, 12.0, "%.2f");
     slider("lambda1", &settings_.assess.quality.lambda1, 1.0, 300.0, "%.0f");
     slider("lambda2", &settings_.assess.quality.lambda2, 1.0, 300.0, "%.0f");
+    // The width rule (docs/method.md §5); the candidate table's width reason names it.
+    const WidthRule rules[] = {WidthRule::kGgcnn, WidthRule::kOpening, WidthRule::kGripper};
+    const char* rule_help[] = {"half-opening in [W_max/10, W_max/4] (GG-CNN's width attribute)",
+                               "full opening in [W_max/10, W_max/4]",
+                               "full opening from the finger clearance up to W_max"};
     ImGui::SetNextItemWidth(-70);
-    ImGui::SliderInt("cands/view", &settings_.candidates_per_view, 1, 30);
+    if (ImGui::BeginCombo("width rule", ToString(settings_.assess.embodied.width_rule))) {
+      for (int i = 0; i < 3; ++i) {
+        if (ImGui::Selectable(ToString(rules[i]),
+                              settings_.assess.embodied.width_rule == rules[i])) {
+          settings_.assess.embodied.width_rule = rules[i];
+          changed = true;
+        }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", rule_help[i]);
+      }
+      ImGui::EndCombo();
+    }
+    // Candidates (docs/method.md §6): every local maximum of the quality map, this far apart,
+    // above this quality, at most this many per view.
+    ImGui::SetNextItemWidth(-70);
+    ImGui::SliderInt("cands/view", &settings_.candidates_per_view, 1, 500, "%d",
+                     ImGuiSliderFlags_Logarithmic);
     if (ImGui::IsItemDeactivatedAfterEdit()) changed = true;
+    ImGui::SetNextItemWidth(-70);
+    ImGui::SliderInt("peak px", &settings_.candidate_spacing_px, 1, 50);
+    if (ImGui::IsItemDeactivatedAfterEdit()) changed = true;
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("minimum distance between two peaks, pixels");
+    slider("peak q", &settings_.candidate_threshold, 0.0, 0.95, "%.2f");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("minimum quality of a peak");
     if (ImGui::CollapsingHeader("Robot parameters")) {
       slider("cam min m", &settings_.assess.embodied.camera_min_range_m, 0.05, 1.0, "%.2f");
       slider("cam max m", &settings_.assess.embodied.camera_max_range_m, 0.3, 3.0, "%.2f");

@@ -1,7 +1,8 @@
 #pragma once
 // The control bar: robot backend (simulated / ROS 1, with STOP, resume, status and the dry-run
 // confirmation of the real robot), scenario, loop controls (Step, Run/Pause, Reset object, Next
-// object), the method's parameters (strategy, epsilon, lambda1, lambda2, candidates per view) and
+// object), the method's parameters (strategy, epsilon, lambda1, lambda2, width rule, candidates per
+// view, peak spacing and threshold; applied at the next step) and
 // the robot's (gripper, camera working range, grasp execution). Keyboard: Right step, Space
 // run/pause, R reset, N next object.
 #include "ui/sim_worker.hpp"
