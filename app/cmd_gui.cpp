@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "app/commands.hpp"
+#include "app/method_options.hpp"
 #include "app/robot_binding.hpp"
 #include "app/run_options.hpp"
 #include "app/scene_options.hpp"
@@ -34,6 +35,17 @@ std::filesystem::path DefaultLayoutFile() {
   return error ? std::filesystem::path() : base / "eta" / "workbench.ini";
 }
 
+// $XDG_CACHE_HOME/eta/source_samples, else ~/.cache/eta/source_samples; empty when neither is set.
+std::filesystem::path DefaultSourceCache() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0') {
+    return std::filesystem::path(xdg) / "eta" / "source_samples";
+  }
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
+    return std::filesystem::path(home) / ".cache" / "eta" / "source_samples";
+  }
+  return {};
+}
+
 // A fresh directory name for the live run's session: <tmp>/eta-gui-20260131-140509-<pid>.
 std::filesystem::path DefaultRecordDir() {
   char stamp[32];
@@ -55,7 +67,14 @@ ui::WorkbenchOptions ReadWorkbenchOptions(Args& args, const sim::ObjectCatalogue
   options.encoder = args.Flag("--no-knowledge")
                         ? std::string()
                         : args.ValueOr("--encoder", DefaultModelPath(kDefaultEncoderFile).string());
-  options.auto_adapt = !args.Flag("--no-adapt");
+  // The method's flags, read as every command that runs it reads them (app/method_options.hpp).
+  ReadLoopOptions(args, options.loop);
+  ReadAdaptOptions(args, options.adapt);
+  options.auto_adapt = options.adapt.enabled;  // --no-adapt: only "Adapt now" adapts
+  // Source samples: replayed by the adaptation and scored for forgetting ("none": neither).
+  const std::string source = args.ValueOr("--source-cache", DefaultSourceCache().string());
+  if (source != "none") options.source_cache = source;
+  options.show_truth = args.Flag("--truth");
   // The backend switch's real robot: the ROS 1 backend, configured like `eta explore --robot ros
   // --config FILE`; it connects only when the operator switches to it.
   const auto ros_config = args.Value("--ros-config");

@@ -10,7 +10,8 @@ const std::vector<Command>& AllCommands() {
        "[--session DIR [--step N]] [--layout FILE] "
        "[--measure SECONDS] [--max-fps-running 30] [--screenshot FILE.png [--steps N] [--help-overlay] "
        "[--camera-tab views|annotate] [--annotator A] [--tab plots|log|sessions]] [--size WxH] "
-       "[--object NAME] [--domain source|target]",
+       "[--object NAME] [--domain source|target] [--truth] [--source-cache DIR|none] plus the "
+       "loop and adaptation flags of eta run",
        "the workbench window (the default); --screenshot draws it offscreen into a PNG", RunGui},
       {"demo",
        "[--out DIR] [--objects comb,knife,fork,toothbrush,comb] [--seed S] [--weights W] "
