@@ -120,7 +120,7 @@ DisplayedView LoadSessionView(const SessionReader& reader, int step) {
   view.session_step = step;
   const std::string name = reader.name().empty() ? reader.dir().filename().string() : reader.name();
   view.title = name + ", step " + std::to_string(step);
-  view.truth_unavailable = "recorded step: no simulator truth (annotations: Annotate tab)";
+  view.truth_unavailable = "recorded step: no simulator truth";
   if (data.meta.contains("viewpoint") && data.meta.at("viewpoint").is_number_integer()) {
     view.title += "  t" + std::to_string(data.meta.at("viewpoint").get<int>() + 1);
   }
