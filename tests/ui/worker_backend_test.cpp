@@ -206,6 +206,44 @@ TEST_F(WorkerBackend, RealRobotMotionsWaitForTheOperatorAndStopHalts) {
   EXPECT_EQ((*built)->asked, asked_before_stop);
 }
 
+// The simulator's ground truth is of the simulated object: the real robot's views have none, and
+// the snapshot says why (the camera view's truth toggle shows it).
+TEST_F(WorkerBackend, TheRealRobotHasNoTruthAndTheSnapshotSaysSo) {
+  options.evaluate = true;
+  SimWorker worker(catalogue, scenario, options);
+  WaitIdle(worker, 180);
+  auto snapshot = worker.Latest();
+  ASSERT_TRUE(snapshot->error.empty()) << snapshot->error;
+  ASSERT_TRUE(snapshot->truth_available) << snapshot->truth_unavailable_reason;
+  EXPECT_GT(snapshot->truth_rectangles.size(), 0u);
+
+  SwitchBackend(worker, true);
+  WaitIdle(worker, 120);
+  snapshot = worker.Latest();
+  ASSERT_TRUE(snapshot->real_robot_active) << snapshot->error;
+  EXPECT_FALSE(snapshot->truth_available);
+  EXPECT_TRUE(snapshot->truth_rectangles.empty());
+  EXPECT_NE(snapshot->truth_unavailable_reason.find("real robot"), std::string::npos)
+      << snapshot->truth_unavailable_reason;
+  worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kStep));
+  ASSERT_TRUE(WaitFor(
+      worker, [](const WorkbenchSnapshot& s) { return !s.confirmation.empty(); }, 60));
+  worker.AnswerConfirmation(true);
+  WaitIdle(worker, 60);
+  snapshot = worker.Latest();
+  ASSERT_EQ(snapshot->step_scores.size(), 1u) << snapshot->error;
+  EXPECT_TRUE(snapshot->truth_rectangles.empty()) << "a real view never gets simulator truth";
+
+  // Back on the simulated robot the truth returns with its next view.
+  SwitchBackend(worker, false);
+  worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kStep));
+  WaitIdle(worker, 60);
+  snapshot = worker.Latest();
+  ASSERT_TRUE(snapshot->error.empty()) << snapshot->error;
+  EXPECT_TRUE(snapshot->truth_available);
+  EXPECT_GT(snapshot->truth_rectangles.size(), 0u);
+}
+
 TEST_F(WorkerBackend, QuittingWhileAConfirmationIsPendingDoesNotHang) {
   auto worker = std::make_unique<SimWorker>(catalogue, scenario, options);
   SwitchBackend(*worker, true);
