@@ -450,19 +450,22 @@ void SimWorker::SetUpObject(WorkbenchSnapshot& state) {
   effect_ = AdaptationEffect{};
   state.current_effect = effect_;
   state.truth_grasps = 0;
+  truth_missing_ =
+      real_active_ ? "set up on the real robot: reload it for its ground truth" : "no ground truth";
   if (options_.evaluate && !real_active_) {
     // The truth can take seconds: say so while the worker computes it.
     state.status =
         "computing the ground truth of " + scenario_->object().name + " (evaluation only)";
     state.drawables = scenario_->Drawables();
+    state.loop_unavailable_reason = "setting up the object";
     Publish(state);
     try {
       truth_ = sim::ScenarioTruthGrasps(*scenario_, state.scenario.seed, episode_object_pose_);
       truth_valid_ = true;
     } catch (const std::exception& e) {
       // An object without truth still loads; the toggle says why there is none.
-      state.truth_unavailable_reason = std::string("no ground truth: ") + e.what();
-      Log(state, state.truth_unavailable_reason);
+      truth_missing_ = std::string("no ground truth: ") + e.what();
+      Log(state, truth_missing_);
     }
     state.truth_grasps = static_cast<int>(truth_.size());
   }
@@ -486,8 +489,8 @@ void SimWorker::ShowTruth(const Frame* frame, WorkbenchSnapshot& state) {
     state.truth_unavailable_reason = "real robot: no ground truth";
   } else if (!options_.evaluate) {
     state.truth_unavailable_reason = "evaluation off: no ground truth";
-  } else if (truth_valid_) {
-    state.truth_unavailable_reason.clear();
+  } else {
+    state.truth_unavailable_reason = truth_valid_ ? std::string() : truth_missing_;
   }
   if (state.truth_available && frame != nullptr) {
     state.truth_rectangles = sim::ProjectTruthGrasps(truth_, frame->intrinsics, frame->pose);

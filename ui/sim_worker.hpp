@@ -277,6 +277,7 @@ class SimWorker {
   // network's top-1 there; what the adaptations did to it.
   std::vector<sim::TruthGrasp> truth_;
   bool truth_valid_ = false;
+  std::string truth_missing_;  // why there is no truth for this object
   sim::Evaluation t1_evaluation_;
   sim::NetworkScore t1_before_;
   AdaptationEffect effect_;
