@@ -44,12 +44,14 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
       args.ValueOr("--encoder", DefaultModelPath(kDefaultEncoderFile).string());
   if (const auto cache = args.Value("--cache")) options.env.cache = *cache;
   options.env.eval_views = sim::ParseEvalViews(args.ValueOr("--eval-views", "t1"));
-  if (const auto truth = args.Value("--truth")) options.env.truth.kind = sim::ParseTruthKind(*truth);
+  if (const auto truth = args.Value("--truth"))
+    options.env.truth.kind = sim::ParseTruthKind(*truth);
   ReadLoopOptions(args, options.env.loop);
   ReadAdaptOptions(args, options.env.adapt);
   options.env.finetune_views_per_object =
       args.Int("--finetune-views", options.env.finetune_views_per_object);
-  options.env.finetune_round_steps = args.Int("--finetune-round-steps", options.env.finetune_round_steps);
+  options.env.finetune_round_steps =
+      args.Int("--finetune-round-steps", options.env.finetune_round_steps);
   options.env.finetune_patience = args.Int("--finetune-patience", options.env.finetune_patience);
   options.env.finetune_max_steps = args.Int("--finetune-max-steps", options.env.finetune_max_steps);
   options.env.finetune_learning_rate =
@@ -82,8 +84,9 @@ int Finish(const std::vector<UnitResult>& results, const RunOptions& options) {
   }
   const std::string md = WriteOutputs(results, options.env.out);
   std::printf("%s", md.c_str());
-  std::printf("wrote %s/{units.csv,objects.csv,summary.csv,tables.md,per_object.md,results.json,*.png}\n",
-              options.env.out.string().c_str());
+  std::printf(
+      "wrote %s/{units.csv,objects.csv,summary.csv,tables.md,per_object.md,results.json,*.png}\n",
+      options.env.out.string().c_str());
   if (options.json) std::printf("%s\n", JsonSummaryLine(results).c_str());
   return 0;
 }
@@ -139,7 +142,8 @@ int RunBenchAblation(Args& args) {
   const bool validation = args.Flag("--validation");
   UnitRequest request = AblationRequest(kind, settings, seeds, objects, values);
   if (validation) request.validation = true;
-  if (const auto methods = args.Value("--methods")) request.methods = ParseMethodList(*methods, "--methods");
+  if (const auto methods = args.Value("--methods"))
+    request.methods = ParseMethodList(*methods, "--methods");
   args.Finish();
   const auto units = ExpandUnits(request);
   return RunAndFinish(units, options);

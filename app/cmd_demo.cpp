@@ -102,21 +102,21 @@ int RunDemo(Args& args) {
     }
     std::string decided_image = "—", t1_image = "—";
     if (const StepRecord* view = DecidedOrLastView(steps)) {
-      const auto truth = sim::ProjectTruthGrasps(
-          sim::ScenarioTruthGrasps(scenario, r.seed, settings.truth), view->frame.intrinsics,
-          view->frame.pose);
-      decided_image = std::string("objects/") + stem + "_t" + std::to_string(view->viewpoint + 1) +
-                      ".png";
-      sim::WritePng(out / decided_image, sim::DrawViewReport(view->frame.rgb, truth,
-                                                             &view->decision, {}));
+      const auto truth =
+          sim::ProjectTruthGrasps(sim::ScenarioTruthGrasps(scenario, r.seed, settings.truth),
+                                  view->frame.intrinsics, view->frame.pose);
+      decided_image =
+          std::string("objects/") + stem + "_t" + std::to_string(view->viewpoint + 1) + ".png";
+      sim::WritePng(out / decided_image,
+                    sim::DrawViewReport(view->frame.rgb, truth, &view->decision, {}));
     }
     if (!eval.views.empty() && !r.before.top1.empty() && !r.after.top1.empty()) {
       t1_image = std::string("objects/") + stem + "_t1_top1.png";
-      sim::WritePng(out / t1_image,
-                    sim::DrawViewReport(eval.views.front().frame.rgb, eval.views.front().truth,
-                                        nullptr,
-                                        {{r.before.top1.front(), {255, 140, 0}, "before"},
-                                         {r.after.top1.front(), {230, 0, 230}, "after"}}));
+      sim::WritePng(
+          out / t1_image,
+          sim::DrawViewReport(eval.views.front().frame.rgb, eval.views.front().truth, nullptr,
+                              {{r.before.top1.front(), {255, 140, 0}, "before"},
+                               {r.after.top1.front(), {230, 0, 230}, "after"}}));
     }
     const auto& s = r.summary;
     const std::string retrieval =
@@ -125,13 +125,14 @@ int RunDemo(Args& args) {
             ? "empty pool"
             : std::string(r.retrieval.matched ? "matched " : "new (nearest ") +
                   r.retrieval.entry_object + Fmt(", %.2f", r.retrieval.similarity) +
-                  (r.retrieval.matched ? ", start o" + std::to_string(r.retrieval.predicted_group + 1)
-                                       : std::string(")"));
+                  (r.retrieval.matched
+                       ? ", start o" + std::to_string(r.retrieval.predicted_group + 1)
+                       : std::string(")"));
     const auto yes = [](bool b) { return b ? "yes" : "no"; };
     rows << "| " << r.index + 1 << " | " << r.object << " | " << retrieval << " | "
          << (s.decided_grasp ? "t" + std::to_string(s.grasp_view + 1) : std::string("no")) << " | "
-         << Fmt("%.3f", s.ee()) << " | " << yes(s.grasp_success) << " | "
-         << r.pseudo_labels_correct << " / " << r.pseudo_labels << " | "
+         << Fmt("%.3f", s.ee()) << " | " << yes(s.grasp_success) << " | " << r.pseudo_labels_correct
+         << " / " << r.pseudo_labels << " | "
          << (r.adapt.attempted ? (r.adapt.rolled_back ? "rolled back" : "yes") : "no") << " | "
          << (r.before.correct ? "right" : "wrong") << " → " << (r.after.correct ? "right" : "wrong")
          << (r.top1_changed ? " (moved)" : " (same)") << " | " << r.truth_rectangles_t1 << " | "
@@ -140,8 +141,8 @@ int RunDemo(Args& args) {
     report.push_back(sim::ToJson(r));
     std::printf("  %-12s decided %-3s EE %.3f success %-3s adapted %-3s t1 top-1 %s -> %s\n",
                 r.object.c_str(), yes(s.decided_grasp), s.ee(), yes(s.grasp_success),
-                yes(r.adapt.attempted && !r.adapt.rolled_back), r.before.correct ? "right" : "wrong",
-                r.after.correct ? "right" : "wrong");
+                yes(r.adapt.attempted && !r.adapt.rolled_back),
+                r.before.correct ? "right" : "wrong", r.after.correct ? "right" : "wrong");
     std::fflush(stdout);
   });
   runner.Run(objects);
@@ -163,9 +164,8 @@ int RunDemo(Args& args) {
         "t1 top-1 before → after | truth rects in t1 | images |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n"
      << rows.str();
-  WriteFileAtomic(out / "report.json", nlohmann::json({{"objects", report}, {"seconds", seconds}})
-                                           .dump(1) +
-                                           "\n");
+  WriteFileAtomic(out / "report.json",
+                  nlohmann::json({{"objects", report}, {"seconds", seconds}}).dump(1) + "\n");
   WriteFileAtomic(out / "report.md", md.str());
   std::printf("%s\nwrote %s/report.md\n", md.str().c_str(), out.string().c_str());
   return 0;

@@ -233,13 +233,19 @@ int RunSweep(Args& args) {
     plan.bench_args.push_back(word);
   }
   // Flags passed through to every unit unchanged.
-  for (const char* flag :
-       {"--weights", "--same-domain-weights", "--encoder", "--cache", "--eval-views",
-        "--finetune-views", "--finetune-labels", "--finetune-round-steps", "--finetune-patience",
-        "--finetune-max-steps", "--finetune-lr", "--gripper", "--width-rule", "--candidates",
-        "--peak-spacing", "--peak-threshold", "--epsilon", "--views", "--adapt-trainable",
-        "--adapt-lr", "--adapt-steps", "--adapt-replay", "--adapt-labels", "--adapt-guard",
-        "--adapt-negatives"}) {
+  for (const char* flag : {"--weights",           "--same-domain-weights",
+                           "--encoder",           "--cache",
+                           "--eval-views",        "--finetune-views",
+                           "--finetune-labels",   "--finetune-round-steps",
+                           "--finetune-patience", "--finetune-max-steps",
+                           "--finetune-lr",       "--gripper",
+                           "--width-rule",        "--candidates",
+                           "--peak-spacing",      "--peak-threshold",
+                           "--epsilon",           "--views",
+                           "--adapt-trainable",   "--adapt-lr",
+                           "--adapt-steps",       "--adapt-replay",
+                           "--adapt-labels",      "--adapt-guard",
+                           "--adapt-negatives"}) {
     if (const auto value = args.Value(flag)) {
       plan.bench_args.push_back(flag);
       plan.bench_args.push_back(*value);

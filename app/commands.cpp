@@ -8,7 +8,8 @@ const std::vector<Command>& AllCommands() {
        "[--weights W] [--encoder E | --no-knowledge] [--no-adapt] [--ros-config FILE] "
        "[--record DIR | --no-record] "
        "[--session DIR [--step N]] [--layout FILE] "
-       "[--measure SECONDS] [--max-fps-running 30] [--screenshot FILE.png [--steps N] [--help-overlay] "
+       "[--measure SECONDS] [--max-fps-running 30] [--screenshot FILE.png [--steps N] "
+       "[--help-overlay] "
        "[--camera-tab views|annotate] [--annotator A] [--tab plots|log|sessions]] [--size WxH] "
        "[--object NAME] [--domain source|target] [--truth] [--source-cache DIR|none] plus the "
        "loop and adaptation flags of eta run",
@@ -25,8 +26,7 @@ const std::vector<Command>& AllCommands() {
        "render one view, or with --ui the whole workbench GUI, headless (EGL, no display) to a PNG",
        RunScreenshot},
       {"bench render", "[--frames N] [--json]",
-       "frames per second of the RGB + depth + mask pass with readback at 640x480",
-       RunBenchRender},
+       "frames per second of the RGB + depth + mask pass with readback at 640x480", RunBenchRender},
       {"assets generate", "[--out DIR]",
        "regenerate the procedural object meshes and the catalogue, deterministically",
        RunAssetsGenerate},
@@ -72,13 +72,15 @@ const std::vector<Command>& AllCommands() {
        "IoU accuracy of GNet weights (or of the ground truth itself) on a Cornell/Jacquard folder",
        RunEval},
       {"bench gnet",
-       "[--iterations N] [--threads N] [--arch ggcnn|ggcnn2] [--weights W] [--depth D.tiff] [--json]",
+       "[--iterations N] [--threads N] [--arch ggcnn|ggcnn2] [--weights W] [--depth D.tiff] "
+       "[--json]",
        "medians of the GNet forward pass, the whole predict call and one batch-8 training step",
        RunBenchGnet},
       {"bench table",
        "--out DIR [--setting cross-domain|same-domain|both] [--objects 27] [--seed S|0-9] "
        "[--methods baseline,finetune-gt,eta-single,eta-multi,eta-oracle] [--validation] "
-       "[--eval-views t1|all] [--truth geometric|checked] [--cache DIR] [--shard I/N] [--weights W] "
+       "[--eval-views t1|all] [--truth geometric|checked] [--cache DIR] [--shard I/N] [--weights "
+       "W] "
        "[--same-domain-weights W] [--encoder E] [--gripper 2f85|2f140] [--finetune-views 4] "
        "[--finetune-round-steps 100] [--finetune-patience 2] [--finetune-max-steps 1000] "
        "[--finetune-lr 1e-4] [--finetune-labels geometric|checked] [--json] plus the loop and "
@@ -108,7 +110,8 @@ const std::vector<Command>& AllCommands() {
       {"run",
        "--objects a,b,c [--seed S] [--session DIR] [--json] [--domain source|target] "
        "[--no-knowledge] [--strategy SE|RV|RO|SO] [--novelty 0.95] [--no-eval] "
-       "[--eval-views t1|all] [--truth geometric|checked] [--oracle] [--weights W] [--encoder E] [--width-rule "
+       "[--eval-views t1|all] [--truth geometric|checked] [--oracle] [--weights W] [--encoder E] "
+       "[--width-rule "
        "ggcnn|opening|gripper] [--candidates 200] [--peak-spacing 2] [--peak-threshold 0.2] "
        "[--epsilon 4] [--no-adapt] [--views single|multi] [--adapt-trainable "
        "heads|decoder|all|biases] [--adapt-lr 0.001] [--adapt-steps 10] [--adapt-replay 2] "
@@ -122,7 +125,8 @@ const std::vector<Command>& AllCommands() {
        "(retrieval_ms_100k), plus the encoder's median encoding time",
        RunBenchAdapt},
       {"train encoder",
-       "--out FILE [--seeds N] [--views N] [--steps N] [--width 16] [--input 128] [--seed S] [--json]",
+       "--out FILE [--seeds N] [--views N] [--steps N] [--width 16] [--input 128] [--seed S] "
+       "[--json]",
        "train the knowledge encoder on rendered source-object views (supervised contrastive by "
        "category) and report retrieval figures on the target objects",
        RunTrainEncoder},

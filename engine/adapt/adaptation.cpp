@@ -30,7 +30,8 @@ const char* ToString(PseudoNegatives negatives) {
 PseudoNegatives ParsePseudoNegatives(const std::string& text) {
   if (text == "everywhere") return PseudoNegatives::kEverywhere;
   if (text == "off-object") return PseudoNegatives::kOffObject;
-  Fail(ErrorKind::kInvalid, "adapt negatives", "expected everywhere or off-object, got '" + text + "'");
+  Fail(ErrorKind::kInvalid, "adapt negatives",
+       "expected everywhere or off-object, got '" + text + "'");
 }
 
 nlohmann::json ToJson(const AdaptSettings& s) {
@@ -115,8 +116,8 @@ std::vector<TrainingSample> MakePseudoLabelSamples(const std::vector<PseudoLabel
     TrainingSample sample = MakeTrainingSample(v.depth, v.crop_origin, v.rgb, channels, v.labels);
     if (negatives == PseudoNegatives::kOffObject && !v.mask.empty()) {
       // Weight 0 on the object's pixels of the window, 1 off it and on every labelled pixel.
-      const cv::Rect window(v.crop_origin, cv::Size(GraspNetwork::kInputSize,
-                                                    GraspNetwork::kInputSize));
+      const cv::Rect window(v.crop_origin,
+                            cv::Size(GraspNetwork::kInputSize, GraspNetwork::kInputSize));
       const cv::Rect inside = window & cv::Rect(cv::Point(0, 0), v.mask.size());
       cv::Mat on_object = cv::Mat::zeros(window.size(), CV_8UC1);
       if (inside.area() > 0) {

@@ -98,19 +98,19 @@ Criterion CheckWidth(double opening_m, const EmbodiedParameters& p) {
   if (!std::isfinite(opening_m)) return Make(Verdict::kFail, kNaN, "metric width not measurable");
   // docs/method.md §5: the rule names the quantity it bounds, so the reason reads on its own.
   const double w = p.RuleWidth(opening_m);
-  const std::string quantity = std::string(ToString(p.width_rule)) +
-                               (p.width_rule == WidthRule::kGgcnn ? " half-opening " : " opening ");
+  const std::string quantity = std::string(ToString(p.width_rule)) + " rule: " +
+                               (p.width_rule == WidthRule::kGgcnn ? "half-opening " : "opening ");
   const double lo = p.rule_min_m(), hi = p.rule_max_m();
   const bool gripper = p.width_rule == WidthRule::kGripper;
   if (w < lo) {
-    return Make(Verdict::kFail, w,
-                quantity + Fmt(w, 4) + " m < " + (gripper ? "min " : "W_max/10 ") + Fmt(lo, 4) +
-                    " m");
+    return Make(
+        Verdict::kFail, w,
+        quantity + Fmt(w, 4) + " m < " + (gripper ? "min " : "W_max/10 ") + Fmt(lo, 4) + " m");
   }
   if (w > hi) {
-    return Make(Verdict::kFail, w,
-                quantity + Fmt(w, 4) + " m > " + (gripper ? "W_max " : "W_max/4 ") + Fmt(hi, 4) +
-                    " m");
+    return Make(
+        Verdict::kFail, w,
+        quantity + Fmt(w, 4) + " m > " + (gripper ? "W_max " : "W_max/4 ") + Fmt(hi, 4) + " m");
   }
   return Make(Verdict::kPass, w,
               quantity + Fmt(w, 4) + " m within [" + Fmt(lo, 4) + ", " + Fmt(hi, 4) + "] m");

@@ -493,13 +493,12 @@ std::string ObjectsCsv(const std::vector<UnitResult>& results) {
              "," + std::to_string(o.eval_views) + "," + std::to_string(o.correct) + "," +
              std::to_string(o.correct_before) + "," + (o.top1_changed ? "1" : "0") + "," +
              std::to_string(o.truth_rectangles) + "," + (o.rect_correct ? "1" : "0") + "," +
-             (o.success ? "1" : "0") + "," +
-             (o.decided ? "1" : "0") + "," + std::to_string(o.steps) + "," + Fixed(o.ee) + "," +
-             o.retrieval + "," + Fixed(o.similarity) + "," + std::to_string(o.predicted_group) +
-             "," + (o.adapted ? "1" : "0") + "," + Fixed(o.adapt_loss_before, 6) + "," +
+             (o.success ? "1" : "0") + "," + (o.decided ? "1" : "0") + "," +
+             std::to_string(o.steps) + "," + Fixed(o.ee) + "," + o.retrieval + "," +
+             Fixed(o.similarity) + "," + std::to_string(o.predicted_group) + "," +
+             (o.adapted ? "1" : "0") + "," + Fixed(o.adapt_loss_before, 6) + "," +
              Fixed(o.adapt_loss_after, 6) + "," + (o.adapt_rolled_back ? "1" : "0") + "," +
-             std::to_string(o.pseudo_labels) + "," + std::to_string(o.pseudo_labels_correct) +
-             "\n";
+             std::to_string(o.pseudo_labels) + "," + std::to_string(o.pseudo_labels_correct) + "\n";
     }
   }
   return csv;
@@ -585,8 +584,9 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
                      r.method == Method::kEtaOracle;
     if (r.kind != ExperimentKind::kTable || !eta) continue;
     if (!header) {
-      md += "\n| setting | method | top-1 before adapting | after | top-1 changed | adapted | "
-            "pseudo-label precision |\n|---|---|---|---|---|---|---|\n";
+      md +=
+          "\n| setting | method | top-1 before adapting | after | top-1 changed | adapted | "
+          "pseudo-label precision |\n|---|---|---|---|---|---|---|\n";
       header = true;
     }
     md += std::string("| ") + ToString(r.setting) + " | " + Label(r.method) + " | " +
@@ -733,10 +733,14 @@ std::string PerObjectTable(const std::vector<UnitResult>& results) {
     for (const auto& object : object_order[setting]) {
       md += "| " + object + " | " + Fixed(Mean(truth[{setting, object}]), 1) + " |";
       for (Method method : m)
-        md.append(" ").append(Percent(Mean(cells[{setting, object, method}].accuracy))).append(" |");
+        md.append(" ")
+            .append(Percent(Mean(cells[{setting, object, method}].accuracy)))
+            .append(" |");
       for (Method method : m) {
         if (method != Method::kBaseline && method != Method::kFinetuneGt)
-          md.append(" ").append(Percent(Mean(cells[{setting, object, method}].decided))).append(" |");
+          md.append(" ")
+              .append(Percent(Mean(cells[{setting, object, method}].decided)))
+              .append(" |");
       }
       md += "\n";
     }

@@ -41,7 +41,7 @@ struct BenchUnit {
   Method method = Method::kBaseline;
   std::string value;  // ablation value ("SE", "4", ...); empty for tables
   uint64_t seed = 0;
-  int objects = 27;  // the first N objects of the target sequence
+  int objects = 27;         // the first N objects of the target sequence
   bool validation = false;  // the validation objects (source set, target environment) instead
 
   // A file-name-safe identifier, unique within a run: kind_setting_method[_value]_sN.
@@ -58,9 +58,9 @@ struct ObjectOutcome {
   std::string object;
   std::string category;
   int visit = 1;
-  int eval_views = 0;      // evaluation views scored (1 for t1)
-  int correct = 0;         // ... whose top-1 matched the truth (ETA: right after its adaptation)
-  int correct_before = 0;  // ETA: the same network before this object's adaptation
+  int eval_views = 0;         // evaluation views scored (1 for t1)
+  int correct = 0;            // ... whose top-1 matched the truth (ETA: right after its adaptation)
+  int correct_before = 0;     // ETA: the same network before this object's adaptation
   bool top1_changed = false;  // ETA: the adaptation moved some evaluation view's top-1
   int truth_rectangles = 0;   // ground-truth rectangles in the first evaluation view
   bool rect_correct = false;  // the executed grasp against the truth of its view (undecided: no)
@@ -97,9 +97,9 @@ struct UnitResult {
   double success() const;
   double mean_ee() const;
   double decided() const;
-  double executed_correct() const;  // executed grasp rectangles correct / objects
-  double changed() const;           // objects whose top-1 changed / objects
-  double adapted() const;           // objects with a kept update / objects
+  double executed_correct() const;        // executed grasp rectangles correct / objects
+  double changed() const;                 // objects whose top-1 changed / objects
+  double adapted() const;                 // objects with a kept update / objects
   double pseudo_label_precision() const;  // correct pseudo-labels / pseudo-labels (0 when none)
   double mean_adapt_ms() const;
   // Accuracy over the objects with `visit` == v (revisit ablation).

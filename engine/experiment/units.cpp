@@ -198,7 +198,8 @@ namespace {
 
 std::string Label(const SummaryRow& row) {
   if (row.value.empty()) return Label(row.method);
-  if (row.kind == ExperimentKind::kAdaptation) return std::string(ToString(row.method)) + " " + row.value;
+  if (row.kind == ExperimentKind::kAdaptation)
+    return std::string(ToString(row.method)) + " " + row.value;
   return row.value;
 }
 

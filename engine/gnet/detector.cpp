@@ -32,7 +32,8 @@ Detection GraspDetector::Detect(const cv::Mat& depth, std::optional<cv::Point> c
       PrepareGnetInput(depth, detection.crop_origin, channels == 4 ? rgb : cv::Mat(), channels);
   detection.raw = network_.Forward(detection.input);
   detection.maps = PostProcessMaps(detection.raw);
-  detection.grasps = DetectGrasps(detection.maps, top_n, detection.crop_origin, peaks.value_or(peaks_));
+  detection.grasps =
+      DetectGrasps(detection.maps, top_n, detection.crop_origin, peaks.value_or(peaks_));
   return detection;
 }
 

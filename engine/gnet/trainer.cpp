@@ -105,8 +105,8 @@ torch::Tensor Stack(const std::vector<const TrainingSample*>& batch, size_t begi
 
 // Smooth L1 per map (mean over pixels and samples), as the paper's Eq. 1; with per-pixel weights
 // the weighted sum over the same count (a weight of 0 removes a pixel, 1 everywhere is Eq. 1).
-std::array<torch::Tensor, 4> MapLosses(const torch::Tensor& prediction,
-                                       const torch::Tensor& target, const torch::Tensor& weight) {
+std::array<torch::Tensor, 4> MapLosses(const torch::Tensor& prediction, const torch::Tensor& target,
+                                       const torch::Tensor& weight) {
   std::array<torch::Tensor, 4> losses;
   for (int64_t k = 0; k < 4; ++k) {
     if (!weight.defined()) {
@@ -194,8 +194,8 @@ GnetTrainer::GnetTrainer(GraspNetwork& network, TrainerSettings settings)
       s.trainable_prefixes.empty() ? PrefixesFor(s.trainable, network.info().architecture)
                                    : s.trainable_prefixes;
   for (auto& p : impl_->module().named_parameters()) {
-    const bool train = IsTrainable(p.key(), prefixes,
-                                   s.trainable_prefixes.empty() && s.trainable == TrainableSet::kBiases);
+    const bool train = IsTrainable(
+        p.key(), prefixes, s.trainable_prefixes.empty() && s.trainable == TrainableSet::kBiases);
     p.value().set_requires_grad(train);
     if (train) {
       impl_->names.push_back(p.key());

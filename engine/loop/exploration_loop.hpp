@@ -32,7 +32,7 @@ struct LoopSettings {
   int candidates_per_view = 200;
   int candidate_spacing_px = 2;
   double candidate_threshold = 0.2;
-  bool execute_grasp = true;     // false: stop at the decision (no physics / no real motion)
+  bool execute_grasp = true;  // false: stop at the decision (no physics / no real motion)
   uint64_t seed = 0;
 };
 
@@ -59,7 +59,7 @@ struct StepRecord {
   bool reachable = true;
   Frame frame;
   cv::Mat mask;
-  ViewDecision decision;  // kView: every candidate with its criteria, terms and score
+  ViewDecision decision;                // kView: every candidate with its criteria, terms and score
   std::optional<WorldGrasp> grasp;      // kGrasp
   std::optional<GraspOutcome> outcome;  // kGrasp
   StepTimings timings;
@@ -77,7 +77,7 @@ struct EpisodeSummary {
   bool decided_grasp = false;  // some view reached S >= epsilon
   int grasp_view = -1, grasp_group = -1, grasp_step = -1;
   double grasp_score = 0.0;
-  ImageGrasp accepted;         // the executed candidate, in its view's pixels
+  ImageGrasp accepted;  // the executed candidate, in its view's pixels
   bool grasp_attempted = false, grasp_success = false;
   std::string outcome_message;
   // The observation group whose best S was highest over the visited views (the knowledge label).

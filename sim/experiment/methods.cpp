@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <system_error>
 
 #include "engine/assess/assessor.hpp"
@@ -155,8 +155,9 @@ ObjectOutcome FirstViewOutcome(const BenchEnvironment& env, const std::string& o
   outcome.object = object;
   outcome.category = scenario.object().category;
   const Eigen::Isometry3d pose = scenario.scene().ObjectPose(scenario.object_id());
-  const auto truth = env.truth_cache ? env.truth_cache->Get(scenario, scenario_seed, pose, env.truth)
-                                     : ScenarioTruthGrasps(scenario, scenario_seed, env.truth);
+  const auto truth = env.truth_cache
+                         ? env.truth_cache->Get(scenario, scenario_seed, pose, env.truth)
+                         : ScenarioTruthGrasps(scenario, scenario_seed, env.truth);
   const auto viewpoints = MakeViewpoints(env.loop.viewpoints, scenario.ObjectCentre());
   Robot& robot = scenario.robot();
   const Evaluation evaluation = CaptureEvaluation(robot, viewpoints, truth, env.eval_views);
@@ -229,7 +230,8 @@ GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit
   GnetTrainer trainer(tuned.network(), trainer_settings);
   nlohmann::json curve = nlohmann::json::array();
   const double start = DatasetAccuracy(tuned, heldout_views);
-  curve.push_back({{"steps", 0}, {"heldout_accuracy", start},
+  curve.push_back({{"steps", 0},
+                   {"heldout_accuracy", start},
                    {"train_accuracy", DatasetAccuracy(tuned, train_views)}});
   double best = start;
   int best_steps = 0, since_best = 0;
@@ -245,7 +247,8 @@ GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit
     });
     steps += round;
     const double heldout = DatasetAccuracy(tuned, heldout_views);
-    curve.push_back({{"steps", steps}, {"heldout_accuracy", heldout},
+    curve.push_back({{"steps", steps},
+                     {"heldout_accuracy", heldout},
                      {"train_accuracy", DatasetAccuracy(tuned, train_views)}});
     if (heldout > best) {
       best = heldout;
@@ -276,11 +279,11 @@ SourceSamples LoadSourceSamples(const BenchEnvironment& env, int channels) {
   settings.domain = Domain::kSource;
   settings.count = env.source_replay_samples + env.source_split_samples;
   settings.seed = 0x50c0000ULL;
-  settings.geometric_labels = env.finetune_geometric_labels > 0 ? env.finetune_geometric_labels : 80;
+  settings.geometric_labels =
+      env.finetune_geometric_labels > 0 ? env.finetune_geometric_labels : 80;
   settings.annotator_labels = true;
-  const fs::path folder =
-      CacheDir(env) / ("source_samples_" + std::to_string(settings.count) + "_annot" +
-                       std::to_string(settings.geometric_labels));
+  const fs::path folder = CacheDir(env) / ("source_samples_" + std::to_string(settings.count) +
+                                           "_annot" + std::to_string(settings.geometric_labels));
   const GraspDataset dataset = CachedDataset(folder, settings, env, "source samples");
   SourceSamples out;
   for (size_t i = 0; i < dataset.size(); ++i) {
@@ -319,8 +322,8 @@ AdaptSettings ParseAdaptConfiguration(const std::string& text, const AdaptSettin
   size_t start = 0;
   while (true) {
     const size_t slash = text.find('/', start);
-    fields.push_back(text.substr(start, slash == std::string::npos ? std::string::npos
-                                                                    : slash - start));
+    fields.push_back(
+        text.substr(start, slash == std::string::npos ? std::string::npos : slash - start));
     if (slash == std::string::npos) break;
     start = slash + 1;
   }
@@ -354,7 +357,8 @@ UnitResult EtaOutcomes(const BenchEnvironment& env, DomainSetting setting, uint6
   settings.use_knowledge = run.strategy == StartStrategy::kKnowledge;
   if (!settings.use_knowledge) settings.loop.strategy = run.strategy;
   settings.adapt = run.adapt;
-  settings.adapt.views = run.method == Method::kEtaSingle ? AdaptViews::kSingle : AdaptViews::kMulti;
+  settings.adapt.views =
+      run.method == Method::kEtaSingle ? AdaptViews::kSingle : AdaptViews::kMulti;
   settings.adapt.seed = seed;
   settings.oracle = run.method == Method::kEtaOracle;
   settings.eval_views = env.eval_views;
@@ -374,9 +378,9 @@ UnitResult EtaOutcomes(const BenchEnvironment& env, DomainSetting setting, uint6
     if (run.measure_forgetting)
       result.source_accuracy_before = SourceSplitAccuracy(runner.detector(), *source);
   }
-  ProgressBar bar(std::string("  ") + ToString(run.method) + " " +
-                      std::string(ToString(run.strategy)),
-                  static_cast<int>(objects.size()), env.progress);
+  ProgressBar bar(
+      std::string("  ") + ToString(run.method) + " " + std::string(ToString(run.strategy)),
+      static_cast<int>(objects.size()), env.progress);
   std::map<std::string, int> visits;
   runner.Run(objects, [&](const ObjectEpisode& r) {
     ObjectOutcome o;

@@ -70,7 +70,8 @@ void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
   } catch (const cv::Exception& e) {
     Fail(ErrorKind::kIo, path.string(), std::string("cannot write PNG: ") + e.what());
   }
-  if (!ok) Fail(ErrorKind::kIo, path.string(), "cannot write PNG (directory missing or not writable?)");
+  if (!ok)
+    Fail(ErrorKind::kIo, path.string(), "cannot write PNG (directory missing or not writable?)");
 }
 
 LineBatch FrustumLines(const Intrinsics& k, const CameraPose& pose, double depth_m,
@@ -109,8 +110,7 @@ cv::Point ToPoint(const Eigen::Vector2d& p) {
 
 }  // namespace
 
-void DrawRectangle(cv::Mat& rgb, const GraspRectangle& r, const cv::Scalar& colour,
-                   int thickness) {
+void DrawRectangle(cv::Mat& rgb, const GraspRectangle& r, const cv::Scalar& colour, int thickness) {
   for (int i = 0; i < 4; ++i) {
     // Edges 1->2 and 3->0 run across the closing axis: the finger ends.
     const bool finger = i == 1 || i == 3;

@@ -28,7 +28,8 @@ TEST(Protocol, TableOverTwoSeedsWithTheOracleRowAndTheJsonLine) {
   ASSERT_EQ(app_test::RunEta("bench table --setting cross-domain --objects 2 --seed 0-1 "
                              "--methods baseline,finetune-gt,eta-multi,eta-oracle "
                              "--finetune-views 1 --finetune-round-steps 5 --finetune-max-steps 10 "
-                             "--no-progress --json --out '" + out.string() + "'",
+                             "--no-progress --json --out '" +
+                                 out.string() + "'",
                              log),
             0)
       << ReadFile(log);

@@ -165,7 +165,7 @@ TEST(PseudoLabels, OffObjectNegativesLeaveTheUnlabelledObjectOut) {
   const TrainingSample off = MakePseudoLabelSamples({view}, 1, PseudoNegatives::kOffObject)[0];
   ASSERT_FALSE(off.loss_weight.empty());
   // Crop pixel (x, y) = full image (x + 170, y + 90).
-  EXPECT_EQ(off.loss_weight.at<float>(10, 10), 1.0f);                // table: "no grasp" here
+  EXPECT_EQ(off.loss_weight.at<float>(10, 10), 1.0f);                   // table: "no grasp" here
   EXPECT_EQ(off.loss_weight.at<float>(215 - 90 + 5, 360 - 170), 0.0f);  // block, off the label
   EXPECT_EQ(off.loss_weight.at<float>(240 - 90, 320 - 170), 1.0f);      // the label's centre
   const TrainingSample everywhere =
@@ -182,8 +182,8 @@ TEST(AdaptOnEpisode, RelabelReplacesTheLabelsOfTheViewsItWouldUse) {
   AdaptSettings settings;
   settings.steps = 1;
   int views_seen = 0;
-  const AdaptReport relabelled = AdaptOnEpisode(
-      network, steps, {}, settings, [&](std::vector<PseudoLabelView>& views) {
+  const AdaptReport relabelled =
+      AdaptOnEpisode(network, steps, {}, settings, [&](std::vector<PseudoLabelView>& views) {
         views_seen = static_cast<int>(views.size());
         for (auto& v : views) v.labels = {v.labels.front(), v.labels.front(), v.labels.front()};
       });
@@ -191,8 +191,8 @@ TEST(AdaptOnEpisode, RelabelReplacesTheLabelsOfTheViewsItWouldUse) {
   EXPECT_TRUE(relabelled.attempted);
   EXPECT_EQ(relabelled.labels, 3);
   // A view left without labels (no truth in it) drops out: nothing to adapt on.
-  const AdaptReport emptied = AdaptOnEpisode(
-      network, steps, {}, settings, [](std::vector<PseudoLabelView>& views) {
+  const AdaptReport emptied =
+      AdaptOnEpisode(network, steps, {}, settings, [](std::vector<PseudoLabelView>& views) {
         for (auto& v : views) v.labels.clear();
       });
   EXPECT_FALSE(emptied.attempted);

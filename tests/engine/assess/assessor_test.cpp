@@ -173,17 +173,17 @@ TEST(GraspAssessor, InverseKinematicsOnlyForCandidatesThatPassEverythingElse) {
         return true;
       },
       "counting");
-  const ViewDecision d = GraspAssessor(OpeningRuleSettings(), counting)
-                             .Assess(BarFrame(), {Across(319.5, 249.5, 20), Across(400, 240, 20)},
-                                     BarMask());
+  const ViewDecision d =
+      GraspAssessor(OpeningRuleSettings(), counting)
+          .Assess(BarFrame(), {Across(319.5, 249.5, 20), Across(400, 240, 20)}, BarMask());
   EXPECT_EQ(solved, 1);  // the second candidate's centre is off the mask
   EXPECT_EQ(d.candidates[1].reachable.verdict, Verdict::kSkipped);
   EXPECT_EQ(d.candidates[1].drop_reason, "centre: centre off the object mask");
 }
 
 TEST(GraspAssessor, ReachabilitySkippedWithoutAModelOrWhenDisabled) {
-  const ViewDecision d =
-      GraspAssessor(OpeningRuleSettings()).Assess(BarFrame(), {Across(319.5, 249.5, 20)}, BarMask());
+  const ViewDecision d = GraspAssessor(OpeningRuleSettings())
+                             .Assess(BarFrame(), {Across(319.5, 249.5, 20)}, BarMask());
   EXPECT_EQ(d.candidates[0].reachable.verdict, Verdict::kSkipped);
   EXPECT_EQ(d.candidates[0].reachable.detail, "no reachability model");
   EXPECT_TRUE(d.candidates[0].kept);
@@ -210,7 +210,8 @@ TEST(GraspAssessor, UrArmIkDecidesReachability) {
   arm.set_flange_to_tcp(gripper);
   const ImageGrasp g = Across(319.5, 239.5, 20);
   const auto reach = std::make_shared<IkReachability>(arm);
-  const ViewDecision near = GraspAssessor(OpeningRuleSettings(), reach).Assess(frame, {g}, BarMask());
+  const ViewDecision near =
+      GraspAssessor(OpeningRuleSettings(), reach).Assess(frame, {g}, BarMask());
   EXPECT_EQ(near.candidates[0].reachable.verdict, Verdict::kPass);
   ASSERT_TRUE(near.candidates[0].tcp_in_world.has_value());
   EXPECT_LT((near.candidates[0].tcp_in_world->translation() - object).norm(), 0.01);
@@ -242,9 +243,9 @@ TEST(GraspAssessor, TcpPoseFollowsTheCameraGrasp) {
 
 TEST(GraspAssessor, JsonRecordsEveryCriterion) {
   auto reach = std::make_shared<FunctionReachability>([](const auto&) { return true; }, "all");
-  const ViewDecision d = GraspAssessor(OpeningRuleSettings(), reach)
-                             .Assess(BarFrame(), {Across(319.5, 249.5, 20), Across(560, 240, 20)},
-                                     BarMask());
+  const ViewDecision d =
+      GraspAssessor(OpeningRuleSettings(), reach)
+          .Assess(BarFrame(), {Across(319.5, 249.5, 20), Across(560, 240, 20)}, BarMask());
   const nlohmann::json j = nlohmann::json::parse(ToJson(d).dump());
   EXPECT_EQ(j.at("action"), "grasp");
   EXPECT_EQ(j.at("best"), 0);
@@ -281,7 +282,6 @@ TEST(GraspAssessor, MalformedFramesAndMasksThrow) {
   EXPECT_THROW(GraspAssessor{bad}, Error);
 }
 
-
 TEST(GraspAssessor, WidthRulesBoundTheirOwnQuantityAndScoreIt) {
   // 30 px at 0.5 m (fx 615) = 24.4 mm opening: too wide for the opening rule (W_max/4 = 21.25 mm),
   // a 12.2 mm half-opening within [8.5, 21.25] mm for ggcnn, inside [5, 85] mm for gripper.
@@ -289,7 +289,8 @@ TEST(GraspAssessor, WidthRulesBoundTheirOwnQuantityAndScoreIt) {
   AssessSettings settings;
   for (WidthRule rule : {WidthRule::kGgcnn, WidthRule::kOpening, WidthRule::kGripper}) {
     settings.embodied.width_rule = rule;
-    const CandidateRecord r = GraspAssessor(settings).Assess(BarFrame(), wide, BarMask()).candidates[0];
+    const CandidateRecord r =
+        GraspAssessor(settings).Assess(BarFrame(), wide, BarMask()).candidates[0];
     SCOPED_TRACE(ToString(rule));
     EXPECT_EQ(r.width.verdict, rule == WidthRule::kOpening ? Verdict::kFail : Verdict::kPass);
     EXPECT_NE(r.width.detail.find(ToString(rule)), std::string::npos) << r.width.detail;

@@ -6,10 +6,10 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include <nlohmann/json.hpp>
 #include "engine/core/error.hpp"
 #include "engine/experiment/bar_chart.hpp"
 #include "engine/experiment/units.hpp"
-#include <nlohmann/json.hpp>
 
 namespace eta {
 namespace {
@@ -89,7 +89,9 @@ TEST(Experiment, AllEvaluationViewsCountOneEach) {
   r.objects[1].correct = 3;
   EXPECT_DOUBLE_EQ(r.accuracy(), 0.5);
   EXPECT_THROW(ObjectOutcomeFromJson(nlohmann::json::parse(R"({"object": "a", "eval_views": 1,
-      "correct": 2, "rect_correct": false, "success": false})"), "x"), Error);
+      "correct": 2, "rect_correct": false, "success": false})"),
+                                     "x"),
+               Error);
 }
 
 TEST(Experiment, OracleRowIsLabelledAsADiagnosticAndJsonLineHasTheSpread) {
@@ -166,7 +168,7 @@ TEST(Experiment, MissingUnitIsNulloptCorruptUnitIsAnError) {
     EXPECT_NE(std::string(e.what()).find(unit.id()), std::string::npos) << e.what();
   }
   for (const char* old_or_new : {R"({"format": "eta-bench-unit", "version": 9})",
-                                  R"({"format": "eta-bench-unit", "version": 1})"}) {
+                                 R"({"format": "eta-bench-unit", "version": 1})"}) {
     std::ofstream(UnitResultPath(dir, unit)) << old_or_new;
     try {
       ReadUnitResult(dir, unit);

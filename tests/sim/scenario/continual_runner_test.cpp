@@ -77,8 +77,9 @@ TEST(ContinualRunner, CarriesKnowledgeAndAdaptationAcrossObjects) {
   EXPECT_EQ(runner.pool().size(), added);
   EXPECT_EQ(results[0].retrieval.entry, -1);  // empty pool: new object
   const StateDict final_state = runner.detector().network().ExportStateDict();
-  EXPECT_EQ(final_state.Find("pos_output.weight")->values != initial.Find("pos_output.weight")->values,
-            changed);
+  EXPECT_EQ(
+      final_state.Find("pos_output.weight")->values != initial.Find("pos_output.weight")->values,
+      changed);
 }
 
 TEST(ContinualRunner, BaselineLeavesGnetUntouched) {
@@ -141,9 +142,9 @@ TEST(ContinualRunner, OracleAdaptsOnTheTruthOfTheViewsTheMethodWouldUse) {
     EXPECT_GT(r.adapt.labels, 10);
   }
   s.evaluate = false;
-  EXPECT_THROW(sim::ContinualRunner(rig.catalogue, rig.meshes, Detector(), std::nullopt, s)
-                   .RunObject("box"),
-               Error);
+  EXPECT_THROW(
+      sim::ContinualRunner(rig.catalogue, rig.meshes, Detector(), std::nullopt, s).RunObject("box"),
+      Error);
 }
 
 }  // namespace

@@ -34,9 +34,7 @@ ScenarioSettings RunnerPlacement(const std::string& object, int index) {
   return s;
 }
 
-ScenarioTruthSettings RunnerTruthSettings() {
-  return ContinualSettings{}.truth;
-}
+ScenarioTruthSettings RunnerTruthSettings() { return ContinualSettings{}.truth; }
 
 void ExpectSameGrasps(const std::vector<TruthGrasp>& a, const std::vector<TruthGrasp>& b) {
   ASSERT_EQ(a.size(), b.size());
