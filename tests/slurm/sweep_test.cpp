@@ -45,7 +45,9 @@ class SlurmSweep : public ::testing::Test {
 
   // 2 seeds x 2 methods, 2 objects, a short fine-tune.
   std::string Flags() const {
-    return " --objects 2 --methods baseline,finetune-gt --finetune-steps 2 --finetune-views 1"
+    return " --objects 2 --methods baseline,finetune-gt --finetune-round-steps 2 "
+           "--finetune-max-steps 2"
+           " --finetune-views 1"
            " --weights '" +
            weights_ + "'";
   }
