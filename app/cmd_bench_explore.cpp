@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/method_options.hpp"
 #include "app/scene_options.hpp"
 #include "engine/assess/reachability.hpp"
 #include "engine/core/error.hpp"
@@ -29,6 +30,8 @@ int RunBenchExplore(Args& args) {
   const bool json = args.Flag("--json");
   const int episodes = args.Int("--episodes", 2);
   const std::string weights = args.ValueOr("--weights", "");
+  LoopSettings loop_options;
+  ReadLoopOptions(args, loop_options);  // --candidates, --peak-spacing, --width-rule, ...
   const auto catalogue = LoadCatalogue(args);
   auto settings = ReadScenarioSettings(args, catalogue);
   args.Finish();
@@ -44,7 +47,7 @@ int RunBenchExplore(Args& args) {
     settings.seed = static_cast<uint64_t>(e);
     sim::Scenario scenario(catalogue, meshes, settings);
     InstanceMaskSegmenter segmenter(static_cast<int32_t>(scenario.object_id()));
-    LoopSettings loop_settings;
+    LoopSettings loop_settings = loop_options;
     loop_settings.execute_grasp = false;
     loop_settings.assess.quality.epsilon = 1e9;  // visit all 12 views
     ExplorationLoop loop(scenario.robot(), detector, segmenter,
@@ -61,17 +64,21 @@ int RunBenchExplore(Args& args) {
     }
   }
   if (json) {
-    std::printf("{\"steps\": %zu, \"render_ms\": %.3f, \"detect_ms\": %.3f, \"segment_ms\": %.3f, "
-                "\"hull_score_ms\": %.3f, \"step_ms\": %.3f}\n",
-                total.size(), Median(capture), Median(detect), Median(segment), Median(assess),
-                Median(total));
+    std::printf(
+        "{\"steps\": %zu, \"render_ms\": %.3f, \"detect_ms\": %.3f, \"segment_ms\": %.3f, "
+        "\"hull_score_ms\": %.3f, \"step_ms\": %.3f}\n",
+        total.size(), Median(capture), Median(detect), Median(segment), Median(assess),
+        Median(total));
   } else {
-    std::printf("%zu view steps on %s (%d episodes), medians:\n", total.size(), settings.object.c_str(),
-                episodes);
-    std::printf("  render + read-back + depth noise  %7.2f ms\n  detect (GG-CNN)                   %7.2f ms\n"
-                "  segment                           %7.2f ms\n  hull + constraints + score        %7.2f ms\n"
-                "  step (sum, no physics, no motion) %7.2f ms\n",
-                Median(capture), Median(detect), Median(segment), Median(assess), Median(total));
+    std::printf("%zu view steps on %s (%d episodes), medians:\n", total.size(),
+                settings.object.c_str(), episodes);
+    std::printf(
+        "  render + read-back + depth noise  %7.2f ms\n  detect (GG-CNN)                   %7.2f "
+        "ms\n"
+        "  segment                           %7.2f ms\n  hull + constraints + score        %7.2f "
+        "ms\n"
+        "  step (sum, no physics, no motion) %7.2f ms\n",
+        Median(capture), Median(detect), Median(segment), Median(assess), Median(total));
   }
   return 0;
 }

@@ -48,7 +48,9 @@ const std::vector<Command>& AllCommands() {
        "[--adapt [--views single|multi] [--adapt-trainable heads|decoder|all|biases] "
        "[--adapt-lr 0.001] [--adapt-steps 10] [--adapt-labels 10]]",
        "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
-      {"bench explore", "[--episodes N] [--object NAME] [--weights W] [--json]",
+      {"bench explore",
+       "[--episodes N] [--object NAME] [--weights W] [--json] [--candidates N] [--peak-spacing PX] "
+       "[--peak-threshold Q] [--width-rule R]",
        "median exploration-step latency by stage (render, detect, segment, hull + score)",
        RunBenchExplore},
       {"dataset generate",
