@@ -271,11 +271,13 @@ void SimWorker::Run() {
       }
     }
     if (scenario_) state.drawables = scenario_->Drawables();
+    // Publish before the worker reads as idle: whoever waits for !Busy() then sees this state.
+    Publish(state);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       applying_ = false;
     }
-    Publish(state);
+    changed_.notify_all();
   }
   // Camera renderers die with the scenario, while the context is still current.
   current_ = nullptr;
