@@ -92,7 +92,8 @@ int RunDemo(Args& args) {
   std::ostringstream rows;
   nlohmann::json report = nlohmann::json::array();
   runner.SetAfterObject([&](sim::Scenario& scenario, const sim::ObjectEpisode& r,
-                            const std::vector<StepRecord>& steps, const sim::Evaluation& eval) {
+                            const std::vector<StepRecord>& steps, const sim::Evaluation& eval,
+                            const std::vector<sim::TruthGrasp>& truth_grasps) {
     char stem[96];
     std::snprintf(stem, sizeof(stem), "%02d_%s", r.index, r.object.c_str());
     if (r.index == 0) {

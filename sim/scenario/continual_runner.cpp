@@ -290,7 +290,7 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
       session_->WriteAuxFile("knowledge/opnet.pt", knowledge_->opnet().SerializeToBytes());
     }
   }
-  if (after_object_) after_object_(scenario, result, episode.steps(), evaluation);
+  if (after_object_) after_object_(scenario, result, episode.steps(), evaluation, truth);
   result.timings.total_ms = Ms(t_start, Clock::now());
   results_.push_back(result);
   if (session_) {

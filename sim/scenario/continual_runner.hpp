@@ -110,12 +110,12 @@ class ContinualRunner {
   ImageEncoder* encoder() { return knowledge_ ? &knowledge_->encoder() : nullptr; }
   const std::vector<ObjectEpisode>& results() const { return results_; }
   // Called with each object's scenario after its episode, before the next object (the demo
-  // renders its pictures there); the scenario is gone afterwards.
-  void SetAfterObject(std::function<void(Scenario&, const ObjectEpisode&,
-                                         const std::vector<StepRecord>&, const Evaluation&)>
-                          after_object) {
-    after_object_ = std::move(after_object);
-  }
+  // renders its pictures there); the scenario is gone afterwards. `truth` is the object's ground
+  // truth at its pose before the episode (a grasp may have moved the object since).
+  using AfterObject =
+      std::function<void(Scenario&, const ObjectEpisode&, const std::vector<StepRecord>&,
+                         const Evaluation&, const std::vector<TruthGrasp>& truth)>;
+  void SetAfterObject(AfterObject after_object) { after_object_ = std::move(after_object); }
   const ContinualSettings& settings() const { return settings_; }
 
  private:
@@ -131,9 +131,7 @@ class ContinualRunner {
   std::optional<StepRecorder> recorder_;
   std::vector<StepRecord> episode_steps_;  // the running episode's steps, for the oracle
   std::vector<ObjectEpisode> results_;
-  std::function<void(Scenario&, const ObjectEpisode&, const std::vector<StepRecord>&,
-                     const Evaluation&)>
-      after_object_;
+  AfterObject after_object_;
 };
 
 }  // namespace eta::sim
