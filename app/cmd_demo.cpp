@@ -103,9 +103,10 @@ int RunDemo(Args& args) {
     }
     std::string decided_image = "—", t1_image = "—";
     if (const StepRecord* view = DecidedOrLastView(steps)) {
+      // The truth at the object's pose before the episode, when the view was captured (the grasp
+      // may have moved the object since).
       const auto truth =
-          sim::ProjectTruthGrasps(sim::ScenarioTruthGrasps(scenario, r.seed, settings.truth),
-                                  view->frame.intrinsics, view->frame.pose);
+          sim::ProjectTruthGrasps(truth_grasps, view->frame.intrinsics, view->frame.pose);
       decided_image =
           std::string("objects/") + stem + "_t" + std::to_string(view->viewpoint + 1) + ".png";
       sim::WritePng(out / decided_image,

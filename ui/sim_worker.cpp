@@ -680,9 +680,8 @@ std::vector<TrainingSample> SimWorker::PrepareAdaptation(WorkbenchSnapshot& stat
       env.source_split_samples = options_.source_split_samples;
       env.progress = false;
       source_ = sim::LoadSourceSamples(env, detector_->network().info().input_channels);
-      state.source_status = std::to_string(source_->split_frames.size()) +
-                            " held-out source views, " + std::to_string(source_->replay.size()) +
-                            " replay samples";
+      state.source_status = std::to_string(source_->split.size()) + " held-out source views, " +
+                            std::to_string(source_->replay.size()) + " replay samples";
     } catch (const std::exception& e) {
       // Adaptation still runs, without replay and without the forgetting measure.
       state.source_status = std::string("no source samples: ") + e.what();
@@ -691,7 +690,7 @@ std::vector<TrainingSample> SimWorker::PrepareAdaptation(WorkbenchSnapshot& stat
   }
   if (source_ && !std::isfinite(effect_.source_before)) {
     effect_.source_before = SourceAccuracy();
-    effect_.source_views = static_cast<int>(source_->split_frames.size());
+    effect_.source_views = static_cast<int>(source_->split.size());
   }
   return source_ ? source_->replay : std::vector<TrainingSample>{};
 }

@@ -405,41 +405,39 @@ std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
     row.value = members.front()->unit.value;
     row.seeds = static_cast<int>(members.size());
     row.objects = static_cast<int>(members.front()->objects.size());
-    std::vector<double> accuracy, success, ee, first, second, decided, executed, before, transfer,
-        changed, adapted, precision, adapt_ms, source_before, source_after;
+    std::vector<double> accuracy, success, ee;
+    std::vector<double> source_before, source_after;
     for (const UnitResult* m : members) {
       accuracy.push_back(m->accuracy());
       success.push_back(m->success());
       ee.push_back(m->mean_ee());
-      first.push_back(m->accuracy_at_visit(1));
-      second.push_back(m->accuracy_at_visit(2));
-      decided.push_back(m->decided());
-      executed.push_back(m->executed_correct());
-      before.push_back(m->accuracy_before());
-      transfer.push_back(m->transfer());
-      changed.push_back(m->changed());
-      adapted.push_back(m->adapted());
-      precision.push_back(m->pseudo_label_precision());
-      adapt_ms.push_back(m->mean_adapt_ms());
       if (m->source_accuracy_before >= 0) source_before.push_back(m->source_accuracy_before);
       if (m->source_accuracy_after >= 0) source_after.push_back(m->source_accuracy_after);
     }
-    row.decided_mean = Mean(decided);
-    row.executed_correct_mean = Mean(executed);
-    row.before_mean = Mean(before);
-    row.transfer_mean = Mean(transfer);
-    row.changed_mean = Mean(changed);
-    row.adapted_mean = Mean(adapted);
-    row.precision_mean = Mean(precision);
-    row.adapt_ms_mean = Mean(adapt_ms);
-    if (!source_before.empty()) row.source_before_mean = Mean(source_before);
-    if (!source_after.empty()) row.source_after_mean = Mean(source_after);
+    // The mean over seeds of one per-unit figure.
+    const auto mean_of = [&](auto figure) {
+      std::vector<double> values;
+      for (const UnitResult* m : members) values.push_back(figure(*m));
+      return Mean(values);
+    };
     row.accuracy_mean = Mean(accuracy);
     row.accuracy_std = StdDev(accuracy);
     row.success_mean = Mean(success);
     row.success_std = StdDev(success);
     row.ee_mean = Mean(ee);
     row.ee_std = StdDev(ee);
+    row.decided_mean = mean_of([](const UnitResult& u) { return u.decided(); });
+    row.executed_correct_mean = mean_of([](const UnitResult& u) { return u.executed_correct(); });
+    row.before_mean = mean_of([](const UnitResult& u) { return u.accuracy_before(); });
+    row.transfer_mean = mean_of([](const UnitResult& u) { return u.transfer(); });
+    row.changed_mean = mean_of([](const UnitResult& u) { return u.changed(); });
+    row.adapted_mean = mean_of([](const UnitResult& u) { return u.adapted(); });
+    row.precision_mean = mean_of([](const UnitResult& u) { return u.pseudo_label_precision(); });
+    row.adapt_ms_mean = mean_of([](const UnitResult& u) { return u.mean_adapt_ms(); });
+    row.first_visit_accuracy = mean_of([](const UnitResult& u) { return u.accuracy_at_visit(1); });
+    row.second_visit_accuracy = mean_of([](const UnitResult& u) { return u.accuracy_at_visit(2); });
+    if (!source_before.empty()) row.source_before_mean = Mean(source_before);
+    if (!source_after.empty()) row.source_after_mean = Mean(source_after);
     std::map<std::string, std::vector<double>> object_correct, object_ee;
     for (const UnitResult* m : members) {
       for (const auto& o : m->objects) {
@@ -451,8 +449,6 @@ std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
     }
     for (const auto& [object, values] : object_correct) row.object_accuracy[object] = Mean(values);
     for (const auto& [object, values] : object_ee) row.object_ee[object] = Mean(values);
-    row.first_visit_accuracy = Mean(first);
-    row.second_visit_accuracy = Mean(second);
     rows.push_back(row);
   }
   return rows;

@@ -291,25 +291,14 @@ SourceSamples LoadSourceSamples(const BenchEnvironment& env, int channels) {
     if (static_cast<int>(i) < env.source_replay_samples) {
       out.replay.push_back(SampleFrom(sample, channels));
     } else {
-      Frame frame;
-      frame.depth = sample.depth;
-      frame.rgb = sample.rgb;
-      out.split_frames.push_back(frame);
-      out.split_truth.push_back(sample.rectangles);
+      out.split.push_back(std::move(sample));
     }
   }
   return out;
 }
 
 double SourceSplitAccuracy(GraspDetector& detector, const SourceSamples& samples) {
-  if (samples.split_frames.empty()) return 0.0;
-  int correct = 0;
-  for (size_t i = 0; i < samples.split_frames.size(); ++i) {
-    const Frame& frame = samples.split_frames[i];
-    const auto top = detector.Predict(frame.depth, std::nullopt, frame.rgb, 1);
-    if (!top.empty() && MatchGrasp(top.front(), samples.split_truth[i]).correct) ++correct;
-  }
-  return static_cast<double>(correct) / static_cast<double>(samples.split_frames.size());
+  return DatasetAccuracy(detector, samples.split);
 }
 
 AdaptSettings ParseAdaptConfiguration(const std::string& text, const AdaptSettings& base) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/adapt/adaptation.hpp"
+#include "engine/dataset/dataset.hpp"
 #include "engine/experiment/experiment.hpp"
 #include "engine/explore/start_strategy.hpp"
 #include "engine/gnet/detector.hpp"
@@ -87,8 +88,7 @@ GraspDetector FinetuneOnGroundTruth(const BenchEnvironment& env, const BenchUnit
 // held-out split that measures forgetting.
 struct SourceSamples {
   std::vector<TrainingSample> replay;
-  std::vector<Frame> split_frames;
-  std::vector<std::vector<GraspRectangle>> split_truth;
+  std::vector<DatasetSample> split;  // depth, rgb and truth rectangles of each held-out view
 };
 SourceSamples LoadSourceSamples(const BenchEnvironment& env, int channels);
 // Top-1 accuracy of `detector` on the held-out source split.
