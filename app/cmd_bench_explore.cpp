@@ -51,7 +51,7 @@ int RunBenchExplore(Args& args) {
     loop_settings.execute_grasp = false;
     loop_settings.assess.quality.epsilon = 1e9;  // visit all 12 views
     ExplorationLoop loop(scenario.robot(), detector, segmenter,
-                         std::make_shared<IkReachability>(scenario.robot().arm()), loop_settings);
+                         std::make_shared<IkReachability>(scenario.robot().arm(), scenario.robot().grasp_motion()), loop_settings);
     loop.BeginObject(scenario.object().name, scenario.object().category, scenario.ObjectCentre());
     while (!loop.done()) {
       const StepRecord step = loop.Step();

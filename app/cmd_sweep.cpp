@@ -240,6 +240,7 @@ int RunSweep(Args& args) {
                            "--finetune-patience", "--finetune-max-steps",
                            "--finetune-lr",       "--gripper",
                            "--width-rule",        "--candidates",
+                           "--approach",
                            "--peak-spacing",      "--peak-threshold",
                            "--epsilon",           "--views",
                            "--adapt-trainable",   "--adapt-lr",

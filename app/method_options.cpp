@@ -10,6 +10,8 @@ namespace eta::app {
 void ReadLoopOptions(Args& args, LoopSettings& settings) {
   if (const auto rule = args.Value("--width-rule"))
     settings.assess.embodied.width_rule = ParseWidthRule(*rule, "--width-rule");
+  if (const auto approach = args.Value("--approach"))
+    settings.assess.embodied.grasp_approach = ParseGraspApproach(*approach, "--approach");
   settings.candidates_per_view = args.Int("--candidates", settings.candidates_per_view);
   settings.candidate_spacing_px = args.Int("--peak-spacing", settings.candidate_spacing_px);
   settings.candidate_threshold = args.Double("--peak-threshold", settings.candidate_threshold);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/geometry/camera.hpp"
+#include "engine/grasp/execution.hpp"
 #include "engine/grasp/grasp.hpp"
 #include "engine/perception/frame.hpp"
 
@@ -16,30 +17,12 @@ struct MotionResult {
   std::string message;  // why not, when !ok ("unreachable", "timeout", "stopped by user" ...)
 };
 
-// A parallel-jaw grasp in the world frame, ready to execute.
-struct WorldGrasp {
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();         // between the fingertips, metres
-  Eigen::Vector3d approach = -Eigen::Vector3d::UnitZ();     // unit, direction of travel
-  Eigen::Vector3d closing_axis = Eigen::Vector3d::UnitX();  // unit, perpendicular to approach
-  double opening_m = 0.0;                                   // finger separation needed
-};
-
-// A camera-frame grasp (docs/method.md §1) seen from `camera`, in the world frame.
-inline WorldGrasp CameraGraspInWorld(const CameraGrasp& grasp, const CameraPose& camera) {
-  WorldGrasp world;
-  const Eigen::Matrix3d r = camera.camera_to_world.linear();
-  world.centre = camera.camera_to_world * grasp.centre;
-  world.approach = (r * grasp.approach).normalized();
-  world.closing_axis = (r * grasp.closing_axis).normalized();
-  world.opening_m = grasp.metric_width;
-  return world;
-}
-
 struct GraspOutcome {
   bool attempted = false;     // false when the motion could not even start (unreachable ...)
   bool success = false;       // object off the table and still between the fingers after the hold
   double lifted_m = 0.0;      // how far the object rose
   double finger_gap_m = 0.0;  // final finger separation (0 = closed on nothing)
+  GraspResult result = GraspResult::kNotExecuted;
   std::string message;
 };
 
@@ -59,7 +42,11 @@ class Robot {
   virtual double max_opening_m() const = 0;
   // Can the wrist camera be placed here (inverse kinematics within joint limits)?
   virtual bool CameraPoseReachable(const CameraPose& pose) const = 0;
-  // Can the gripper execute this grasp (pre-grasp, grasp and lift poses all reachable)?
+  // How this robot executes a world grasp (docs/method.md §1): the poses of PlanGraspPoses with
+  // these settings are the poses ExecuteGrasp moves through.
+  virtual GraspMotion grasp_motion() const = 0;
+  // Can the gripper execute this grasp (pre-grasp, grasp and lift poses all reachable, for one of
+  // the two half-turn twins)?
   virtual bool GraspReachable(const WorldGrasp& grasp) const = 0;
   virtual MotionResult MoveCameraTo(const CameraPose& pose) = 0;
   virtual GraspOutcome ExecuteGrasp(const WorldGrasp& grasp) = 0;

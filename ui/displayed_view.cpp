@@ -45,6 +45,7 @@ DisplayedView LiveView(const WorkbenchSnapshot& snapshot) {
   view.has_decision = snapshot.has_decision;
   view.has_truth = snapshot.truth_available;
   view.truth = snapshot.truth_rectangles;
+  view.gripper_footprint = snapshot.gripper_footprint;
   view.truth_unavailable = snapshot.truth_unavailable_reason;
   if (snapshot.session_step >= 0) {
     view.session = snapshot.session_dir;

@@ -2,6 +2,7 @@
 // What the camera and annotation panels show: either the live view of the worker or a step of a
 // recorded session. Recorded steps are decoded from the session's files (candidates.json and
 // step.json, documented in sessions/README.md) back into the loop's own structures.
+#include <array>
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
 #include <opencv2/core.hpp>
@@ -24,6 +25,9 @@ struct DisplayedView {
   bool has_truth = false;
   std::vector<GraspRectangle> truth;
   std::string truth_unavailable;  // why there is none
+  // The fingertips of the decided grasp's gripper at its grasp pose, in this view's pixels (live
+  // views with a decided grasp; empty otherwise).
+  std::vector<std::array<Eigen::Vector2d, 4>> gripper_footprint;
   std::filesystem::path session;  // the session holding this view, empty when none
   int session_step = -1;          // its step index there, -1 when it is not a recorded step
 };

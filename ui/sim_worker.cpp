@@ -512,7 +512,9 @@ void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
       std::make_unique<InstanceMaskSegmenter>(static_cast<int32_t>(scenario_->object_id()));
   Segmenter& segmenter = real && real_->segmenter ? *real_->segmenter : *segmenter_;
   const std::shared_ptr<const Reachability> reachability =
-      real ? real_->reachability : std::make_shared<IkReachability>(scenario_->robot().arm());
+      real ? real_->reachability
+           : std::make_shared<IkReachability>(scenario_->robot().arm(),
+                                              scenario_->robot().grasp_motion());
   if (real) {
     state.viewpoints = MakeViewpoints(options_.loop_settings.viewpoints, target);
     state.reachable.clear();
@@ -550,6 +552,8 @@ void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
   state.step_scores.clear();
   state.has_decision = false;
   state.chosen_grasp.reset();
+  state.chosen_poses.reset();
+  state.gripper_footprint.clear();
 }
 
 void SimWorker::Record(const StepRecord& step, WorkbenchSnapshot& state) {
@@ -603,7 +607,28 @@ void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
     const CandidateRecord* best = step.decision.best_candidate();
     if (score.grasp && best != nullptr && best->camera_grasp) {
       // The decided grasp in the world, drawn in the 3D view before it is executed.
-      state.chosen_grasp = CameraGraspInWorld(*best->camera_grasp, step.frame.pose);
+      Robot& robot = ActiveRobot();
+      state.chosen_grasp =
+          ExecutableGrasp(*best->camera_grasp, step.frame.pose,
+                          episode_->loop().settings().assess.embodied.grasp_approach,
+                          robot.max_opening_m());
+      // The ghost: the poses the robot will move through, before it moves.
+      state.grasp_motion = robot.grasp_motion();
+      state.chosen_poses = PlanGraspPoses(*state.chosen_grasp, state.grasp_motion);
+      state.chosen_gap_m = std::min(robot.max_opening_m(), state.chosen_grasp->opening_m + 0.02);
+      state.gripper_footprint.clear();
+      for (const auto& finger : FingerBoxCorners(state.chosen_poses->grasp, state.chosen_gap_m,
+                                                 state.grasp_motion)) {
+        std::array<Eigen::Vector2d, 4> quad;
+        bool visible = true;
+        const int tip_face[4] = {4, 5, 7, 6};
+        for (int i = 0; i < 4; ++i) {
+          const auto pixel = ProjectWorld(step.frame.intrinsics, step.frame.pose, finger[tip_face[i]]);
+          visible = visible && pixel.has_value();
+          if (pixel) quad[i] = *pixel;
+        }
+        if (visible) state.gripper_footprint.push_back(quad);
+      }
     }
   } else if (step.kind == StepKind::kView) {
     state.visited.push_back(step.viewpoint);

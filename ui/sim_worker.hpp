@@ -133,6 +133,13 @@ struct WorkbenchSnapshot {
   ViewDecision decision;  // candidates with criteria, terms and S; hull and centroid
   bool has_decision = false;
   std::optional<WorldGrasp> chosen_grasp;  // the grasp decided (and executed) this episode
+  // The poses the robot moves through for it (pre-grasp, grasp, lift), the finger gap it
+  // approaches with, and the robot's gripper geometry: the 3D view's ghost gripper. The fingers'
+  // tips at the grasp pose projected into the current view: the camera view's footprint.
+  std::optional<GraspPoses> chosen_poses;
+  double chosen_gap_m = 0.0;
+  GraspMotion grasp_motion;
+  std::vector<std::array<Eigen::Vector2d, 4>> gripper_footprint;
   std::vector<StepScore> step_scores;
   std::vector<FinishedObject> objects;  // finished episodes, in order
   // Knowledge and adaptation (ETA): what the current object retrieved, the pool, the last update.

@@ -226,11 +226,17 @@ CandidateRecord GraspAssessor::AssessCandidate(const Frame& frame, const ImageGr
   } else if (!r.depth.passed() || !r.width.passed() || !r.primary_passed) {
     r.reachable = Make(Verdict::kSkipped, kNaN, "not checked: another criterion fails");
   } else {
-    r.tcp_in_world = GraspTcpInWorld(*r.camera_grasp, frame.pose, e.tcp_depth_offset_m);
-    const bool ok = reachability_->Reachable(*r.tcp_in_world);
+    // The poses the robot will execute (docs/method.md §1): pre-grasp, grasp and lift.
+    const WorldGrasp world = ExecutableGrasp(*r.camera_grasp, frame.pose, e.grasp_approach,
+                                             e.gripper_max_opening_m);
+    const auto poses = reachability_->ReachablePoses(world);
+    r.tcp_in_world = poses ? poses->grasp : PlanGraspPoses(world, reachability_->motion()).grasp;
+    const bool ok = poses.has_value();
+    const std::string how = std::string(ToString(e.grasp_approach)) + " approach, " +
+                            reachability_->name() + ")";
     r.reachable = Make(ok ? Verdict::kPass : Verdict::kFail, ok ? 1.0 : 0.0,
-                       ok ? "IK solution within limits (" + reachability_->name() + ")"
-                          : "no IK solution within limits (" + reachability_->name() + ")");
+                       ok ? "pre-grasp, grasp and lift within limits (" + how
+                          : "pre-grasp, grasp or lift out of reach (" + how);
   }
   r.constraints_passed = r.depth.passed() && r.width.passed() && r.reachable.passed();
   r.kept = r.constraints_passed && r.primary_passed && r.score.valid;

@@ -76,7 +76,6 @@ void AssessSettings::Validate() const {
   Require(Finite(e.camera_min_range_m) && Finite(e.camera_max_range_m) &&
               e.camera_min_range_m >= 0 && e.camera_min_range_m < e.camera_max_range_m,
           "embodied.camera_min_range_m/camera_max_range_m", "need 0 <= min < max (metres)");
-  Require(Finite(e.tcp_depth_offset_m), "embodied.tcp_depth_offset_m", "must be finite");
   Require(Finite(e.gripper_min_opening_m) && e.gripper_min_opening_m >= 0 &&
               e.gripper_min_opening_m <= e.gripper_max_opening_m,
           "embodied.gripper_min_opening_m", "need 0 <= min <= gripper_max_opening_m (metres)");
@@ -102,7 +101,7 @@ nlohmann::json ToJson(const AssessSettings& s) {
             {"camera_min_range_m", e.camera_min_range_m},
             {"camera_max_range_m", e.camera_max_range_m},
             {"check_reachability", e.check_reachability},
-            {"tcp_depth_offset_m", e.tcp_depth_offset_m},
+            {"grasp_approach", ToString(e.grasp_approach)},
             {"width_rule", ToString(e.width_rule)},
             {"gripper_min_opening_m", e.gripper_min_opening_m}}},
           {"quality",
@@ -127,7 +126,9 @@ AssessSettings AssessSettingsFromJson(const nlohmann::json& json) {
   ReadField(e, ep, "camera_min_range_m", s.embodied.camera_min_range_m);
   ReadField(e, ep, "camera_max_range_m", s.embodied.camera_max_range_m);
   ReadField(e, ep, "check_reachability", s.embodied.check_reachability);
-  ReadField(e, ep, "tcp_depth_offset_m", s.embodied.tcp_depth_offset_m);
+  std::string approach = ToString(s.embodied.grasp_approach);
+  ReadField(e, ep, "grasp_approach", approach);
+  s.embodied.grasp_approach = ParseGraspApproach(approach, ep + "grasp_approach");
   std::string rule = ToString(s.embodied.width_rule);
   ReadField(e, ep, "width_rule", rule);
   s.embodied.width_rule = ParseWidthRule(rule, ep + "width_rule");

@@ -4,6 +4,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "engine/grasp/execution.hpp"
 #include "engine/perception/hull.hpp"
 
 namespace eta {
@@ -38,9 +39,10 @@ struct EmbodiedParameters {
   // Ask the injected reachability model (sim IK or the real robot); without one the criterion
   // is recorded as skipped.
   bool check_reachability = true;
-  // The TCP target is the de-projected surface point moved this far further along the
-  // approach (into the object), e.g. to close the fingers around its middle.
-  double tcp_depth_offset_m = 0.0;
+  // How a decided grasp is executed and so which poses the reachability criterion checks
+  // (docs/method.md §1): straight down with the closing axis on the table (default), or along the
+  // camera axis.
+  GraspApproach grasp_approach = GraspApproach::kVertical;
 
   double width_min_m() const { return gripper_max_opening_m * width_min_fraction; }
   double width_max_m() const { return gripper_max_opening_m * width_max_fraction; }

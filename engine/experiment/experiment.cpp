@@ -52,7 +52,7 @@ double Mean(const std::vector<double>& values) {
 
 // 2: accuracy is the network's top-1 on the evaluation views (docs/method.md §8); results of
 // format 1 (accuracy = the executed grasp) are not comparable and are refused.
-constexpr int kResultFormatVersion = 2;
+constexpr int kResultFormatVersion = 3;  // 3: grasp_result, planar execution
 
 template <typename Enum, size_t N>
 Enum ParseName(const std::string& text, const std::string& what,
@@ -164,6 +164,7 @@ nlohmann::json ToJson(const ObjectOutcome& o) {
           {"truth_rectangles", o.truth_rectangles},
           {"rect_correct", o.rect_correct},
           {"success", o.success},
+          {"grasp_result", ToString(o.grasp_result)},
           {"decided", o.decided},
           {"steps", o.steps},
           {"ee", o.ee},
@@ -191,6 +192,8 @@ ObjectOutcome ObjectOutcomeFromJson(const nlohmann::json& json, const std::strin
   o.truth_rectangles = FieldOr<int>(json, "truth_rectangles", 0, context);
   o.rect_correct = Field<bool>(json, "rect_correct", context);
   o.success = Field<bool>(json, "success", context);
+  o.grasp_result =
+      ParseGraspResult(Field<std::string>(json, "grasp_result", context), context + ".grasp_result");
   o.decided = FieldOr<bool>(json, "decided", false, context);
   o.steps = FieldOr<int>(json, "steps", 0, context);
   o.ee = FieldOr<double>(json, "ee", 0.0, context);
@@ -447,6 +450,16 @@ std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
         object_ee[o.object].push_back(o.ee);
       }
     }
+    for (const UnitResult* m : members) {
+      for (const auto& o : m->objects) {
+        if (o.grasp_result == GraspResult::kNotExecuted) continue;
+        ++row.grasp_results[o.grasp_result];
+        if (o.rect_correct && o.grasp_result != GraspResult::kUnreachable) {
+          ++row.executed_with_correct_rect;
+          if (o.grasp_result == GraspResult::kLifted) ++row.lifted_with_correct_rect;
+        }
+      }
+    }
     for (const auto& [object, values] : object_correct) row.object_accuracy[object] = Mean(values);
     for (const auto& [object, values] : object_ee) row.object_ee[object] = Mean(values);
     rows.push_back(row);
@@ -481,7 +494,7 @@ std::string ObjectsCsv(const std::vector<UnitResult>& results) {
             [](const UnitResult* a, const UnitResult* b) { return a->unit.id() < b->unit.id(); });
   std::string csv =
       "unit,object,category,visit,eval_views,correct,correct_before,top1_changed,truth_rectangles,"
-      "rect_correct,success,decided,steps,ee,retrieval,similarity,predicted_group,adapted,"
+      "rect_correct,success,grasp_result,decided,steps,ee,retrieval,similarity,predicted_group,adapted,"
       "adapt_loss_before,adapt_loss_after,adapt_rolled_back,pseudo_labels,pseudo_labels_correct\n";
   for (const UnitResult* r : sorted) {
     for (const auto& o : r->objects) {
@@ -489,7 +502,8 @@ std::string ObjectsCsv(const std::vector<UnitResult>& results) {
              "," + std::to_string(o.eval_views) + "," + std::to_string(o.correct) + "," +
              std::to_string(o.correct_before) + "," + (o.top1_changed ? "1" : "0") + "," +
              std::to_string(o.truth_rectangles) + "," + (o.rect_correct ? "1" : "0") + "," +
-             (o.success ? "1" : "0") + "," + (o.decided ? "1" : "0") + "," +
+             (o.success ? "1" : "0") + "," + ToString(o.grasp_result) + "," +
+             (o.decided ? "1" : "0") + "," +
              std::to_string(o.steps) + "," + Fixed(o.ee) + "," + o.retrieval + "," +
              Fixed(o.similarity) + "," + std::to_string(o.predicted_group) + "," +
              (o.adapted ? "1" : "0") + "," + Fixed(o.adapt_loss_before, 6) + "," +
@@ -589,6 +603,36 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
           Percent(r.before_mean) + " | " + Percent(r.accuracy_mean) + " | " +
           Percent(r.changed_mean) + " | " + Percent(r.adapted_mean) + " | " +
           Percent(r.precision_mean) + " |\n";
+  }
+  // Why grasps fail, per row of the main tables: every executed grasp over every seed.
+  header = false;
+  for (const auto& r : rows) {
+    if (r.kind != ExperimentKind::kTable || r.method == Method::kFinetuneGt) continue;
+    if (!header) {
+      md +=
+          "\n| setting | method | executed | lifted | closed on nothing | touched outside the "
+          "friction cone | slipped during the lift | unreachable | success when the rectangle "
+          "is correct |\n|---|---|---|---|---|---|---|---|---|\n";
+      header = true;
+    }
+    const auto count = [&](GraspResult result) {
+      const auto it = r.grasp_results.find(result);
+      return it == r.grasp_results.end() ? 0 : it->second;
+    };
+    int executed = 0;
+    for (const auto& [result, n] : r.grasp_results) executed += n;
+    const double when_correct = r.success_when_correct();
+    md += std::string("| ") + ToString(r.setting) + " | " + Label(r.method) + " | " +
+          std::to_string(executed) + " | " + std::to_string(count(GraspResult::kLifted)) + " | " +
+          std::to_string(count(GraspResult::kClosedOnNothing)) + " | " +
+          std::to_string(count(GraspResult::kOutsideFrictionCone)) + " | " +
+          std::to_string(count(GraspResult::kSlipped)) + " | " +
+          std::to_string(count(GraspResult::kUnreachable)) + " | " +
+          (when_correct < 0 ? std::string("—")
+                            : Percent(when_correct) + " (" +
+                                  std::to_string(r.lifted_with_correct_rect) + " / " +
+                                  std::to_string(r.executed_with_correct_rect) + ")") +
+          " |\n";
   }
   // Width-rule ablation.
   header = false;

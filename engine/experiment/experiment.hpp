@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/grasp/execution.hpp"
+
 namespace eta {
 
 // What a unit measures: the main tables or one of the paper's ablations.
@@ -65,6 +67,7 @@ struct ObjectOutcome {
   int truth_rectangles = 0;   // ground-truth rectangles in the first evaluation view
   bool rect_correct = false;  // the executed grasp against the truth of its view (undecided: no)
   bool success = false;       // the grasp lifted the object in Bullet
+  GraspResult grasp_result = GraspResult::kNotExecuted;  // how the executed grasp ended
   bool decided = false;       // a view reached S >= epsilon (always true for first-view methods)
   int steps = 0;              // SG: exploration steps until the grasp decision
   double ee = 0.0;            // 1 / SG, 0 when no view decided
@@ -133,6 +136,15 @@ struct SummaryRow {
   double precision_mean = 0, adapt_ms_mean = 0;
   double source_before_mean = -1, source_after_mean = -1;
   double first_visit_accuracy = 0, second_visit_accuracy = 0;  // revisit only
+  // Executed grasps over every seed, by how they ended (docs/method.md §1, "Why grasps fail"), and
+  // the share of those with a correct rectangle that lifted the object (-1: none had one).
+  std::map<GraspResult, int> grasp_results;
+  int executed_with_correct_rect = 0, lifted_with_correct_rect = 0;
+  double success_when_correct() const {
+    return executed_with_correct_rect > 0
+               ? static_cast<double>(lifted_with_correct_rect) / executed_with_correct_rect
+               : -1.0;
+  }
   // Per object (first visits), means over seeds: the strategy ablation reports the paper's four.
   std::map<std::string, double> object_accuracy, object_ee;
 };

@@ -321,6 +321,10 @@ std::string JsonSummaryLine(const std::vector<UnitResult>& results) {
                            {"decided", round4(r.decided_mean)},
                            {"ee", round4(r.ee_mean)},
                            {"seeds", r.seeds}};
+    // Null when no executed grasp of the row had a correct rectangle.
+    const double when_correct = r.success_when_correct();
+    json[key][Label(r)]["success_when_correct"] =
+        when_correct < 0 ? nlohmann::json(nullptr) : nlohmann::json(round4(when_correct));
     if (r.kind == ExperimentKind::kRevisit) {
       json[key][Label(r)]["first_visit"] = r.first_visit_accuracy;
       json[key][Label(r)]["second_visit"] = r.second_visit_accuracy;

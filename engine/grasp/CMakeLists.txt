@@ -1,1 +1,1 @@
-eta_library(eta_grasp SOURCES grasp.cpp DEPS eta_geometry)
+eta_library(eta_grasp SOURCES grasp.cpp execution.cpp DEPS eta_core eta_geometry)

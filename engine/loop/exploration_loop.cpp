@@ -99,6 +99,7 @@ nlohmann::json ToJson(const StepRecord& step) {
                     {"success", step.outcome->success},
                     {"lifted_m", step.outcome->lifted_m},
                     {"finger_gap_m", step.outcome->finger_gap_m},
+                    {"result", ToString(step.outcome->result)},
                     {"message", step.outcome->message}};
   }
   return j;
@@ -117,6 +118,7 @@ nlohmann::json ToJson(const EpisodeSummary& s) {
           {"grasp_score", s.grasp_score},
           {"grasp_attempted", s.grasp_attempted},
           {"grasp_success", s.grasp_success},
+          {"grasp_result", ToString(s.grasp_result)},
           {"outcome", s.outcome_message},
           {"best_group", s.best_group},
           {"best_group_score", s.best_group_score}};
@@ -171,7 +173,8 @@ StepRecord ExplorationLoop::Step() {
 
 WorldGrasp ExplorationLoop::ToWorld(const CandidateRecord& candidate,
                                     const CameraPose& camera) const {
-  return CameraGraspInWorld(*candidate.camera_grasp, camera);
+  return ExecutableGrasp(*candidate.camera_grasp, camera, settings_.assess.embodied.grasp_approach,
+                         robot_.max_opening_m());
 }
 
 StepRecord ExplorationLoop::ViewStep() {
@@ -258,6 +261,7 @@ StepRecord ExplorationLoop::GraspStep() {
       std::string("grasp ") + (outcome.success ? "succeeded: " : "failed: ") + outcome.message;
   summary_.grasp_attempted = outcome.attempted;
   summary_.grasp_success = outcome.success;
+  summary_.grasp_result = outcome.result;
   summary_.outcome_message = outcome.message;
   pending_.reset();
   phase_ = Phase::kDone;

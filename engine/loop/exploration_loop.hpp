@@ -79,6 +79,7 @@ struct EpisodeSummary {
   double grasp_score = 0.0;
   ImageGrasp accepted;  // the executed candidate, in its view's pixels
   bool grasp_attempted = false, grasp_success = false;
+  GraspResult grasp_result = GraspResult::kNotExecuted;
   std::string outcome_message;
   // The observation group whose best S was highest over the visited views (the knowledge label).
   int best_group = -1;

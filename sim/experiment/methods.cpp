@@ -178,9 +178,12 @@ ObjectOutcome FirstViewOutcome(const BenchEnvironment& env, const std::string& o
       DepthAtPixel(frame.depth, top.centre(), env.loop.assess.quality.depth_window_px);
   const auto camera_grasp = ToCameraGrasp(top, depth, frame.intrinsics);
   if (!camera_grasp) return outcome;
-  const WorldGrasp world = CameraGraspInWorld(*camera_grasp, frame.pose);
-  if (!robot.GraspReachable(world)) return outcome;
-  outcome.success = robot.ExecuteGrasp(world).success;
+  const WorldGrasp world = ExecutableGrasp(*camera_grasp, frame.pose,
+                                           env.loop.assess.embodied.grasp_approach,
+                                           robot.max_opening_m());
+  const GraspOutcome executed = robot.ExecuteGrasp(world);
+  outcome.success = executed.success;
+  outcome.grasp_result = executed.result;
   return outcome;
 }
 
@@ -383,6 +386,7 @@ UnitResult EtaOutcomes(const BenchEnvironment& env, DomainSetting setting, uint6
     o.truth_rectangles = r.truth_rectangles_t1;
     o.rect_correct = r.rect_correct;
     o.success = r.summary.grasp_success;
+    o.grasp_result = r.summary.grasp_result;
     o.decided = r.summary.decided_grasp;
     o.steps = r.summary.views_visited;
     o.ee = r.summary.ee();

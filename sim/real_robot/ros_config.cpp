@@ -135,6 +135,10 @@ void RosRobotConfig::Validate() const {
   Require(speed_scaling > 0 && speed_scaling <= 1, "speed_scaling", "a value in (0, 1]");
   Require(insertion_m >= 0 && pre_grasp_distance_m > 0 && lift_m > 0 && hold_s >= 0, "grasp",
           "non-negative distances and hold time");
+  Require(table_clearance_m >= 0 && fingertip_reach_m >= 0 && finger_thickness_m >= 0 &&
+              pad_width_m >= 0,
+          "grasp.table_clearance_m / fingertip_reach_m / finger_thickness_m / pad_width_m",
+          "non-negative metres");
   Require(gripper_speed >= 0 && gripper_speed <= 255 && gripper_force >= 0 && gripper_force <= 255,
           "gripper.speed / gripper.force", "0..255");
   Require(closed_position > 0 && closed_position <= 255, "gripper.closed_position", "1..255");
@@ -176,7 +180,11 @@ json ToJson(const RosRobotConfig& c) {
                 {"pre_grasp_distance_m", c.pre_grasp_distance_m},
                 {"lift_m", c.lift_m},
                 {"hold_s", c.hold_s},
-                {"min_tcp_height_m", c.min_tcp_height_m}};
+                {"min_tcp_height_m", c.min_tcp_height_m},
+                {"table_clearance_m", c.table_clearance_m},
+                {"fingertip_reach_m", c.fingertip_reach_m},
+                {"finger_thickness_m", c.finger_thickness_m},
+                {"pad_width_m", c.pad_width_m}};
   j["gripper"] = {{"speed", c.gripper_speed},
                   {"force", c.gripper_force},
                   {"closed_position", c.closed_position}};
@@ -257,6 +265,10 @@ RosRobotConfig RosRobotConfigFromJson(const json& j, const std::string& where) {
       grasp.Number("lift_m", c.lift_m);
       grasp.Number("hold_s", c.hold_s);
       grasp.Number("min_tcp_height_m", c.min_tcp_height_m);
+      grasp.Number("table_clearance_m", c.table_clearance_m);
+      grasp.Number("fingertip_reach_m", c.fingertip_reach_m);
+      grasp.Number("finger_thickness_m", c.finger_thickness_m);
+      grasp.Number("pad_width_m", c.pad_width_m);
     }
     if (const json* g = r.Get("gripper")) {
       Reader gripper(*g, r.Where("gripper"));

@@ -66,7 +66,12 @@ struct RosRobotConfig {
   double pre_grasp_distance_m = 0.10;
   double lift_m = 0.10;
   double hold_s = 1.0;
-  double min_tcp_height_m = 0.005;  // TCP never below the table top + this
+  double min_tcp_height_m = 0.005;  // safety floor: a TCP below the table top + this is refused
+  // Gripper geometry for planning the grasp poses (engine GraspMotion; the simulated 2F's values).
+  double table_clearance_m = 0.001;   // fingertips above the table top
+  double fingertip_reach_m = 0.012;   // fingertips past the TCP along the approach
+  double finger_thickness_m = 0.012;  // along the closing axis
+  double pad_width_m = 0.022;         // across it
   int gripper_speed = 128;          // rSP
   int gripper_force = 100;          // rFR
   int closed_position = 230;        // gPO at zero finger gap (2F-85: about 0.37 mm per count)

@@ -18,12 +18,6 @@ double SilentSeconds(const std::optional<Clock::time_point>& last, Clock::time_p
   return last ? std::chrono::duration<double>(now - *last).count() : 1e9;
 }
 
-Eigen::Isometry3d Translated(const Eigen::Isometry3d& pose, const Eigen::Vector3d& offset) {
-  Eigen::Isometry3d out = pose;
-  out.translation() += offset;
-  return out;
-}
-
 }  // namespace
 
 RosRobot::RosRobot(const RosRobotConfig& config) : config_(config), gate_(config_) {
@@ -145,40 +139,56 @@ bool RosRobot::CameraPoseReachable(const CameraPose& pose) const {
       .pose.has_value();
 }
 
-Eigen::Isometry3d RosRobot::GraspTcpPose(const WorldGrasp& grasp) const {
-  const Eigen::Vector3d z = grasp.approach.normalized();
-  Eigen::Vector3d x = grasp.closing_axis - grasp.closing_axis.dot(z) * z;
-  if (x.norm() < 1e-6) x = z.unitOrthogonal();
-  x.normalize();
-  Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
-  tcp.linear().col(0) = x;
-  tcp.linear().col(1) = z.cross(x);
-  tcp.linear().col(2) = z;
-  tcp.translation() = grasp.centre + z * config_.insertion_m;
-  const double deficit = config_.min_tcp_height_m - tcp.translation().z();
-  if (deficit > 0.0) {
-    // Back off along the approach when it points down enough, else straight up.
-    if (-z.z() > 0.2) {
-      tcp.translation() -= z * (deficit / -z.z());
-    } else {
-      tcp.translation().z() += deficit;
-    }
+GraspMotion RosRobot::grasp_motion() const {
+  GraspMotion motion;
+  motion.insertion_m = config_.insertion_m;
+  motion.table_clearance_m = config_.table_clearance_m;
+  motion.table_height_m = 0.0;  // the cell's world frame has the table top at z = 0
+  motion.fingertip_reach_m = config_.fingertip_reach_m;
+  motion.finger_outer_half_span_m = config_.max_opening_m / 2 + config_.finger_thickness_m;
+  motion.pad_half_width_m = config_.pad_width_m / 2;
+  motion.finger_thickness_m = config_.finger_thickness_m;
+  motion.pre_grasp_distance_m = config_.pre_grasp_distance_m;
+  motion.lift_m = config_.lift_m;
+  return motion;
+}
+
+std::optional<std::vector<CheckedFlangePose>> RosRobot::CheckedGraspPoses(const WorldGrasp& grasp,
+                                                                          std::string* why) const {
+  if (!grasp.centre.allFinite() || !grasp.approach.allFinite() || !grasp.closing_axis.allFinite() ||
+      grasp.approach.norm() < 1e-9) {
+    *why = "grasp has non-finite or zero axes";
+    return std::nullopt;
   }
-  return tcp;
+  const Eigen::Isometry3d to_flange = gate_.arm().flange_to_tcp().inverse();
+  const char* labels[] = {"pre-grasp", "grasp", "lift"};
+  for (bool half_turn : {false, true}) {
+    const GraspPoses poses = PlanGraspPoses(grasp, grasp_motion(), half_turn);
+    if (poses.grasp.translation().z() < config_.min_tcp_height_m) {
+      *why = "grasp TCP below the safety floor (grasp.min_tcp_height_m " +
+             std::to_string(config_.min_tcp_height_m) + " m)";
+      return std::nullopt;
+    }
+    std::vector<CheckedFlangePose> checked;
+    JointVector seed = Seed();
+    const Eigen::Isometry3d* tcp[] = {&poses.pre_grasp, &poses.grasp, &poses.lift};
+    for (size_t i = 0; i < 3; ++i) {
+      const GateResult r = gate_.Check(*tcp[i] * to_flange, seed);
+      if (!r.pose) {
+        *why = std::string(labels[i]) + " pose rejected by the safety gate: " + r.reason;
+        break;
+      }
+      seed = r.pose->joints();
+      checked.push_back(*r.pose);
+    }
+    if (checked.size() == 3) return checked;
+  }
+  return std::nullopt;
 }
 
 bool RosRobot::GraspReachable(const WorldGrasp& grasp) const {
-  if (!grasp.centre.allFinite() || !grasp.approach.allFinite() || grasp.approach.norm() < 1e-9)
-    return false;
-  const Eigen::Isometry3d tcp = GraspTcpPose(grasp);
-  const Eigen::Isometry3d to_flange = gate_.arm().flange_to_tcp().inverse();
-  const Eigen::Isometry3d pre =
-      Translated(tcp, -tcp.linear().col(2) * config_.pre_grasp_distance_m);
-  const Eigen::Isometry3d lift = Translated(tcp, Eigen::Vector3d(0, 0, config_.lift_m));
-  for (const auto& p : {pre, tcp, lift}) {
-    if (!gate_.Check(p * to_flange, Seed()).pose) return false;
-  }
-  return true;
+  std::string why;
+  return CheckedGraspPoses(grasp, &why).has_value();
 }
 
 bool RosRobot::Confirm(const std::vector<CheckedFlangePose>& poses, const std::string& what,
@@ -237,38 +247,25 @@ GraspOutcome RosRobot::ExecuteGrasp(const WorldGrasp& grasp) {
     outcome.message = *stopped;
     return outcome;
   }
-  if (!grasp.centre.allFinite() || !grasp.approach.allFinite() || !grasp.closing_axis.allFinite() ||
-      grasp.approach.norm() < 1e-9) {
-    outcome.message = "grasp has non-finite or zero axes";
-    return outcome;
-  }
   if (grasp.opening_m > config_.max_opening_m) {
+    outcome.result = GraspResult::kUnreachable;
     outcome.message = "grasp needs a wider opening than the gripper has";
     return outcome;
   }
-  const Eigen::Isometry3d tcp = GraspTcpPose(grasp);
-  const Eigen::Isometry3d to_flange = gate_.arm().flange_to_tcp().inverse();
-  const Eigen::Isometry3d pre =
-      Translated(tcp, -tcp.linear().col(2) * config_.pre_grasp_distance_m);
-  const Eigen::Isometry3d lift = Translated(tcp, Eigen::Vector3d(0, 0, config_.lift_m));
-  const std::vector<std::string> labels = {"pre-grasp", "grasp", "lift"};
-  std::vector<CheckedFlangePose> checked;
-  JointVector seed = Seed();
-  for (size_t i = 0; i < 3; ++i) {
-    const GateResult r = gate_.Check((i == 0 ? pre : i == 1 ? tcp : lift) * to_flange, seed);
-    if (!r.pose) {
-      outcome.message = labels[i] + " pose rejected by the safety gate: " + r.reason;
-      return outcome;
-    }
-    seed = r.pose->joints();
-    checked.push_back(*r.pose);
+  std::string why;
+  const auto planned = CheckedGraspPoses(grasp, &why);
+  if (!planned) {
+    outcome.result = GraspResult::kUnreachable;
+    outcome.message = why;
+    return outcome;
   }
+  const std::vector<CheckedFlangePose>& checked = *planned;
+  const std::vector<std::string> labels = {"pre-grasp", "grasp", "lift"};
   if (!Confirm(checked, "grasp: pre-grasp, approach, close, lift", labels)) {
     outcome.message = "grasp declined by the operator (dry run)";
     return outcome;
   }
   outcome.attempted = true;
-  std::string why;
   const auto release = [&] { gripper_->MoveTo(0, &why); };
   const double approach_gap = std::min(config_.max_opening_m, grasp.opening_m + 0.02);
   if (!gripper_->MoveTo(
@@ -312,6 +309,9 @@ GraspOutcome RosRobot::ExecuteGrasp(const WorldGrasp& grasp) {
   // The gripper's own object detection decides: still stopped on something after lift and hold.
   outcome.success = held && held->holding() && outcome.finger_gap_m > 0.001;
   outcome.lifted_m = outcome.success ? config_.lift_m : 0.0;  // no object tracking on a real cell
+  outcome.result = outcome.success       ? GraspResult::kLifted
+                   : closed->holding() ? GraspResult::kSlipped
+                                       : GraspResult::kClosedOnNothing;
   outcome.message = outcome.success     ? "lifted and held (gripper reports an object, gOBJ = 2)"
                     : closed->holding() ? "object not held after lift (gOBJ no longer 2)"
                                         : "fingers closed on nothing (gOBJ = 3)";

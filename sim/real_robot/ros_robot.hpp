@@ -17,6 +17,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -71,6 +72,7 @@ class RosRobot final : public Robot {
   std::string name() const override { return "ROS 1 robot (" + config_.topics.goal + ")"; }
   double max_opening_m() const override { return config_.max_opening_m; }
   bool CameraPoseReachable(const CameraPose& pose) const override;
+  GraspMotion grasp_motion() const override;
   bool GraspReachable(const WorldGrasp& grasp) const override;
   MotionResult MoveCameraTo(const CameraPose& pose) override;
   GraspOutcome ExecuteGrasp(const WorldGrasp& grasp) override;
@@ -87,8 +89,10 @@ class RosRobot final : public Robot {
 
   const RosRobotConfig& config() const { return config_; }
   const MotionGate& gate() const { return gate_; }
-  // The TCP pose a grasp is executed at (insertion along the approach, kept above the table).
-  Eigen::Isometry3d GraspTcpPose(const WorldGrasp& grasp) const;
+  // The poses a grasp is executed through (engine PlanGraspPoses with grasp_motion(), the half-turn
+  // twin the safety gate accepts), each checked; empty with the reason in `why`.
+  std::optional<std::vector<CheckedFlangePose>> CheckedGraspPoses(const WorldGrasp& grasp,
+                                                                  std::string* why) const;
 
  private:
   MotionResult MoveChecked(const std::vector<CheckedFlangePose>& poses, const std::string& what,

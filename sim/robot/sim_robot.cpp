@@ -27,12 +27,6 @@ uint64_t MixSeed(uint64_t seed, uint64_t sequence) {
   return z ^ (z >> 31);
 }
 
-Eigen::Isometry3d Translated(const Eigen::Isometry3d& pose, const Eigen::Vector3d& world_offset) {
-  Eigen::Isometry3d out = pose;
-  out.translation() += world_offset;
-  return out;
-}
-
 JointVector HomeJoints() {
   JointVector q;
   q << std::numbers::pi / 2, -std::numbers::pi / 2, std::numbers::pi / 2, -std::numbers::pi / 2,
@@ -134,43 +128,29 @@ bool SimRobot::CameraPoseReachable(const CameraPose& pose) const {
   return !arm_.SolveFlange(pose.camera_to_world * settings_.flange_to_camera.inverse()).empty();
 }
 
-Eigen::Isometry3d SimRobot::GraspTcpPose(const WorldGrasp& grasp) const {
-  const Eigen::Vector3d z = grasp.approach.normalized();
-  Eigen::Vector3d x = grasp.closing_axis - grasp.closing_axis.dot(z) * z;
-  if (x.norm() < 1e-6) x = z.unitOrthogonal();
-  x.normalize();
-  Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
-  tcp.linear().col(0) = x;
-  tcp.linear().col(1) = z.cross(x);
-  tcp.linear().col(2) = z;
-  tcp.translation() = grasp.centre + z * settings_.gripper.insertion_m;
-  // Keep the fingertips (at full opening, the worst case) clear of the table top (z = 0).
-  const double half = settings_.gripper.max_opening_m / 2 + 2 * kFingerHalfThickness;
-  double lowest = std::numeric_limits<double>::infinity();
-  for (double sx : {-half, half}) {
-    for (double sy : {-kFingerHalfWidth, kFingerHalfWidth}) {
-      lowest =
-          std::min(lowest, (tcp * Eigen::Vector3d(sx, sy, kFingerCentreZ + kFingerHalfLength)).z());
-    }
-  }
-  const double deficit = settings_.gripper.table_clearance_m - lowest;
-  if (deficit > 0.0) {
-    const double rise_per_metre_back = -z.z();
-    if (rise_per_metre_back > 0.2) {
-      tcp.translation() -= z * (deficit / rise_per_metre_back);
-    } else {
-      tcp.translation().z() += deficit;
-    }
-  }
-  return tcp;
+GraspMotion SimRobot::grasp_motion() const {
+  const GripperSettings& g = settings_.gripper;
+  GraspMotion motion;
+  motion.insertion_m = g.insertion_m;
+  motion.table_clearance_m = g.table_clearance_m;
+  motion.table_height_m = 0.0;  // the table top is z = 0
+  motion.fingertip_reach_m = kFingerCentreZ + kFingerHalfLength;
+  motion.finger_outer_half_span_m = g.max_opening_m / 2 + 2 * kFingerHalfThickness;
+  motion.pad_half_width_m = kFingerHalfWidth;
+  motion.finger_thickness_m = 2 * kFingerHalfThickness;
+  motion.finger_length_m = 2 * kFingerHalfLength;
+  motion.pre_grasp_distance_m = g.pre_grasp_distance_m;
+  motion.lift_m = g.lift_m;
+  return motion;
+}
+
+std::optional<GraspPoses> SimRobot::PlannedPoses(const WorldGrasp& grasp) const {
+  return ReachableGraspPoses(grasp, grasp_motion(),
+                             [this](const Eigen::Isometry3d& tcp) { return arm_.Reachable(tcp); });
 }
 
 bool SimRobot::GraspReachable(const WorldGrasp& grasp) const {
-  const Eigen::Isometry3d tcp = GraspTcpPose(grasp);
-  const Eigen::Isometry3d pre =
-      Translated(tcp, -tcp.linear().col(2) * settings_.gripper.pre_grasp_distance_m);
-  const Eigen::Isometry3d lift = Translated(tcp, Eigen::Vector3d(0, 0, settings_.gripper.lift_m));
-  return arm_.Reachable(pre) && arm_.Reachable(tcp) && arm_.Reachable(lift);
+  return PlannedPoses(grasp).has_value();
 }
 
 MotionResult SimRobot::MoveCameraTo(const CameraPose& pose) {
@@ -257,17 +237,20 @@ GraspOutcome SimRobot::ExecuteGrasp(const WorldGrasp& grasp) {
     return outcome;
   }
   const GripperSettings& g = settings_.gripper;
-  const Eigen::Isometry3d tcp = GraspTcpPose(grasp);
-  const Eigen::Isometry3d pre = Translated(tcp, -tcp.linear().col(2) * g.pre_grasp_distance_m);
-  const Eigen::Isometry3d lift = Translated(tcp, Eigen::Vector3d(0, 0, g.lift_m));
-  if (!arm_.Reachable(pre) || !arm_.Reachable(tcp) || !arm_.Reachable(lift)) {
+  const auto poses = PlannedPoses(grasp);
+  if (!poses) {
+    outcome.result = GraspResult::kUnreachable;
     outcome.message = "grasp, pre-grasp or lift pose unreachable by the arm";
     return outcome;
   }
   if (grasp.opening_m > g.max_opening_m) {
+    outcome.result = GraspResult::kUnreachable;
     outcome.message = "grasp needs a wider opening than the gripper has";
     return outcome;
   }
+  const Eigen::Isometry3d& pre = poses->pre_grasp;
+  const Eigen::Isometry3d& tcp = poses->grasp;
+  const Eigen::Isometry3d& lift = poses->lift;
   outcome.attempted = true;
   PhysicsWorld& world = scene_.physics();
   if (const auto q = arm_.SolveNearest(pre, joints_)) joints_ = *q;
@@ -346,11 +329,16 @@ GraspOutcome SimRobot::ExecuteGrasp(const WorldGrasp& grasp) {
   const bool weld_held = weld >= 0 && world.WeldIntact(weld);
   world.RemoveWeld(weld);
   if (!weld_held) outcome.success = false;
+  outcome.result = outcome.success                            ? GraspResult::kLifted
+                   : weld < 0 && outcome.finger_gap_m > 0.001 ? GraspResult::kOutsideFrictionCone
+                   : outcome.finger_gap_m <= 0.001            ? GraspResult::kClosedOnNothing
+                                                              : GraspResult::kSlipped;
   outcome.message = outcome.success ? "lifted and held"
-                    : weld < 0 && outcome.finger_gap_m > 0.001
+                    : outcome.result == GraspResult::kOutsideFrictionCone
                         ? "fingers touched the object outside the friction cone"
-                    : outcome.finger_gap_m <= 0.001 ? "fingers closed on nothing"
-                                                    : "object not held after lift";
+                    : outcome.result == GraspResult::kClosedOnNothing
+                        ? "fingers closed on nothing"
+                        : "object slipped out during the lift or the hold";
   // Release and park the gripper: the attempt is over, the object falls where it falls.
   phase_ = "release";
   const int release_steps = static_cast<int>(std::lround(0.5 / scene_.physics().time_step_s()));

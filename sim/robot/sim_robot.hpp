@@ -7,6 +7,7 @@
 #include <functional>
 #include <string_view>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,9 @@ struct GripperSettings {
   double closing_speed_mps = 0.12;
   double finger_friction = 1.2;
   double insertion_m = 0.015;     // go this far past the observed surface point along the approach
-  double table_clearance_m = 0.003;
+  // Fingertips stay this far above the table: as low as the annotator's fingers go (docs/method.md
+  // §1), so a 5 mm comb is pinched between 1 and 5 mm up.
+  double table_clearance_m = 0.001;
   double pre_grasp_distance_m = 0.10;
   double lift_m = 0.10;
   double hold_s = 1.0;
@@ -74,6 +77,7 @@ class SimRobot final : public Robot {
 
   std::string name() const override { return "simulated UR5e + 2F gripper"; }
   double max_opening_m() const override { return settings_.gripper.max_opening_m; }
+  GraspMotion grasp_motion() const override;
   bool CameraPoseReachable(const CameraPose& pose) const override;
   bool GraspReachable(const WorldGrasp& grasp) const override;
   MotionResult MoveCameraTo(const CameraPose& pose) override;
@@ -92,10 +96,10 @@ class SimRobot final : public Robot {
   const JointVector& joints() const { return joints_; }
   // Arm links and gripper, posed as they are now, for the 3D view.
   std::vector<Drawable> Drawables() const;
-  // Where the camera would be for a flange pose, and the TCP pose of a grasp (gripper frame:
-  // z = approach, x = closing axis), after insertion and table clearance.
+  // Where the camera would be for a flange pose.
   CameraPose CameraPoseForFlange(const Eigen::Isometry3d& flange_in_world) const;
-  Eigen::Isometry3d GraspTcpPose(const WorldGrasp& grasp) const;
+  // The poses ExecuteGrasp moves through (the reachable half-turn twin), empty when unreachable.
+  std::optional<GraspPoses> PlannedPoses(const WorldGrasp& grasp) const;
 
  private:
   void PlaceGripper(const Eigen::Isometry3d& tcp_in_world, double opening_m);

@@ -33,6 +33,7 @@ class StandInRealRobot final : public Robot {
   bool CameraPoseReachable(const CameraPose& pose) const override {
     return cell_.CameraPoseReachable(pose);
   }
+  GraspMotion grasp_motion() const override { return cell_.grasp_motion(); }
   bool GraspReachable(const WorldGrasp& grasp) const override {
     return cell_.GraspReachable(grasp);
   }
@@ -89,7 +90,8 @@ WorkerOptions OptionsWithStandIn(const sim::ObjectCatalogue& catalogue,
     *built = robot;
     RobotBinding binding;
     binding.robot = robot;
-    binding.reachability = std::make_shared<IkReachability>(cell->scenario->robot().arm());
+    binding.reachability = std::make_shared<IkReachability>(cell->scenario->robot().arm(),
+                                                           cell->scenario->robot().grasp_motion());
     binding.target = cell->scenario->ObjectCentre();
     OperatorControls controls;
     controls.stop = [robot] { robot->stopped = true; };

@@ -117,6 +117,22 @@ void DrawTruth(const std::vector<GraspRectangle>& truth, const ImagePlacement& a
   }
 }
 
+// Where the decided grasp's fingertips will come down (orange), so a grasp that would land a
+// finger on the object shows before it is executed.
+void DrawFootprint(const std::vector<std::array<Eigen::Vector2d, 4>>& footprint,
+                   const ImagePlacement& at_image) {
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  for (const auto& quad : footprint) {
+    ImVec2 corners[4];
+    for (int k = 0; k < 4; ++k) {
+      corners[k] = ImVec2(at_image.x + static_cast<float>(quad[k].x() + 0.5) * at_image.scale,
+                          at_image.y + static_cast<float>(quad[k].y() + 0.5) * at_image.scale);
+    }
+    draw->AddConvexPolyFilled(corners, 4, IM_COL32(255, 150, 30, 70));
+    draw->AddPolyline(corners, 4, IM_COL32(255, 150, 30, 240), ImDrawFlags_Closed, 1.8f);
+  }
+}
+
 // The truth toggle's line: the checkbox and what it would draw (or why nothing).
 void TruthToggle(const DisplayedView& view, bool* show) {
   ImGui::Checkbox("ground truth [T]", show);
@@ -186,6 +202,7 @@ void CameraPanel::Draw(const DisplayedView& view, const AnnotationMetric* metric
   }
   // Over the candidates, so what is scored stays visible among 200 of them.
   if (rgb.valid && show_truth_ && view.has_truth) DrawTruth(view.truth, rgb);
+  if (rgb.valid) DrawFootprint(view.gripper_footprint, rgb);
   // Depth and mask side by side; the depth under the cursor in a tooltip.
   const float small = (image_width - ImGui::GetStyle().ItemSpacing.x) / 2;
   const ImagePlacement depth = ShowTexture(depth_, small);

@@ -282,7 +282,14 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
       slider("cam max m", &settings_.assess.embodied.camera_max_range_m, 0.3, 3.0, "%.2f");
       slider("w min frac", &settings_.assess.embodied.width_min_fraction, 0.0, 0.5, "%.2f");
       slider("w max frac", &settings_.assess.embodied.width_max_fraction, 0.1, 1.0, "%.2f");
-      slider("tcp offset", &settings_.assess.embodied.tcp_depth_offset_m, -0.03, 0.05, "%.3f");
+      // How a decided grasp is executed (docs/method.md §1); reachability checks those poses.
+      int approach = settings_.assess.embodied.grasp_approach == GraspApproach::kVertical ? 0 : 1;
+      ImGui::SetNextItemWidth(-70);
+      if (ImGui::Combo("approach", &approach, "vertical (planar)\0camera axis\0")) {
+        settings_.assess.embodied.grasp_approach =
+            approach == 0 ? GraspApproach::kVertical : GraspApproach::kCamera;
+        changed = true;
+      }
       if (ImGui::Checkbox("check reachability (IK)",
                           &settings_.assess.embodied.check_reachability)) {
         changed = true;

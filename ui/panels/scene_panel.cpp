@@ -61,6 +61,28 @@ std::vector<sim::LineBatch> GraspLines(const WorldGrasp& g, const Eigen::Vector3
   return {b};
 }
 
+// The gripper's fingers as wire boxes at a TCP pose: the ghost of what the robot will do.
+sim::LineBatch GhostGripper(const Eigen::Isometry3d& tcp, double gap_m, const GraspMotion& motion,
+                            const Eigen::Vector3f& colour) {
+  sim::LineBatch b;
+  b.colour = colour;
+  for (const auto& box : FingerBoxCorners(tcp, gap_m, motion)) {
+    // The 12 edges: corner pairs that differ in one bit.
+    for (int i = 0; i < 8; ++i) {
+      for (int bit : {1, 2, 4}) {
+        if (i & bit) continue;
+        b.points.push_back(box[i].cast<float>());
+        b.points.push_back(box[i | bit].cast<float>());
+      }
+    }
+  }
+  // The palm bar joining the finger roots.
+  const auto& box = FingerBoxCorners(tcp, gap_m, motion);
+  b.points.push_back(box[0][0].cast<float>());
+  b.points.push_back(box[1][1].cast<float>());
+  return b;
+}
+
 }  // namespace
 
 void ScenePanel::Draw(const WorkbenchSnapshot& snapshot, float width, float height) {
@@ -87,6 +109,13 @@ void ScenePanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
         : snapshot.summary.grasp_success  ? Eigen::Vector3f(0.3f, 1.0f, 0.4f)
                                           : Eigen::Vector3f(1.0f, 0.3f, 0.25f);
     for (auto& b : GraspLines(*snapshot.chosen_grasp, colour)) lines.push_back(std::move(b));
+    // Before it is executed: the ghost gripper at the pre-grasp (dim) and grasp poses.
+    if (snapshot.chosen_poses && !snapshot.summary.grasp_attempted) {
+      lines.push_back(GhostGripper(snapshot.chosen_poses->pre_grasp, snapshot.chosen_gap_m,
+                                   snapshot.grasp_motion, {0.55f, 0.45f, 0.2f}));
+      lines.push_back(GhostGripper(snapshot.chosen_poses->grasp, snapshot.chosen_gap_m,
+                                   snapshot.grasp_motion, {1.0f, 0.6f, 0.15f}));
+    }
   }
   char key[160];
   const Eigen::Vector3d eye = request.pose.position();
@@ -165,6 +194,8 @@ void ScenePanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
   legend("bright planned", IM_COL32(200, 200, 200, 255));
   legend("dim visited", IM_COL32(110, 110, 110, 255));
   if (snapshot.chosen_grasp) legend("chosen grasp", IM_COL32(255, 220, 40, 255));
+  if (snapshot.chosen_poses && !snapshot.summary.grasp_attempted)
+    legend("ghost gripper: pre-grasp, grasp", IM_COL32(255, 150, 40, 255));
 }
 
 }  // namespace eta::ui

@@ -40,7 +40,11 @@ TEST(GraspAssessor, EveryCriterionAndTheDecision) {
   // Reachable unless the TCP is more than 2 cm below the optical axis.
   auto reach = std::make_shared<FunctionReachability>(
       [](const Eigen::Isometry3d& tcp) { return tcp.translation().y() <= 0.02; }, "test-zone");
-  GraspAssessor assessor(OpeningRuleSettings(), reach);
+  // Along the camera axis, so the TCP is the de-projected point (the planar default is tested in
+  // UrArmIkDecidesReachability and tests/engine/grasp/execution_test.cpp).
+  AssessSettings settings = OpeningRuleSettings();
+  settings.embodied.grasp_approach = GraspApproach::kCamera;
+  GraspAssessor assessor(settings, reach);
   const std::vector<ImageGrasp> candidates = {
       Across(319.5, 249.5, 20),           // 0: good: 20 px at 0.5 m = 16.3 mm, d = 10 px
       Across(319.5, 239.5, 60),           // 1: 48.8 mm > W_max / 4
@@ -69,7 +73,8 @@ TEST(GraspAssessor, EveryCriterionAndTheDecision) {
   EXPECT_NEAR(good.score.score, 15.1, 1e-9);
   EXPECT_TRUE(good.drop_reason.empty());
   ASSERT_TRUE(good.tcp_in_world.has_value());
-  EXPECT_NEAR(good.tcp_in_world->translation().z(), 0.5, 1e-7);
+  // The de-projected point, the finger depth further along the optical axis.
+  EXPECT_NEAR(good.tcp_in_world->translation().z(), 0.5 + GraspMotion{}.insertion_m, 1e-7);
 
   EXPECT_FALSE(d.candidates[1].kept);
   EXPECT_EQ(d.candidates[1].width.verdict, Verdict::kFail);
@@ -176,7 +181,7 @@ TEST(GraspAssessor, InverseKinematicsOnlyForCandidatesThatPassEverythingElse) {
   const ViewDecision d =
       GraspAssessor(OpeningRuleSettings(), counting)
           .Assess(BarFrame(), {Across(319.5, 249.5, 20), Across(400, 240, 20)}, BarMask());
-  EXPECT_EQ(solved, 1);  // the second candidate's centre is off the mask
+  EXPECT_EQ(solved, 3);  // the first's pre-grasp, grasp and lift; the second is off the mask
   EXPECT_EQ(d.candidates[1].reachable.verdict, Verdict::kSkipped);
   EXPECT_EQ(d.candidates[1].drop_reason, "centre: centre off the object mask");
 }
@@ -214,7 +219,12 @@ TEST(GraspAssessor, UrArmIkDecidesReachability) {
       GraspAssessor(OpeningRuleSettings(), reach).Assess(frame, {g}, BarMask());
   EXPECT_EQ(near.candidates[0].reachable.verdict, Verdict::kPass);
   ASSERT_TRUE(near.candidates[0].tcp_in_world.has_value());
-  EXPECT_LT((near.candidates[0].tcp_in_world->translation() - object).norm(), 0.01);
+  // Planar execution: the TCP goes the default 15 mm finger depth below the seen surface.
+  EXPECT_LT((near.candidates[0].tcp_in_world->translation() - object +
+             Eigen::Vector3d(0, 0, GraspMotion{}.insertion_m))
+                .norm(),
+            0.01);
+  EXPECT_NEAR(near.candidates[0].tcp_in_world->linear().col(2).z(), -1.0, 1e-12);
   Eigen::Isometry3d far_base = Eigen::Isometry3d::Identity();
   far_base.translation() = Eigen::Vector3d(-3.0, 0.0, 0.0);
   arm.set_base_to_world(far_base);
@@ -225,11 +235,15 @@ TEST(GraspAssessor, UrArmIkDecidesReachability) {
   EXPECT_EQ(far.action, ViewAction::kExplore);
 }
 
-TEST(GraspAssessor, TcpPoseFollowsTheCameraGrasp) {
+TEST(GraspAssessor, CameraApproachTcpPoseFollowsTheCameraGrasp) {
   CameraPose camera = CameraPose::LookAt({0.3, 0.1, 0.5}, {0.5, 0.0, 0.0});
   const auto cg = ToCameraGrasp({400, 200, 30, 0.6, 1, 0}, 0.45, Intrinsics::D435());
   ASSERT_TRUE(cg.has_value());
-  const Eigen::Isometry3d tcp = GraspTcpInWorld(*cg, camera, 0.01);
+  GraspMotion motion;
+  motion.insertion_m = 0.01;
+  motion.table_height_m = -1.0;  // no table in the way
+  const WorldGrasp world = ExecutableGrasp(*cg, camera, GraspApproach::kCamera, 0.085);
+  const Eigen::Isometry3d tcp = PlanGraspPoses(world, motion).grasp;
   const Eigen::Matrix3d r = tcp.linear();
   EXPECT_NEAR((r.transpose() * r - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
   EXPECT_NEAR(r.determinant(), 1.0, 1e-12);

@@ -41,7 +41,7 @@ struct Rig {
   }
   ExplorationLoop MakeLoop(const LoopSettings& settings) {
     return ExplorationLoop(scenario->robot(), *detector, *segmenter,
-                           std::make_shared<IkReachability>(scenario->robot().arm()), settings);
+                           std::make_shared<IkReachability>(scenario->robot().arm(), scenario->robot().grasp_motion()), settings);
   }
 };
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+#include <tuple>
+
 #include "sim/gl/context.hpp"
 
 namespace eta::sim {
@@ -38,6 +41,7 @@ TEST(SimRobot, TopDownGraspAcrossTheNarrowSideLiftsTheBox) {
   EXPECT_TRUE(outcome.success) << outcome.message << " lifted " << outcome.lifted_m;
   EXPECT_GT(outcome.lifted_m, 0.08);
   EXPECT_NEAR(outcome.finger_gap_m, 0.04, 0.004);  // closed on the 4 cm side
+  EXPECT_EQ(outcome.result, GraspResult::kLifted);
 }
 
 TEST(SimRobot, GraspBesideTheObjectClosesOnNothing) {
@@ -48,6 +52,7 @@ TEST(SimRobot, GraspBesideTheObjectClosesOnNothing) {
   EXPECT_FALSE(outcome.success);
   EXPECT_LT(outcome.finger_gap_m, 0.002);
   EXPECT_LT(outcome.lifted_m, 0.01);
+  EXPECT_EQ(outcome.result, GraspResult::kClosedOnNothing) << outcome.message;
 }
 
 TEST(SimRobot, TooWideObjectIsNotHeld) {
@@ -56,6 +61,7 @@ TEST(SimRobot, TooWideObjectIsNotHeld) {
   const GraspOutcome outcome = robot.ExecuteGrasp(TopDownGrasp({0, 0, 0.04}, 0.10));
   EXPECT_FALSE(outcome.attempted);  // refused before moving: opening beyond the gripper
   EXPECT_FALSE(outcome.success);
+  EXPECT_EQ(outcome.result, GraspResult::kUnreachable);
 }
 
 // The hold is limited by friction: the weld that carries the object breaks above 2 mu F dt.
@@ -75,12 +81,62 @@ TEST(SimRobot, FrictionLimitsTheHold) {
   EXPECT_TRUE(frictionless.attempted);
   EXPECT_FALSE(frictionless.success) << frictionless.message;
   EXPECT_LT(frictionless.lifted_m, 0.05);
+  // Squeezed out from between the fingers, or never squeezed at all.
+  EXPECT_NE(frictionless.result, GraspResult::kLifted);
+  EXPECT_NE(frictionless.result, GraspResult::kUnreachable);
+}
+
+// Planar execution of thin flat objects (docs/method.md §1): the seen surface of a 5 mm bar less
+// the finger depth is below the table, so the fingertips stop 1 mm above it and the pads pinch
+// the bar's 1-5 mm band. With the Bullet gripper's former 3 mm clearance only 2 mm of pad met it.
+TEST(SimRobot, PlanarGraspPinchesAThinBarLyingFlat) {
+  for (double yaw : {0.0, 0.7, 1.4}) {
+    SimScene scene;
+    auto mesh = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.09f, 0.011f, 0.0025f)));
+    const uint32_t id =
+        scene.AddObject({"bar", "handle", mesh, {0.3f, 0.3f, 0.3f}, 0.03, 0.5, nullptr}, 0, 0,
+                        Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+    scene.Settle();
+    SimRobot robot(scene);
+    const Eigen::Vector3d top(0, 0, scene.ObjectBounds(id).max().z());
+    // Across the 22 mm width: the bar's long axis turned by yaw, the closing axis across it.
+    const GraspOutcome outcome =
+        robot.ExecuteGrasp(TopDownGrasp(top, 0.022, yaw + std::numbers::pi / 2));
+    EXPECT_EQ(outcome.result, GraspResult::kLifted) << "yaw " << yaw << ": " << outcome.message;
+    EXPECT_NEAR(outcome.finger_gap_m, 0.022, 0.004);
+  }
+}
+
+// The same grasp in the same scene gives the same outcome to the last bit: the simulation has no
+// wall-clock or thread-count dependence (docs/method.md §1, "Determinism").
+TEST(SimRobot, SameGraspSameOutcomeToTheBit) {
+  const auto attempt = [] {
+    SimScene scene;
+    auto mesh = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.02f, 0.03f, 0.025f)));
+    const uint32_t id = scene.AddObject(
+        {"box", "box", mesh, {0.8f, 0.2f, 0.2f}, 0.08, 0.9, nullptr}, 0.004, -0.003,
+        Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+    scene.Settle();
+    SimRobot robot(scene);
+    const GraspOutcome outcome = robot.ExecuteGrasp(
+        TopDownGrasp({0.01, -0.005, scene.ObjectBounds(id).max().z()}, 0.045, 0.35));
+    return std::make_tuple(outcome.result, outcome.lifted_m, outcome.finger_gap_m,
+                           scene.ObjectPose(id).translation().x());
+  };
+  const auto first = attempt();
+  const auto second = attempt();
+  EXPECT_EQ(std::get<0>(first), std::get<0>(second));
+  EXPECT_EQ(std::get<1>(first), std::get<1>(second));
+  EXPECT_EQ(std::get<2>(first), std::get<2>(second));
+  EXPECT_EQ(std::get<3>(first), std::get<3>(second));
 }
 
 TEST(SimRobot, UnreachablePosesAreReported) {
   BoxScene s;
   SimRobot robot(s.scene);
   EXPECT_FALSE(robot.GraspReachable(TopDownGrasp({2.0, 0, 0.02}, 0.03)));
+  EXPECT_EQ(robot.ExecuteGrasp(TopDownGrasp({2.0, 0, 0.02}, 0.03)).result,
+            GraspResult::kUnreachable);
   const CameraPose far = CameraPose::LookAt({3.0, 0, 1.0}, {0, 0, 0});
   EXPECT_FALSE(robot.CameraPoseReachable(far));
   EXPECT_FALSE(robot.MoveCameraTo(far).ok);
