@@ -50,8 +50,10 @@ int RunBenchExplore(Args& args) {
     LoopSettings loop_settings = loop_options;
     loop_settings.execute_grasp = false;
     loop_settings.assess.quality.epsilon = 1e9;  // visit all 12 views
-    ExplorationLoop loop(scenario.robot(), detector, segmenter,
-                         std::make_shared<IkReachability>(scenario.robot().arm(), scenario.robot().grasp_motion()), loop_settings);
+    ExplorationLoop loop(
+        scenario.robot(), detector, segmenter,
+        std::make_shared<IkReachability>(scenario.robot().arm(), scenario.robot().grasp_motion()),
+        loop_settings);
     loop.BeginObject(scenario.object().name, scenario.object().category, scenario.ObjectCentre());
     while (!loop.done()) {
       const StepRecord step = loop.Step();

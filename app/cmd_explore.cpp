@@ -62,7 +62,8 @@ int RunExplore(Args& args) {
   sim::Scenario scenario(catalogue, meshes, scenario_settings);
   GraspDetector detector = GraspDetector::Load(weights);
   InstanceMaskSegmenter segmenter(static_cast<int32_t>(scenario.object_id()));
-  auto reachability = std::make_shared<IkReachability>(scenario.robot().arm(), scenario.robot().grasp_motion());
+  auto reachability =
+      std::make_shared<IkReachability>(scenario.robot().arm(), scenario.robot().grasp_motion());
   // --robot sim|ros: the loop below is the same for both (app/robot_binding.hpp).
   RobotBinding backend = MakeRobotBinding(robot_options, scenario, reachability);
   EpisodeSettings episode_settings{settings, adapt_settings};

@@ -43,7 +43,8 @@ const std::vector<Command>& AllCommands() {
       {"explore",
        "--object NAME [--strategy SE|RV|RO|SO|knowledge] [--seed S] [--weights W] "
        "[--robot sim|ros [--config FILE] [--confirm-all]] "
-       "[--session DIR [--resume]] [--json] [--width-rule ggcnn|opening|gripper] [--approach vertical|camera] "
+       "[--session DIR [--resume]] [--json] [--width-rule ggcnn|opening|gripper] [--approach "
+       "vertical|camera] "
        "[--candidates 200] [--peak-spacing 2] [--peak-threshold 0.2] [--epsilon 4] "
        "[--adapt [--views single|multi] [--adapt-trainable heads|decoder|all|biases] "
        "[--adapt-lr 0.001] [--adapt-steps 10] [--adapt-labels 10]]",
@@ -114,7 +115,8 @@ const std::vector<Command>& AllCommands() {
        "[--no-knowledge] [--strategy SE|RV|RO|SO] [--novelty 0.95] [--no-eval] "
        "[--eval-views t1|all] [--truth geometric|checked] [--oracle] [--weights W] [--encoder E] "
        "[--width-rule "
-       "ggcnn|opening|gripper] [--approach vertical|camera] [--candidates 200] [--peak-spacing 2] [--peak-threshold 0.2] "
+       "ggcnn|opening|gripper] [--approach vertical|camera] [--candidates 200] [--peak-spacing 2] "
+       "[--peak-threshold 0.2] "
        "[--epsilon 4] [--no-adapt] [--views single|multi] [--adapt-trainable "
        "heads|decoder|all|biases] [--adapt-lr 0.001] [--adapt-steps 10] [--adapt-replay 2] "
        "[--adapt-labels 10] [--adapt-guard 0.1] [--adapt-negatives off-object|everywhere] "

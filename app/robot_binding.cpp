@@ -58,8 +58,8 @@ std::string DescribePreview(const ros1::MotionPreview& preview) {
         line, sizeof(line),
         "  %-10s TCP (%.4f, %.4f, %.4f) m, approach (%.2f, %.2f, %.2f), closing (%.3f, %.3f, "
         "%.3f), joints [%.3f %.3f %.3f %.3f %.3f %.3f] rad\n",
-        p.label.c_str(), t.x(), t.y(), t.z(), z.x(), z.y(), z.z(), x.x(), x.y(), x.z(),
-        p.joints[0], p.joints[1], p.joints[2], p.joints[3], p.joints[4], p.joints[5]);
+        p.label.c_str(), t.x(), t.y(), t.z(), z.x(), z.y(), z.z(), x.x(), x.y(), x.z(), p.joints[0],
+        p.joints[1], p.joints[2], p.joints[3], p.joints[4], p.joints[5]);
     text += line;
   }
   return text;
@@ -151,7 +151,8 @@ RobotBinding MakeRobotBinding(const RobotBindingOptions& options, sim::Scenario&
                config.workspace.min().x(), config.workspace.max().x(), config.workspace.min().y(),
                config.workspace.max().y(), config.workspace.min().z(), config.workspace.max().z());
   backend.robot = robot;
-  backend.reachability = std::make_shared<IkReachability>(robot->gate().arm(), robot->grasp_motion());
+  backend.reachability =
+      std::make_shared<IkReachability>(robot->gate().arm(), robot->grasp_motion());
   backend.segmenter = std::make_unique<DepthPlaneSegmenter>();
   backend.target = config.target;
   OperatorControls controls;

@@ -608,22 +608,22 @@ void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
     if (score.grasp && best != nullptr && best->camera_grasp) {
       // The decided grasp in the world, drawn in the 3D view before it is executed.
       Robot& robot = ActiveRobot();
-      state.chosen_grasp =
-          ExecutableGrasp(*best->camera_grasp, step.frame.pose,
-                          episode_->loop().settings().assess.embodied.grasp_approach,
-                          robot.max_opening_m());
+      state.chosen_grasp = ExecutableGrasp(
+          *best->camera_grasp, step.frame.pose,
+          episode_->loop().settings().assess.embodied.grasp_approach, robot.max_opening_m());
       // The ghost: the poses the robot will move through, before it moves.
       state.grasp_motion = robot.grasp_motion();
       state.chosen_poses = PlanGraspPoses(*state.chosen_grasp, state.grasp_motion);
       state.chosen_gap_m = std::min(robot.max_opening_m(), state.chosen_grasp->opening_m + 0.02);
       state.gripper_footprint.clear();
-      for (const auto& finger : FingerBoxCorners(state.chosen_poses->grasp, state.chosen_gap_m,
-                                                 state.grasp_motion)) {
+      for (const auto& finger :
+           FingerBoxCorners(state.chosen_poses->grasp, state.chosen_gap_m, state.grasp_motion)) {
         std::array<Eigen::Vector2d, 4> quad;
         bool visible = true;
         const int tip_face[4] = {4, 5, 7, 6};
         for (int i = 0; i < 4; ++i) {
-          const auto pixel = ProjectWorld(step.frame.intrinsics, step.frame.pose, finger[tip_face[i]]);
+          const auto pixel =
+              ProjectWorld(step.frame.intrinsics, step.frame.pose, finger[tip_face[i]]);
           visible = visible && pixel.has_value();
           if (pixel) quad[i] = *pixel;
         }

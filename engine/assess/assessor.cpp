@@ -227,13 +227,13 @@ CandidateRecord GraspAssessor::AssessCandidate(const Frame& frame, const ImageGr
     r.reachable = Make(Verdict::kSkipped, kNaN, "not checked: another criterion fails");
   } else {
     // The poses the robot will execute (docs/method.md §1): pre-grasp, grasp and lift.
-    const WorldGrasp world = ExecutableGrasp(*r.camera_grasp, frame.pose, e.grasp_approach,
-                                             e.gripper_max_opening_m);
+    const WorldGrasp world =
+        ExecutableGrasp(*r.camera_grasp, frame.pose, e.grasp_approach, e.gripper_max_opening_m);
     const auto poses = reachability_->ReachablePoses(world);
     r.tcp_in_world = poses ? poses->grasp : PlanGraspPoses(world, reachability_->motion()).grasp;
     const bool ok = poses.has_value();
-    const std::string how = std::string(ToString(e.grasp_approach)) + " approach, " +
-                            reachability_->name() + ")";
+    const std::string how =
+        std::string(ToString(e.grasp_approach)) + " approach, " + reachability_->name() + ")";
     r.reachable = Make(ok ? Verdict::kPass : Verdict::kFail, ok ? 1.0 : 0.0,
                        ok ? "pre-grasp, grasp and lift within limits (" + how
                           : "pre-grasp, grasp or lift out of reach (" + how);

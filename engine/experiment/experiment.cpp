@@ -192,8 +192,8 @@ ObjectOutcome ObjectOutcomeFromJson(const nlohmann::json& json, const std::strin
   o.truth_rectangles = FieldOr<int>(json, "truth_rectangles", 0, context);
   o.rect_correct = Field<bool>(json, "rect_correct", context);
   o.success = Field<bool>(json, "success", context);
-  o.grasp_result =
-      ParseGraspResult(Field<std::string>(json, "grasp_result", context), context + ".grasp_result");
+  o.grasp_result = ParseGraspResult(Field<std::string>(json, "grasp_result", context),
+                                    context + ".grasp_result");
   o.decided = FieldOr<bool>(json, "decided", false, context);
   o.steps = FieldOr<int>(json, "steps", 0, context);
   o.ee = FieldOr<double>(json, "ee", 0.0, context);
@@ -494,7 +494,8 @@ std::string ObjectsCsv(const std::vector<UnitResult>& results) {
             [](const UnitResult* a, const UnitResult* b) { return a->unit.id() < b->unit.id(); });
   std::string csv =
       "unit,object,category,visit,eval_views,correct,correct_before,top1_changed,truth_rectangles,"
-      "rect_correct,success,grasp_result,decided,steps,ee,retrieval,similarity,predicted_group,adapted,"
+      "rect_correct,success,grasp_result,decided,steps,ee,retrieval,similarity,predicted_group,"
+      "adapted,"
       "adapt_loss_before,adapt_loss_after,adapt_rolled_back,pseudo_labels,pseudo_labels_correct\n";
   for (const UnitResult* r : sorted) {
     for (const auto& o : r->objects) {
@@ -503,10 +504,9 @@ std::string ObjectsCsv(const std::vector<UnitResult>& results) {
              std::to_string(o.correct_before) + "," + (o.top1_changed ? "1" : "0") + "," +
              std::to_string(o.truth_rectangles) + "," + (o.rect_correct ? "1" : "0") + "," +
              (o.success ? "1" : "0") + "," + ToString(o.grasp_result) + "," +
-             (o.decided ? "1" : "0") + "," +
-             std::to_string(o.steps) + "," + Fixed(o.ee) + "," + o.retrieval + "," +
-             Fixed(o.similarity) + "," + std::to_string(o.predicted_group) + "," +
-             (o.adapted ? "1" : "0") + "," + Fixed(o.adapt_loss_before, 6) + "," +
+             (o.decided ? "1" : "0") + "," + std::to_string(o.steps) + "," + Fixed(o.ee) + "," +
+             o.retrieval + "," + Fixed(o.similarity) + "," + std::to_string(o.predicted_group) +
+             "," + (o.adapted ? "1" : "0") + "," + Fixed(o.adapt_loss_before, 6) + "," +
              Fixed(o.adapt_loss_after, 6) + "," + (o.adapt_rolled_back ? "1" : "0") + "," +
              std::to_string(o.pseudo_labels) + "," + std::to_string(o.pseudo_labels_correct) + "\n";
     }
@@ -628,10 +628,10 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
           std::to_string(count(GraspResult::kOutsideFrictionCone)) + " | " +
           std::to_string(count(GraspResult::kSlipped)) + " | " +
           std::to_string(count(GraspResult::kUnreachable)) + " | " +
-          (when_correct < 0 ? std::string("—")
-                            : Percent(when_correct) + " (" +
-                                  std::to_string(r.lifted_with_correct_rect) + " / " +
-                                  std::to_string(r.executed_with_correct_rect) + ")") +
+          (when_correct < 0
+               ? std::string("—")
+               : Percent(when_correct) + " (" + std::to_string(r.lifted_with_correct_rect) + " / " +
+                     std::to_string(r.executed_with_correct_rect) + ")") +
           " |\n";
   }
   // Width-rule ablation.

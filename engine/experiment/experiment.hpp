@@ -68,10 +68,10 @@ struct ObjectOutcome {
   bool rect_correct = false;  // the executed grasp against the truth of its view (undecided: no)
   bool success = false;       // the grasp lifted the object in Bullet
   GraspResult grasp_result = GraspResult::kNotExecuted;  // how the executed grasp ended
-  bool decided = false;       // a view reached S >= epsilon (always true for first-view methods)
-  int steps = 0;              // SG: exploration steps until the grasp decision
-  double ee = 0.0;            // 1 / SG, 0 when no view decided
-  std::string retrieval;      // "new", "matched", or "" when the method has no knowledge module
+  bool decided = false;   // a view reached S >= epsilon (always true for first-view methods)
+  int steps = 0;          // SG: exploration steps until the grasp decision
+  double ee = 0.0;        // 1 / SG, 0 when no view decided
+  std::string retrieval;  // "new", "matched", or "" when the method has no knowledge module
   double similarity = 0.0;
   int predicted_group = -1;
   bool adapted = false;  // an update was made and kept

@@ -36,25 +36,32 @@ Eigen::Isometry3d Translated(const Eigen::Isometry3d& pose, const Eigen::Vector3
 
 const char* ToString(GraspResult result) {
   switch (result) {
-    case GraspResult::kNotExecuted: return "not-executed";
-    case GraspResult::kUnreachable: return "unreachable";
-    case GraspResult::kLifted: return "lifted";
-    case GraspResult::kClosedOnNothing: return "closed-on-nothing";
-    case GraspResult::kOutsideFrictionCone: return "outside-friction-cone";
-    case GraspResult::kSlipped: return "slipped";
+    case GraspResult::kNotExecuted:
+      return "not-executed";
+    case GraspResult::kUnreachable:
+      return "unreachable";
+    case GraspResult::kLifted:
+      return "lifted";
+    case GraspResult::kClosedOnNothing:
+      return "closed-on-nothing";
+    case GraspResult::kOutsideFrictionCone:
+      return "outside-friction-cone";
+    case GraspResult::kSlipped:
+      return "slipped";
   }
   return "not-executed";
 }
 
 GraspResult ParseGraspResult(const std::string& text, const std::string& what) {
-  for (GraspResult r : {GraspResult::kNotExecuted, GraspResult::kUnreachable, GraspResult::kLifted,
-                        GraspResult::kClosedOnNothing, GraspResult::kOutsideFrictionCone,
-                        GraspResult::kSlipped}) {
+  for (GraspResult r :
+       {GraspResult::kNotExecuted, GraspResult::kUnreachable, GraspResult::kLifted,
+        GraspResult::kClosedOnNothing, GraspResult::kOutsideFrictionCone, GraspResult::kSlipped}) {
     if (text == ToString(r)) return r;
   }
   Fail(ErrorKind::kInvalid, what,
        "expected one of not-executed, unreachable, lifted, closed-on-nothing, "
-       "outside-friction-cone, slipped; got '" + text + "'");
+       "outside-friction-cone, slipped; got '" +
+           text + "'");
 }
 
 const char* ToString(GraspApproach approach) {
@@ -166,11 +173,12 @@ std::string DescribePoses(const GraspPoses& poses) {
   const Eigen::Vector3d z = poses.grasp.linear().col(2), x = poses.grasp.linear().col(0);
   const double yaw = std::atan2(x.y(), x.x()) * 180.0 / std::numbers::pi;
   char text[200];
-  std::snprintf(text, sizeof(text),
-                "grasp TCP (%.4f, %.4f, %.4f) m, approach (%.3f, %.3f, %.3f), closing yaw %.1f deg, "
-                "pre-grasp z %.4f m, lift z %.4f m",
-                p.x(), p.y(), p.z(), z.x(), z.y(), z.z(), yaw, poses.pre_grasp.translation().z(),
-                poses.lift.translation().z());
+  std::snprintf(
+      text, sizeof(text),
+      "grasp TCP (%.4f, %.4f, %.4f) m, approach (%.3f, %.3f, %.3f), closing yaw %.1f deg, "
+      "pre-grasp z %.4f m, lift z %.4f m",
+      p.x(), p.y(), p.z(), z.x(), z.y(), z.z(), yaw, poses.pre_grasp.translation().z(),
+      poses.lift.translation().z());
   return text;
 }
 

@@ -68,8 +68,8 @@ struct GraspMotion {
   double fingertip_reach_m = 0.012;
   double finger_outer_half_span_m = 0.0545;
   double pad_half_width_m = 0.011;
-  double finger_thickness_m = 0.012;  // along the closing axis (drawing the gripper's ghost)
-  double finger_length_m = 0.044;     // along the approach
+  double finger_thickness_m = 0.012;   // along the closing axis (drawing the gripper's ghost)
+  double finger_length_m = 0.044;      // along the approach
   double pre_grasp_distance_m = 0.10;  // back along the approach
   double lift_m = 0.10;                // straight up
 };

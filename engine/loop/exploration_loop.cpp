@@ -95,12 +95,10 @@ nlohmann::json ToJson(const StepRecord& step) {
                   {"opening_m", step.grasp->opening_m}};
   }
   if (step.outcome) {
-    j["outcome"] = {{"attempted", step.outcome->attempted},
-                    {"success", step.outcome->success},
-                    {"lifted_m", step.outcome->lifted_m},
-                    {"finger_gap_m", step.outcome->finger_gap_m},
-                    {"result", ToString(step.outcome->result)},
-                    {"message", step.outcome->message}};
+    j["outcome"] = {
+        {"attempted", step.outcome->attempted},     {"success", step.outcome->success},
+        {"lifted_m", step.outcome->lifted_m},       {"finger_gap_m", step.outcome->finger_gap_m},
+        {"result", ToString(step.outcome->result)}, {"message", step.outcome->message}};
   }
   return j;
 }

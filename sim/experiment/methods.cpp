@@ -178,9 +178,8 @@ ObjectOutcome FirstViewOutcome(const BenchEnvironment& env, const std::string& o
       DepthAtPixel(frame.depth, top.centre(), env.loop.assess.quality.depth_window_px);
   const auto camera_grasp = ToCameraGrasp(top, depth, frame.intrinsics);
   if (!camera_grasp) return outcome;
-  const WorldGrasp world = ExecutableGrasp(*camera_grasp, frame.pose,
-                                           env.loop.assess.embodied.grasp_approach,
-                                           robot.max_opening_m());
+  const WorldGrasp world = ExecutableGrasp(
+      *camera_grasp, frame.pose, env.loop.assess.embodied.grasp_approach, robot.max_opening_m());
   const GraspOutcome executed = robot.ExecuteGrasp(world);
   outcome.success = executed.success;
   outcome.grasp_result = executed.result;

@@ -72,9 +72,9 @@ struct RosRobotConfig {
   double fingertip_reach_m = 0.012;   // fingertips past the TCP along the approach
   double finger_thickness_m = 0.012;  // along the closing axis
   double pad_width_m = 0.022;         // across it
-  int gripper_speed = 128;          // rSP
-  int gripper_force = 100;          // rFR
-  int closed_position = 230;        // gPO at zero finger gap (2F-85: about 0.37 mm per count)
+  int gripper_speed = 128;            // rSP
+  int gripper_force = 100;            // rFR
+  int closed_position = 230;          // gPO at zero finger gap (2F-85: about 0.37 mm per count)
 
   // Where the viewpoints look (the object's centre in the world), for eta explore.
   Eigen::Vector3d target = Eigen::Vector3d(0.0, 0.0, 0.03);

@@ -309,7 +309,7 @@ GraspOutcome RosRobot::ExecuteGrasp(const WorldGrasp& grasp) {
   // The gripper's own object detection decides: still stopped on something after lift and hold.
   outcome.success = held && held->holding() && outcome.finger_gap_m > 0.001;
   outcome.lifted_m = outcome.success ? config_.lift_m : 0.0;  // no object tracking on a real cell
-  outcome.result = outcome.success       ? GraspResult::kLifted
+  outcome.result = outcome.success     ? GraspResult::kLifted
                    : closed->holding() ? GraspResult::kSlipped
                                        : GraspResult::kClosedOnNothing;
   outcome.message = outcome.success     ? "lifted and held (gripper reports an object, gOBJ = 2)"

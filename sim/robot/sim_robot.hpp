@@ -5,10 +5,10 @@
 // RGB-D camera rendered from the scene. Implements the engine's Robot and Camera interfaces.
 #include <array>
 #include <functional>
-#include <string_view>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/kinematics/arm.hpp"
@@ -22,11 +22,11 @@ namespace eta::sim {
 class SceneRenderer;
 
 struct GripperSettings {
-  double max_opening_m = 0.085;   // Robotiq 2F-85; 0.140 for the 2F-140
-  double finger_force_n = 40.0;   // closing force limit per finger
+  double max_opening_m = 0.085;  // Robotiq 2F-85; 0.140 for the 2F-140
+  double finger_force_n = 40.0;  // closing force limit per finger
   double closing_speed_mps = 0.12;
   double finger_friction = 1.2;
-  double insertion_m = 0.015;     // go this far past the observed surface point along the approach
+  double insertion_m = 0.015;  // go this far past the observed surface point along the approach
   // Fingertips stay this far above the table: as low as the annotator's fingers go (docs/method.md
   // §1), so a 5 mm comb is pinched between 1 and 5 mm up.
   double table_clearance_m = 0.001;
@@ -45,7 +45,7 @@ struct SimRobotSettings {
   Intrinsics intrinsics = Intrinsics::D435();
   DepthNoiseSettings depth_noise;  // enabled in the target domain
   LightSettings light;
-  uint64_t seed = 0;               // depth noise stream
+  uint64_t seed = 0;  // depth noise stream
 };
 
 class SimCamera final : public Camera {

@@ -245,9 +245,10 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
     };
   }
   InstanceMaskSegmenter segmenter(static_cast<int32_t>(scenario.object_id()));
-  Episode episode(scenario.robot(), detector_, segmenter,
-                  std::make_shared<IkReachability>(scenario.robot().arm(), scenario.robot().grasp_motion()), knowledge_.get(),
-                  episode_settings, hooks);
+  Episode episode(
+      scenario.robot(), detector_, segmenter,
+      std::make_shared<IkReachability>(scenario.robot().arm(), scenario.robot().grasp_motion()),
+      knowledge_.get(), episode_settings, hooks);
   EpisodeObject object;
   object.name = result.object;
   object.category = result.category;

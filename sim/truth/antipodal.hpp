@@ -31,8 +31,9 @@ struct GripperBody {
   // in a tape roll's 38 mm hole, 1.8 mm in a mug), and a ball bulges 3 mm under a pad 24 degrees
   // off its equator; 1 mm left the tape roll and the mug without any truth.
   double contact_gap_m = 0.003;
-  // Fingertips may come down to this height above the table top (z = 0). The Bullet gripper keeps
-  // 3 mm, so it misses the 2.5 mm high contacts of a 5 mm comb that an annotator still draws.
+  // Fingertips may come down to this height above the table top (z = 0): low enough for the
+  // 2.5 mm high contacts of a 5 mm comb that an annotator still draws. The planar execution keeps
+  // the same clearance (docs/method.md §1).
   double table_clearance_m = 0.001;
 };
 

@@ -91,7 +91,7 @@ WorkerOptions OptionsWithStandIn(const sim::ObjectCatalogue& catalogue,
     RobotBinding binding;
     binding.robot = robot;
     binding.reachability = std::make_shared<IkReachability>(cell->scenario->robot().arm(),
-                                                           cell->scenario->robot().grasp_motion());
+                                                            cell->scenario->robot().grasp_motion());
     binding.target = cell->scenario->ObjectCentre();
     OperatorControls controls;
     controls.stop = [robot] { robot->stopped = true; };

@@ -12,12 +12,14 @@ namespace {
 
 // A camera 0.4 m from `target`, looking at it from `elevation_deg` above the table.
 CameraPose Looking(const Eigen::Vector3d& target, double elevation_deg, double azimuth_deg = 0.0) {
-  const double e = elevation_deg * std::numbers::pi / 180.0, a = azimuth_deg * std::numbers::pi / 180.0;
+  const double e = elevation_deg * std::numbers::pi / 180.0,
+               a = azimuth_deg * std::numbers::pi / 180.0;
   const Eigen::Vector3d eye =
-      target + 0.4 * Eigen::Vector3d(-std::cos(e) * std::cos(a), -std::cos(e) * std::sin(a),
-                                     std::sin(e));
+      target +
+      0.4 * Eigen::Vector3d(-std::cos(e) * std::cos(a), -std::cos(e) * std::sin(a), std::sin(e));
   // A straight-down view needs another up vector than +Z.
-  const Eigen::Vector3d up = elevation_deg > 89.0 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up =
+      elevation_deg > 89.0 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
   return CameraPose::LookAt(eye, target, up);
 }
 
@@ -28,7 +30,8 @@ CameraGrasp GraspAt(const CameraPose& camera, const Eigen::Vector3d& target, dou
   const Eigen::Vector3d in_camera = camera.camera_to_world.inverse() * target;
   const auto pixel = ProjectCamera(k, in_camera);
   EXPECT_TRUE(pixel.has_value());
-  const auto g = ToCameraGrasp({pixel->x(), pixel->y(), width_px, angle, 1.0, 0.0}, in_camera.z(), k);
+  const auto g =
+      ToCameraGrasp({pixel->x(), pixel->y(), width_px, angle, 1.0, 0.0}, in_camera.z(), k);
   EXPECT_TRUE(g.has_value());
   return *g;
 }
@@ -89,9 +92,8 @@ TEST(GraspExecution, HalfTurnTwinIsTriedWhenThePoseIsOutOfReach) {
   g.closing_axis = Eigen::Vector3d::UnitX();
   const GraspMotion motion;
   // Reachable only with the closing axis along -x: the twin is returned.
-  const auto twin = ReachableGraspPoses(g, motion, [](const Eigen::Isometry3d& tcp) {
-    return tcp.linear().col(0).x() < 0.0;
-  });
+  const auto twin = ReachableGraspPoses(
+      g, motion, [](const Eigen::Isometry3d& tcp) { return tcp.linear().col(0).x() < 0.0; });
   ASSERT_TRUE(twin.has_value());
   EXPECT_NEAR(twin->grasp.linear().col(0).x(), -1.0, 1e-12);
   EXPECT_FALSE(ReachableGraspPoses(g, motion, [](const Eigen::Isometry3d&) { return false; }));
@@ -109,9 +111,9 @@ TEST(GraspExecution, NamesRoundTripAndBadNamesSayWhatIsAccepted) {
   for (GraspApproach a : {GraspApproach::kVertical, GraspApproach::kCamera}) {
     EXPECT_EQ(ParseGraspApproach(ToString(a)), a);
   }
-  for (GraspResult r : {GraspResult::kNotExecuted, GraspResult::kUnreachable, GraspResult::kLifted,
-                        GraspResult::kClosedOnNothing, GraspResult::kOutsideFrictionCone,
-                        GraspResult::kSlipped}) {
+  for (GraspResult r :
+       {GraspResult::kNotExecuted, GraspResult::kUnreachable, GraspResult::kLifted,
+        GraspResult::kClosedOnNothing, GraspResult::kOutsideFrictionCone, GraspResult::kSlipped}) {
     EXPECT_EQ(ParseGraspResult(ToString(r)), r);
   }
   try {

@@ -35,13 +35,17 @@ struct Rig {
       detector = std::make_unique<GraspDetector>(GraspDetector::Load(
           shared + "/reference/ggcnn-cornell/ggcnn_epoch_23_cornell_statedict.pt"));
     } else {
-      detector = std::make_unique<GraspDetector>(GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 7));
+      detector =
+          std::make_unique<GraspDetector>(GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 7));
     }
-    segmenter = std::make_unique<InstanceMaskSegmenter>(static_cast<int32_t>(scenario->object_id()));
+    segmenter =
+        std::make_unique<InstanceMaskSegmenter>(static_cast<int32_t>(scenario->object_id()));
   }
   ExplorationLoop MakeLoop(const LoopSettings& settings) {
-    return ExplorationLoop(scenario->robot(), *detector, *segmenter,
-                           std::make_shared<IkReachability>(scenario->robot().arm(), scenario->robot().grasp_motion()), settings);
+    return ExplorationLoop(
+        scenario->robot(), *detector, *segmenter,
+        std::make_shared<IkReachability>(scenario->robot().arm(), scenario->robot().grasp_motion()),
+        settings);
   }
 };
 
@@ -115,8 +119,9 @@ TEST(ExplorationLoop, SameSeedSameEpisode) {
 TEST(ExplorationLoop, OneFullEpisodePerStrategy) {
   Rig rig("comb");
   for (const StartStrategy strategy :
-       {StartStrategy::kSequential, StartStrategy::kRandomViewpoint, StartStrategy::kRandomObservation,
-        StartStrategy::kSequentialObservation, StartStrategy::kKnowledge}) {
+       {StartStrategy::kSequential, StartStrategy::kRandomViewpoint,
+        StartStrategy::kRandomObservation, StartStrategy::kSequentialObservation,
+        StartStrategy::kKnowledge}) {
     LoopSettings settings;
     settings.strategy = strategy;
     settings.seed = 11;
@@ -126,7 +131,8 @@ TEST(ExplorationLoop, OneFullEpisodePerStrategy) {
     loop.BeginObject("comb", "handle", rig.scenario->ObjectCentre(), /*knowledge_group=*/2);
     std::vector<int> visited;
     while (!loop.done()) visited.push_back(loop.Step().viewpoint);
-    EXPECT_EQ(visited, VisitOrder(strategy, 4, 3, 11 * 1000003ull, strategy == StartStrategy::kKnowledge ? 2 : 0))
+    EXPECT_EQ(visited, VisitOrder(strategy, 4, 3, 11 * 1000003ull,
+                                  strategy == StartStrategy::kKnowledge ? 2 : 0))
         << ToString(strategy);
     if (strategy == StartStrategy::kKnowledge) {
       EXPECT_EQ(visited.front(), 6);  // o3's first view

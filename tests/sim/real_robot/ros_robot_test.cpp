@@ -119,7 +119,8 @@ TEST(RosRobot, FullEpisodeOverRos) {
   DepthPlaneSegmenter segmenter;
   EpisodeSettings settings{GraspingSettings(), AdaptSettings{}};
   settings.adapt.enabled = false;
-  Episode episode(robot, detector, segmenter, std::make_shared<IkReachability>(robot.gate().arm(), robot.grasp_motion()),
+  Episode episode(robot, detector, segmenter,
+                  std::make_shared<IkReachability>(robot.gate().arm(), robot.grasp_motion()),
                   /*knowledge=*/nullptr, settings);
   episode.Begin(CellObject("cube_block", "block", cell.config));
   const ExplorationLoop& loop = episode.loop();
@@ -229,7 +230,8 @@ TEST(RosRobot, NodeKilledMidEpisodeStopsTheLoopAndKeepsTheSession) {
   DepthPlaneSegmenter segmenter;
   LoopSettings settings;
   settings.assess.quality.epsilon = 1e9;  // never grasps: all twelve views, time to kill mid-way
-  Episode episode(robot, detector, segmenter, std::make_shared<IkReachability>(robot.gate().arm(), robot.grasp_motion()),
+  Episode episode(robot, detector, segmenter,
+                  std::make_shared<IkReachability>(robot.gate().arm(), robot.grasp_motion()),
                   /*knowledge=*/nullptr, EpisodeSettings{settings, AdaptSettings{}});
   episode.Begin(CellObject("comb", "handle", cell.config));
   const ExplorationLoop& loop = episode.loop();

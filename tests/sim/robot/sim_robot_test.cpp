@@ -68,7 +68,8 @@ TEST(SimRobot, TooWideObjectIsNotHeld) {
 GraspOutcome GraspBoxWithFriction(double friction) {
   SimScene scene;
   auto mesh = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.02f, 0.03f, 0.025f)));
-  const uint32_t id = scene.AddObject({"box", "box", mesh, {0.8f, 0.2f, 0.2f}, 0.08, friction, nullptr}, 0, 0);
+  const uint32_t id =
+      scene.AddObject({"box", "box", mesh, {0.8f, 0.2f, 0.2f}, 0.08, friction, nullptr}, 0, 0);
   scene.Settle();
   SimRobot robot(scene);
   return robot.ExecuteGrasp(TopDownGrasp({0, 0, scene.ObjectBounds(id).max().z()}, 0.04));
@@ -113,9 +114,9 @@ TEST(SimRobot, SameGraspSameOutcomeToTheBit) {
   const auto attempt = [] {
     SimScene scene;
     auto mesh = std::make_shared<TriangleMesh>(MakeBox(Eigen::Vector3f(0.02f, 0.03f, 0.025f)));
-    const uint32_t id = scene.AddObject(
-        {"box", "box", mesh, {0.8f, 0.2f, 0.2f}, 0.08, 0.9, nullptr}, 0.004, -0.003,
-        Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+    const uint32_t id =
+        scene.AddObject({"box", "box", mesh, {0.8f, 0.2f, 0.2f}, 0.08, 0.9, nullptr}, 0.004, -0.003,
+                        Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix());
     scene.Settle();
     SimRobot robot(scene);
     const GraspOutcome outcome = robot.ExecuteGrasp(
@@ -180,7 +181,8 @@ TEST(SimRobot, DepthNoiseIsSeededAndPlausible) {
   // Quantised to millimetres, and some holes at the box edges.
   const float z = a.depth.at<float>(240, 320);
   EXPECT_NEAR(z * 1000.0f, std::round(z * 1000.0f), 1e-3);
-  const int holes_on_object = cv::countNonZero((a.depth == 0) & (a.instance_ids == static_cast<int>(s.box)));
+  const int holes_on_object =
+      cv::countNonZero((a.depth == 0) & (a.instance_ids == static_cast<int>(s.box)));
   EXPECT_GT(holes_on_object, 10);
 }
 

@@ -62,7 +62,8 @@ void Prepare(const sim::ObjectCatalogue& catalogue, sim::MeshLibrary& meshes,
   }
   AssessSettings assess;
   assess.embodied.gripper_max_opening_m = scenario.robot().max_opening_m();
-  GraspAssessor assessor(assess, std::make_shared<IkReachability>(scenario.robot().arm(), scenario.robot().grasp_motion()));
+  GraspAssessor assessor(assess, std::make_shared<IkReachability>(scenario.robot().arm(),
+                                                                  scenario.robot().grasp_motion()));
   out.labelled.clear();
   out.held_out.clear();
   std::map<std::string, int> drops;
