@@ -51,7 +51,8 @@ const std::vector<Command>& AllCommands() {
        "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
       {"bench explore",
        "[--episodes N] [--object NAME] [--weights W] [--json] [--candidates N] [--peak-spacing PX] "
-       "[--peak-threshold Q] [--width-rule R] [--approach vertical|camera]",
+       "[--peak-threshold Q] [--width-rule R] [--approach vertical|camera] [--approach-margin "
+       "0.02]",
        "median exploration-step latency by stage (render, detect, segment, hull + score)",
        RunBenchExplore},
       {"dataset generate",
@@ -115,7 +116,8 @@ const std::vector<Command>& AllCommands() {
        "[--no-knowledge] [--strategy SE|RV|RO|SO] [--novelty 0.95] [--no-eval] "
        "[--eval-views t1|all] [--truth geometric|checked] [--oracle] [--weights W] [--encoder E] "
        "[--width-rule "
-       "ggcnn|opening|gripper] [--approach vertical|camera] [--candidates 200] [--peak-spacing 2] "
+       "ggcnn|opening|gripper] [--approach vertical|camera] [--approach-margin 0.02] [--candidates "
+       "200] [--peak-spacing 2] "
        "[--peak-threshold 0.2] "
        "[--epsilon 4] [--no-adapt] [--views single|multi] [--adapt-trainable "
        "heads|decoder|all|biases] [--adapt-lr 0.001] [--adapt-steps 10] [--adapt-replay 2] "

@@ -12,6 +12,8 @@ void ReadLoopOptions(Args& args, LoopSettings& settings) {
     settings.assess.embodied.width_rule = ParseWidthRule(*rule, "--width-rule");
   if (const auto approach = args.Value("--approach"))
     settings.assess.embodied.grasp_approach = ParseGraspApproach(*approach, "--approach");
+  settings.assess.embodied.approach_margin_m =
+      args.Double("--approach-margin", settings.assess.embodied.approach_margin_m);
   settings.candidates_per_view = args.Int("--candidates", settings.candidates_per_view);
   settings.candidate_spacing_px = args.Int("--peak-spacing", settings.candidate_spacing_px);
   settings.candidate_threshold = args.Double("--peak-threshold", settings.candidate_threshold);

@@ -608,13 +608,13 @@ void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
     if (score.grasp && best != nullptr && best->camera_grasp) {
       // The decided grasp in the world, drawn in the 3D view before it is executed.
       Robot& robot = ActiveRobot();
-      state.chosen_grasp = ExecutableGrasp(
-          *best->camera_grasp, step.frame.pose,
-          episode_->loop().settings().assess.embodied.grasp_approach, robot.max_opening_m());
+      const EmbodiedParameters& e = episode_->loop().settings().assess.embodied;
+      state.chosen_grasp = ExecutableGrasp(*best->camera_grasp, step.frame.pose, e.grasp_approach,
+                                           robot.max_opening_m(), e.approach_margin_m);
       // The ghost: the poses the robot will move through, before it moves.
       state.grasp_motion = robot.grasp_motion();
       state.chosen_poses = PlanGraspPoses(*state.chosen_grasp, state.grasp_motion);
-      state.chosen_gap_m = std::min(robot.max_opening_m(), state.chosen_grasp->opening_m + 0.02);
+      state.chosen_gap_m = state.chosen_grasp->ApproachOpening(robot.max_opening_m());
       state.gripper_footprint.clear();
       for (const auto& finger :
            FingerBoxCorners(state.chosen_poses->grasp, state.chosen_gap_m, state.grasp_motion)) {

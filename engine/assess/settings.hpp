@@ -43,6 +43,9 @@ struct EmbodiedParameters {
   // (docs/method.md §1): straight down with the closing axis on the table (default), or along the
   // camera axis.
   GraspApproach grasp_approach = GraspApproach::kVertical;
+  // The fingers come down this much wider than the predicted opening (capped at W_max), so a
+  // prediction narrower than the object does not land a finger on it (docs/method.md §1).
+  double approach_margin_m = 0.02;
 
   double width_min_m() const { return gripper_max_opening_m * width_min_fraction; }
   double width_max_m() const { return gripper_max_opening_m * width_max_fraction; }

@@ -75,7 +75,7 @@ GraspApproach ParseGraspApproach(const std::string& text, const std::string& wha
 }
 
 WorldGrasp ExecutableGrasp(const CameraGrasp& grasp, const CameraPose& camera,
-                           GraspApproach approach, double max_opening_m) {
+                           GraspApproach approach, double max_opening_m, double approach_margin_m) {
   const Eigen::Matrix3d r = camera.camera_to_world.linear();
   WorldGrasp world;
   world.centre = camera.camera_to_world * grasp.centre;
@@ -101,6 +101,7 @@ WorldGrasp ExecutableGrasp(const CameraGrasp& grasp, const CameraPose& camera,
     world.closing_axis = axis.norm() > 1e-9 ? axis.normalized() : Eigen::Vector3d::UnitX();
   }
   world.opening_m = std::min(world.opening_m, max_opening_m);
+  world.approach_opening_m = std::min(world.opening_m + approach_margin_m, max_opening_m);
   return world;
 }
 

@@ -6,6 +6,7 @@
 // reachability criterion all take their poses from PlanGraspPoses, so what the filter checks is
 // what the arm does.
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <optional>
@@ -22,6 +23,12 @@ struct WorldGrasp {
   Eigen::Vector3d approach = -Eigen::Vector3d::UnitZ();     // unit, direction of travel
   Eigen::Vector3d closing_axis = Eigen::Vector3d::UnitX();  // unit, perpendicular to approach
   double opening_m = 0.0;                                   // finger separation needed
+  // How far the fingers stand apart while they come down; <= 0: the opening + 20 mm.
+  double approach_opening_m = 0.0;
+
+  double ApproachOpening(double max_opening_m) const {
+    return std::min(max_opening_m, approach_opening_m > 0 ? approach_opening_m : opening_m + 0.02);
+  }
 };
 
 // How an executed grasp ended (docs/method.md §1, "Why grasps fail").
@@ -51,9 +58,11 @@ GraspApproach ParseGraspApproach(const std::string& text,
 // as rays onto the horizontal plane through that point, and the line between the hits is the
 // closing axis and the opening (for a top-down view this is the camera reading exactly; for an
 // oblique view it undoes the foreshortening of the image). Camera: the camera-frame grasp rotated
-// into the world. The opening is capped at `max_opening_m` (the fingers open fully).
+// into the world. The opening is capped at `max_opening_m` (the fingers open fully); the fingers
+// approach `approach_margin_m` wider than it.
 WorldGrasp ExecutableGrasp(const CameraGrasp& grasp, const CameraPose& camera,
-                           GraspApproach approach, double max_opening_m);
+                           GraspApproach approach, double max_opening_m,
+                           double approach_margin_m = 0.02);
 
 // What a robot does with a world grasp: the gripper's geometry and its motion settings.
 struct GraspMotion {

@@ -171,8 +171,9 @@ StepRecord ExplorationLoop::Step() {
 
 WorldGrasp ExplorationLoop::ToWorld(const CandidateRecord& candidate,
                                     const CameraPose& camera) const {
-  return ExecutableGrasp(*candidate.camera_grasp, camera, settings_.assess.embodied.grasp_approach,
-                         robot_.max_opening_m());
+  const EmbodiedParameters& e = settings_.assess.embodied;
+  return ExecutableGrasp(*candidate.camera_grasp, camera, e.grasp_approach, robot_.max_opening_m(),
+                         e.approach_margin_m);
 }
 
 StepRecord ExplorationLoop::ViewStep() {

@@ -178,8 +178,9 @@ ObjectOutcome FirstViewOutcome(const BenchEnvironment& env, const std::string& o
       DepthAtPixel(frame.depth, top.centre(), env.loop.assess.quality.depth_window_px);
   const auto camera_grasp = ToCameraGrasp(top, depth, frame.intrinsics);
   if (!camera_grasp) return outcome;
-  const WorldGrasp world = ExecutableGrasp(
-      *camera_grasp, frame.pose, env.loop.assess.embodied.grasp_approach, robot.max_opening_m());
+  const EmbodiedParameters& e = env.loop.assess.embodied;
+  const WorldGrasp world = ExecutableGrasp(*camera_grasp, frame.pose, e.grasp_approach,
+                                           robot.max_opening_m(), e.approach_margin_m);
   const GraspOutcome executed = robot.ExecuteGrasp(world);
   outcome.success = executed.success;
   outcome.grasp_result = executed.result;

@@ -267,7 +267,7 @@ GraspOutcome RosRobot::ExecuteGrasp(const WorldGrasp& grasp) {
   }
   outcome.attempted = true;
   const auto release = [&] { gripper_->MoveTo(0, &why); };
-  const double approach_gap = std::min(config_.max_opening_m, grasp.opening_m + 0.02);
+  const double approach_gap = grasp.ApproachOpening(config_.max_opening_m);
   if (!gripper_->MoveTo(
           PositionForOpening(approach_gap, config_.max_opening_m, config_.closed_position), &why)) {
     outcome.message = why;

@@ -260,7 +260,7 @@ GraspOutcome SimRobot::ExecuteGrasp(const WorldGrasp& grasp) {
     start_height.push_back(scene_.ObjectPose(o.instance_id).translation().z());
   }
 
-  const double approach_gap = std::min(g.max_opening_m, grasp.opening_m + 0.02);
+  const double approach_gap = grasp.ApproachOpening(g.max_opening_m);
   PlaceGripper(pre, approach_gap);
   phase_ = "approach";
   MovePalmLinear(pre, tcp, 0.5, {false, approach_gap});

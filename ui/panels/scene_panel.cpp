@@ -195,7 +195,7 @@ void ScenePanel::Draw(const WorkbenchSnapshot& snapshot, float width, float heig
   legend("dim visited", IM_COL32(110, 110, 110, 255));
   if (snapshot.chosen_grasp) legend("chosen grasp", IM_COL32(255, 220, 40, 255));
   if (snapshot.chosen_poses && !snapshot.summary.grasp_attempted)
-    legend("ghost gripper: pre-grasp, grasp", IM_COL32(255, 150, 40, 255));
+    legend("ghost gripper", IM_COL32(255, 150, 40, 255));
 }
 
 }  // namespace eta::ui

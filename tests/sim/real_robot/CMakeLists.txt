@@ -26,7 +26,8 @@ add_executable(eta_test_robot_node robot_node.cpp)
 target_link_libraries(eta_test_robot_node PRIVATE eta_ros_test_io eta_scenario eta_gl eta_warnings)
 
 eta_ros_test(eta_ros_robot_tests SOURCES ros_robot_test.cpp
-             DEPS eta_ros_test_io eta_episode eta_loop eta_session eta_perception eta_gnet eta_test_support)
+             DEPS eta_ros_test_io eta_episode eta_loop eta_session eta_perception eta_gnet eta_sim_robot
+                  eta_test_support)
 target_compile_definitions(eta_ros_robot_tests PRIVATE
   ETA_TEST_ROBOT_NODE="$<TARGET_FILE:eta_test_robot_node>" ETA_BINARY="$<TARGET_FILE:eta>")
 add_dependencies(eta_ros_robot_tests eta_test_robot_node eta)

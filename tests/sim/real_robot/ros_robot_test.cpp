@@ -21,6 +21,7 @@
 #include "engine/perception/depth_plane_segmenter.hpp"
 #include "engine/session/session.hpp"
 #include "sim/real_robot/ros_node.hpp"
+#include "sim/robot/sim_robot.hpp"
 #include "tests/sim/real_robot/node_io.hpp"
 #include "tests/sim/real_robot/ros_fixture.hpp"
 #include "tests/support/golden.hpp"
@@ -409,6 +410,41 @@ TEST(RosRobot, DryRunSendsOnlyConfirmedMotions) {
   const Eigen::Isometry3d flange =
       arm.Forward(previews[1].poses[0].joints) * arm.flange_to_tcp().inverse();
   EXPECT_LT(((flange * config.flange_to_camera).translation() - view.position()).norm(), 1e-6);
+}
+
+// The real robot executes the planar pose the simulated arm executes (docs/method.md §1): its dry
+// run previews the same pre-grasp, grasp and lift TCP poses for the same world grasp.
+TEST(RosRobot, DryRunPreviewsTheSimulatedArmsGraspPoses) {
+  RosRobotConfig config = FastConfig();
+  config.dry_run = true;
+  Cell cell(config);
+  RosRobot robot(cell.config);
+  std::vector<MotionPreview> previews;
+  robot.set_preview_hook([&](const MotionPreview& p) {
+    previews.push_back(p);
+    return false;  // declined: nothing moves
+  });
+  WorldGrasp grasp;
+  grasp.centre = config.target + Eigen::Vector3d(0.01, -0.02, 0.0);
+  grasp.closing_axis = Eigen::Vector3d(1, 1, 0).normalized();
+  grasp.opening_m = 0.03;
+  const GraspOutcome outcome = robot.ExecuteGrasp(grasp);
+  EXPECT_FALSE(outcome.attempted);
+  EXPECT_NE(outcome.message.find("declined"), std::string::npos) << outcome.message;
+  ASSERT_EQ(previews.size(), 1u);
+  ASSERT_EQ(previews[0].poses.size(), 3u);
+  sim::SimScene scene;
+  const sim::SimRobot simulated(scene);
+  const auto planned = simulated.PlannedPoses(grasp);
+  ASSERT_TRUE(planned.has_value());
+  const Eigen::Isometry3d* expected[] = {&planned->pre_grasp, &planned->grasp, &planned->lift};
+  const char* labels[] = {"pre-grasp", "grasp", "lift"};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(previews[0].poses[i].label, labels[i]);
+    EXPECT_LT((previews[0].poses[i].tcp_in_world.matrix() - expected[i]->matrix()).norm(), 1e-9)
+        << labels[i];
+  }
+  EXPECT_NEAR(planned->grasp.linear().col(2).z(), -1.0, 1e-12);  // straight down
 }
 
 TEST(RosRobot, JointStateFeedbackAndMillimetreDepth) {
