@@ -14,6 +14,13 @@ void ReadLoopOptions(Args& args, LoopSettings& settings) {
     settings.assess.embodied.grasp_approach = ParseGraspApproach(*approach, "--approach");
   settings.assess.embodied.approach_margin_m =
       args.Double("--approach-margin", settings.assess.embodied.approach_margin_m);
+  if (!(settings.assess.embodied.approach_margin_m >= 0.0))
+    Fail(ErrorKind::kInvalid, "--approach-margin", "must be a margin >= 0 in metres");
+  settings.assess.embodied.finger_depth_m =
+      args.Double("--finger-depth", settings.assess.embodied.finger_depth_m);
+  if (!(settings.assess.embodied.finger_depth_m >= 0.0 &&
+        settings.assess.embodied.finger_depth_m <= 0.1))
+    Fail(ErrorKind::kInvalid, "--finger-depth", "must be a depth in [0, 0.1] metres");
   settings.candidates_per_view = args.Int("--candidates", settings.candidates_per_view);
   settings.candidate_spacing_px = args.Int("--peak-spacing", settings.candidate_spacing_px);
   settings.candidate_threshold = args.Double("--peak-threshold", settings.candidate_threshold);

@@ -295,7 +295,12 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       }
       episode_.reset();
       scenario_.reset();
-      scenario_ = std::make_unique<sim::Scenario>(catalogue_, meshes_, command.scenario);
+      {
+        // The robot is built with the loop's finger depth (docs/method.md §1).
+        sim::ScenarioSettings scenario = command.scenario;
+        scenario.finger_depth_m = options_.loop_settings.assess.embodied.finger_depth_m;
+        scenario_ = std::make_unique<sim::Scenario>(catalogue_, meshes_, scenario);
+      }
       // What survives a new object: the sequence's results, the log, the session.
       WorkbenchSnapshot next;
       next.objects = std::move(state.objects);

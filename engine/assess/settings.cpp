@@ -78,6 +78,8 @@ void AssessSettings::Validate() const {
           "embodied.camera_min_range_m/camera_max_range_m", "need 0 <= min < max (metres)");
   Require(Finite(e.approach_margin_m) && e.approach_margin_m >= 0, "embodied.approach_margin_m",
           "must be a finite margin >= 0 (metres)");
+  Require(Finite(e.finger_depth_m) && e.finger_depth_m >= 0 && e.finger_depth_m <= 0.1,
+          "embodied.finger_depth_m", "must be a depth in [0, 0.1] m");
   Require(Finite(e.gripper_min_opening_m) && e.gripper_min_opening_m >= 0 &&
               e.gripper_min_opening_m <= e.gripper_max_opening_m,
           "embodied.gripper_min_opening_m", "need 0 <= min <= gripper_max_opening_m (metres)");
@@ -105,6 +107,7 @@ nlohmann::json ToJson(const AssessSettings& s) {
             {"check_reachability", e.check_reachability},
             {"grasp_approach", ToString(e.grasp_approach)},
             {"approach_margin_m", e.approach_margin_m},
+            {"finger_depth_m", e.finger_depth_m},
             {"width_rule", ToString(e.width_rule)},
             {"gripper_min_opening_m", e.gripper_min_opening_m}}},
           {"quality",
@@ -133,6 +136,7 @@ AssessSettings AssessSettingsFromJson(const nlohmann::json& json) {
   ReadField(e, ep, "grasp_approach", approach);
   s.embodied.grasp_approach = ParseGraspApproach(approach, ep + "grasp_approach");
   ReadField(e, ep, "approach_margin_m", s.embodied.approach_margin_m);
+  ReadField(e, ep, "finger_depth_m", s.embodied.finger_depth_m);
   std::string rule = ToString(s.embodied.width_rule);
   ReadField(e, ep, "width_rule", rule);
   s.embodied.width_rule = ParseWidthRule(rule, ep + "width_rule");

@@ -46,6 +46,10 @@ struct EmbodiedParameters {
   // The fingers come down this much wider than the predicted opening (capped at W_max), so a
   // prediction narrower than the object does not land a finger on it (docs/method.md §1).
   double approach_margin_m = 0.02;
+  // The grasp TCP goes this far below the seen surface (the finger depth; the fingertips reach
+  // 12 mm further), clamped so the fingertips stay above the table (docs/method.md §1). The
+  // simulated robot is built with it.
+  double finger_depth_m = 0.015;
 
   double width_min_m() const { return gripper_max_opening_m * width_min_fraction; }
   double width_max_m() const { return gripper_max_opening_m * width_max_fraction; }

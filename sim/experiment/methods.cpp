@@ -85,6 +85,7 @@ Scenario MakeTargetScenario(const BenchEnvironment& env, const std::string& obje
   settings.object = object;
   settings.seed = scenario_seed;
   settings.gripper_max_opening_m = env.loop.assess.embodied.gripper_max_opening_m;
+  settings.finger_depth_m = env.loop.assess.embodied.finger_depth_m;
   return Scenario(*env.catalogue, *env.meshes, settings);
 }
 

@@ -169,6 +169,7 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
   scene_settings.seed = result.seed;
   scene_settings.position_jitter_m = settings_.position_jitter_m;
   scene_settings.gripper_max_opening_m = settings_.gripper_max_opening_m;
+  scene_settings.finger_depth_m = settings_.loop.assess.embodied.finger_depth_m;
   Scenario scenario(catalogue_, meshes_, scene_settings);
   result.object = scenario.object().name;
   result.category = scenario.object().category;

@@ -8,14 +8,13 @@
 
 namespace eta::sim {
 
-std::string_view ToString(Domain domain) {
-  return domain == Domain::kSource ? "source" : "target";
-}
+std::string_view ToString(Domain domain) { return domain == Domain::kSource ? "source" : "target"; }
 
 Domain ParseDomain(std::string_view text) {
   if (text == "source" || text == "same-domain-source") return Domain::kSource;
   if (text == "target" || text == "cross-domain") return Domain::kTarget;
-  Fail(ErrorKind::kInvalid, "domain", "expected 'source' or 'target', got '" + std::string(text) + "'");
+  Fail(ErrorKind::kInvalid, "domain",
+       "expected 'source' or 'target', got '" + std::string(text) + "'");
 }
 
 LoadedObject MeshLibrary::Get(const ObjectEntry& entry) {
@@ -48,8 +47,9 @@ ObjectSpec MeshLibrary::Spec(const ObjectEntry& entry) {
   spec.category = entry.category;
   spec.mesh = loaded.mesh;
   spec.collision = loaded.collision;
-  spec.colour = Eigen::Vector3f(static_cast<float>(entry.colour[0]), static_cast<float>(entry.colour[1]),
-                                static_cast<float>(entry.colour[2]));
+  spec.colour =
+      Eigen::Vector3f(static_cast<float>(entry.colour[0]), static_cast<float>(entry.colour[1]),
+                      static_cast<float>(entry.colour[2]));
   spec.mass_kg = entry.mass;
   spec.friction = entry.friction;
   return spec;
@@ -64,6 +64,7 @@ Scenario::Scenario(const ObjectCatalogue& catalogue, MeshLibrary& meshes,
   SimRobotSettings robot;
   robot.seed = settings.seed;
   robot.gripper.max_opening_m = settings.gripper_max_opening_m;
+  robot.gripper.insertion_m = settings.finger_depth_m;
   if (settings.domain == Domain::kSource) {
     // Cornell-like: a plain, light, matte surface and clean depth.
     table.pattern = SurfacePattern::kFlat;
@@ -87,8 +88,8 @@ Scenario::Scenario(const ObjectCatalogue& catalogue, MeshLibrary& meshes,
   const double yaw = 2 * std::numbers::pi * unit(rng);
   const double x = (2 * unit(rng) - 1) * settings.position_jitter_m;
   const double y = (2 * unit(rng) - 1) * settings.position_jitter_m;
-  object_id_ = scene_->AddObject(spec, x, y,
-                                 Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+  object_id_ = scene_->AddObject(
+      spec, x, y, Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix());
   scene_->Settle();
   robot_ = std::make_unique<SimRobot>(*scene_, robot);
 }

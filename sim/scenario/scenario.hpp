@@ -46,6 +46,7 @@ struct ScenarioSettings {
   uint64_t seed = 0;
   double position_jitter_m = 0.02;  // object placement around the table centre
   double gripper_max_opening_m = 0.085;
+  double finger_depth_m = 0.015;  // the gripper's insertion below the seen surface
 };
 
 class Scenario {
