@@ -34,6 +34,7 @@ int RunBenchExplore(Args& args) {
   ReadLoopOptions(args, loop_options);  // --candidates, --peak-spacing, --width-rule, ...
   const auto catalogue = LoadCatalogue(args);
   auto settings = ReadScenarioSettings(args, catalogue);
+  settings.finger_depth_m = loop_options.assess.embodied.finger_depth_m;
   args.Finish();
   if (episodes < 1) Fail(ErrorKind::kInvalid, "--episodes", "must be >= 1");
   auto context = sim::CreateHeadlessContext();

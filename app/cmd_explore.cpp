@@ -31,10 +31,11 @@ std::filesystem::path DefaultWeights() { return DefaultModelPath("ggcnn_source.p
 
 int RunExplore(Args& args) {
   const auto catalogue = LoadCatalogue(args);
-  const auto scenario_settings = ReadScenarioSettings(args, catalogue);
+  auto scenario_settings = ReadScenarioSettings(args, catalogue);
   LoopSettings settings;
   settings.strategy = ParseStartStrategy(args.ValueOr("--strategy", "SE"));
   ReadLoopOptions(args, settings);
+  scenario_settings.finger_depth_m = settings.assess.embodied.finger_depth_m;
   settings.seed = scenario_settings.seed;
   const int knowledge_group = args.Int("--knowledge-group", 0);
   const std::filesystem::path weights = args.ValueOr("--weights", DefaultWeights().string());
