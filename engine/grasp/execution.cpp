@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
-#include <numbers>
 
 #include "engine/core/error.hpp"
 
@@ -167,20 +165,6 @@ std::array<std::array<Eigen::Vector3d, 8>, 2> FingerBoxCorners(const Eigen::Isom
     }
   }
   return boxes;
-}
-
-std::string DescribePoses(const GraspPoses& poses) {
-  const Eigen::Vector3d p = poses.grasp.translation();
-  const Eigen::Vector3d z = poses.grasp.linear().col(2), x = poses.grasp.linear().col(0);
-  const double yaw = std::atan2(x.y(), x.x()) * 180.0 / std::numbers::pi;
-  char text[200];
-  std::snprintf(
-      text, sizeof(text),
-      "grasp TCP (%.4f, %.4f, %.4f) m, approach (%.3f, %.3f, %.3f), closing yaw %.1f deg, "
-      "pre-grasp z %.4f m, lift z %.4f m",
-      p.x(), p.y(), p.z(), z.x(), z.y(), z.z(), yaw, poses.pre_grasp.translation().z(),
-      poses.lift.translation().z());
-  return text;
 }
 
 }  // namespace eta

@@ -111,8 +111,4 @@ std::array<std::array<Eigen::Vector3d, 8>, 2> FingerBoxCorners(const Eigen::Isom
                                                                double gap_m,
                                                                const GraspMotion& motion);
 
-// One line: the grasp pose's position, approach and closing axis (the real robot's dry run and the
-// workbench print it).
-std::string DescribePoses(const GraspPoses& poses);
-
 }  // namespace eta
