@@ -43,16 +43,16 @@ const std::vector<Command>& AllCommands() {
       {"explore",
        "--object NAME [--strategy SE|RV|RO|SO|knowledge] [--seed S] [--weights W] "
        "[--robot sim|ros [--config FILE] [--confirm-all]] "
-       "[--session DIR [--resume]] [--json] [--width-rule ggcnn|opening|gripper] [--approach "
-       "vertical|camera] "
+       "[--session DIR [--resume]] [--json] [--width-rule ggcnn|opening|gripper] "
+       "[--approach vertical|camera] [--approach-margin 0.02] [--finger-depth 0.015] "
        "[--candidates 200] [--peak-spacing 2] [--peak-threshold 0.2] [--epsilon 4] "
        "[--adapt [--views single|multi] [--adapt-trainable heads|decoder|all|biases] "
        "[--adapt-lr 0.001] [--adapt-steps 10] [--adapt-labels 10]]",
        "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
       {"bench explore",
        "[--episodes N] [--object NAME] [--weights W] [--json] [--candidates N] [--peak-spacing PX] "
-       "[--peak-threshold Q] [--width-rule R] [--approach vertical|camera] [--approach-margin "
-       "0.02]",
+       "[--peak-threshold Q] [--width-rule R] [--approach vertical|camera] "
+       "[--approach-margin 0.02] [--finger-depth 0.015]",
        "median exploration-step latency by stage (render, detect, segment, hull + score)",
        RunBenchExplore},
       {"dataset generate",
@@ -117,9 +117,7 @@ const std::vector<Command>& AllCommands() {
        "[--eval-views t1|all] [--truth geometric|checked] [--oracle] [--weights W] [--encoder E] "
        "[--width-rule "
        "ggcnn|opening|gripper] [--approach vertical|camera] [--approach-margin 0.02] "
-       "[--finger-depth 0.015] [--candidates "
-       "200] [--peak-spacing 2] "
-       "[--peak-threshold 0.2] "
+       "[--finger-depth 0.015] [--candidates 200] [--peak-spacing 2] [--peak-threshold 0.2] "
        "[--epsilon 4] [--no-adapt] [--views single|multi] [--adapt-trainable "
        "heads|decoder|all|biases] [--adapt-lr 0.001] [--adapt-steps 10] [--adapt-replay 2] "
        "[--adapt-labels 10] [--adapt-guard 0.1] [--adapt-negatives off-object|everywhere] "

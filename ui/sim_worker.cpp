@@ -31,6 +31,27 @@ double Seconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
 
+// The fingertip faces of the gripper at `tcp` projected into `frame` (the camera view's footprint);
+// a finger whose tip leaves the image plane is left out.
+std::vector<std::array<Eigen::Vector2d, 4>> FingertipFootprint(const Eigen::Isometry3d& tcp,
+                                                               double gap_m,
+                                                               const GraspMotion& motion,
+                                                               const Frame& frame) {
+  std::vector<std::array<Eigen::Vector2d, 4>> footprint;
+  const int tip_face[4] = {4, 5, 7, 6};  // FingerBoxCorners' bit-2 corners, in ring order
+  for (const auto& finger : FingerBoxCorners(tcp, gap_m, motion)) {
+    std::array<Eigen::Vector2d, 4> quad;
+    bool visible = true;
+    for (int i = 0; i < 4 && visible; ++i) {
+      const auto pixel = ProjectWorld(frame.intrinsics, frame.pose, finger[tip_face[i]]);
+      visible = pixel.has_value();
+      if (pixel) quad[i] = *pixel;
+    }
+    if (visible) footprint.push_back(quad);
+  }
+  return footprint;
+}
+
 }  // namespace
 
 SimWorker::SimWorker(sim::ObjectCatalogue catalogue, const sim::ScenarioSettings& initial,
@@ -613,27 +634,13 @@ void SimWorker::ApplyStep(WorkbenchSnapshot& state) {
     if (score.grasp && best != nullptr && best->camera_grasp) {
       // The decided grasp in the world, drawn in the 3D view before it is executed.
       Robot& robot = ActiveRobot();
-      const EmbodiedParameters& e = episode_->loop().settings().assess.embodied;
-      state.chosen_grasp = ExecutableGrasp(*best->camera_grasp, step.frame.pose, e.grasp_approach,
-                                           robot.max_opening_m(), e.approach_margin_m);
+      state.chosen_grasp = episode_->loop().ToWorld(*best, step.frame.pose);
       // The ghost: the poses the robot will move through, before it moves.
       state.grasp_motion = robot.grasp_motion();
       state.chosen_poses = PlanGraspPoses(*state.chosen_grasp, state.grasp_motion);
       state.chosen_gap_m = state.chosen_grasp->ApproachOpening(robot.max_opening_m());
-      state.gripper_footprint.clear();
-      for (const auto& finger :
-           FingerBoxCorners(state.chosen_poses->grasp, state.chosen_gap_m, state.grasp_motion)) {
-        std::array<Eigen::Vector2d, 4> quad;
-        bool visible = true;
-        const int tip_face[4] = {4, 5, 7, 6};
-        for (int i = 0; i < 4; ++i) {
-          const auto pixel =
-              ProjectWorld(step.frame.intrinsics, step.frame.pose, finger[tip_face[i]]);
-          visible = visible && pixel.has_value();
-          if (pixel) quad[i] = *pixel;
-        }
-        if (visible) state.gripper_footprint.push_back(quad);
-      }
+      state.gripper_footprint = FingertipFootprint(state.chosen_poses->grasp, state.chosen_gap_m,
+                                                   state.grasp_motion, step.frame);
     }
   } else if (step.kind == StepKind::kView) {
     state.visited.push_back(step.viewpoint);

@@ -9,11 +9,6 @@
 namespace eta {
 namespace {
 
-bool FiniteAxes(const WorldGrasp& g) {
-  return g.centre.allFinite() && g.approach.allFinite() && g.closing_axis.allFinite() &&
-         g.approach.norm() > 1e-9;
-}
-
 // Where the ray from `origin` along `direction` meets the horizontal plane z = height; empty when
 // it runs parallel to or away from the plane.
 std::optional<Eigen::Vector3d> HitHorizontalPlane(const Eigen::Vector3d& origin,
@@ -31,6 +26,11 @@ Eigen::Isometry3d Translated(const Eigen::Isometry3d& pose, const Eigen::Vector3
 }
 
 }  // namespace
+
+bool HasFiniteAxes(const WorldGrasp& g) {
+  return g.centre.allFinite() && g.approach.allFinite() && g.closing_axis.allFinite() &&
+         g.approach.norm() > 1e-9;
+}
 
 const char* ToString(GraspResult result) {
   switch (result) {
@@ -139,7 +139,7 @@ GraspPoses PlanGraspPoses(const WorldGrasp& grasp, const GraspMotion& motion, bo
 std::optional<GraspPoses> ReachableGraspPoses(
     const WorldGrasp& grasp, const GraspMotion& motion,
     const std::function<bool(const Eigen::Isometry3d&)>& reachable) {
-  if (!FiniteAxes(grasp)) return std::nullopt;
+  if (!HasFiniteAxes(grasp)) return std::nullopt;
   for (bool half_turn : {false, true}) {
     const GraspPoses poses = PlanGraspPoses(grasp, motion, half_turn);
     if (reachable(poses.pre_grasp) && reachable(poses.grasp) && reachable(poses.lift)) {

@@ -44,6 +44,10 @@ const char* ToString(GraspResult result);  // "lifted", "closed-on-nothing", ...
 // Error(kInvalid) naming `what` and the accepted names.
 GraspResult ParseGraspResult(const std::string& text, const std::string& what = "grasp result");
 
+// False when the centre or an axis is not finite, or the approach is the zero vector: nothing
+// can be planned from it.
+bool HasFiniteAxes(const WorldGrasp& grasp);
+
 // kVertical: approach along world -Z, closing axis carried onto the table plane (the default,
 // chosen on validation objects; docs/results.md "Grasp execution"). kCamera: approach along the
 // optical axis of the view that saw the grasp (the first reading of the paper).

@@ -108,6 +108,9 @@ class ExplorationLoop {
   const std::vector<int>& order() const { return order_; }
   int next_visit() const { return next_visit_; }
   const LoopSettings& settings() const { return settings_; }
+  // The world grasp the robot executes for `candidate` seen from `camera` (docs/method.md §1,
+  // with this loop's approach settings).
+  WorldGrasp ToWorld(const CandidateRecord& candidate, const CameraPose& camera) const;
   // Changes take effect at the next Step (GUI sliders); the viewpoints at the next object.
   void set_settings(const LoopSettings& settings);
   int episodes_started() const { return episodes_; }
@@ -116,7 +119,6 @@ class ExplorationLoop {
   enum class Phase { kIdle, kExploring, kGraspPending, kDone };
   StepRecord ViewStep();
   StepRecord GraspStep();
-  WorldGrasp ToWorld(const CandidateRecord& candidate, const CameraPose& camera) const;
 
   Robot& robot_;
   GraspDetector& detector_;

@@ -155,8 +155,7 @@ GraspMotion RosRobot::grasp_motion() const {
 
 std::optional<std::vector<CheckedFlangePose>> RosRobot::CheckedGraspPoses(const WorldGrasp& grasp,
                                                                           std::string* why) const {
-  if (!grasp.centre.allFinite() || !grasp.approach.allFinite() || !grasp.closing_axis.allFinite() ||
-      grasp.approach.norm() < 1e-9) {
+  if (!HasFiniteAxes(grasp)) {
     *why = "grasp has non-finite or zero axes";
     return std::nullopt;
   }

@@ -231,8 +231,7 @@ double SimRobot::FingerGap() const {
 
 GraspOutcome SimRobot::ExecuteGrasp(const WorldGrasp& grasp) {
   GraspOutcome outcome;
-  if (!grasp.centre.allFinite() || !grasp.approach.allFinite() || !grasp.closing_axis.allFinite() ||
-      grasp.approach.norm() < 1e-9) {
+  if (!HasFiniteAxes(grasp)) {
     outcome.message = "grasp has non-finite or zero axes";
     return outcome;
   }

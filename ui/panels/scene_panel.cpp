@@ -66,7 +66,8 @@ sim::LineBatch GhostGripper(const Eigen::Isometry3d& tcp, double gap_m, const Gr
                             const Eigen::Vector3f& colour) {
   sim::LineBatch b;
   b.colour = colour;
-  for (const auto& box : FingerBoxCorners(tcp, gap_m, motion)) {
+  const auto boxes = FingerBoxCorners(tcp, gap_m, motion);
+  for (const auto& box : boxes) {
     // The 12 edges: corner pairs that differ in one bit.
     for (int i = 0; i < 8; ++i) {
       for (int bit : {1, 2, 4}) {
@@ -77,9 +78,8 @@ sim::LineBatch GhostGripper(const Eigen::Isometry3d& tcp, double gap_m, const Gr
     }
   }
   // The palm bar joining the finger roots.
-  const auto& box = FingerBoxCorners(tcp, gap_m, motion);
-  b.points.push_back(box[0][0].cast<float>());
-  b.points.push_back(box[1][1].cast<float>());
+  b.points.push_back(boxes[0][0].cast<float>());
+  b.points.push_back(boxes[1][1].cast<float>());
   return b;
 }
 
