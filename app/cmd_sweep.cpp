@@ -260,7 +260,13 @@ int RunSweep(Args& args) {
                            "--adapt-replay",
                            "--adapt-labels",
                            "--adapt-guard",
-                           "--adapt-negatives"}) {
+                           "--adapt-negatives",
+                           "--adapt-mode",
+                           "--adapt-label-views",
+                           "--adapt-confirm",
+                           "--consolidate-steps",
+                           "--consolidate-batch",
+                           "--consolidate-buffer"}) {
     if (const auto value = args.Value(flag)) {
       plan.bench_args.push_back(flag);
       plan.bench_args.push_back(*value);

@@ -121,7 +121,9 @@ const std::vector<Command>& AllCommands() {
        "[--epsilon 4] [--no-adapt] [--views single|multi] [--adapt-trainable "
        "heads|decoder|all|biases] [--adapt-lr 0.001] [--adapt-steps 10] [--adapt-replay 2] "
        "[--adapt-labels 10] [--adapt-guard 0.1] [--adapt-negatives off-object|everywhere] "
-       "[--no-rollback]",
+       "[--no-rollback] [--adapt-mode pool|consolidate|continual|episodic] "
+       "[--adapt-label-views decided|explored] [--adapt-confirm none|lift] "
+       "[--consolidate-steps 10] [--consolidate-batch 4] [--consolidate-buffer 64]",
        "a sequence of objects continually: retrieval, exploration, grasp, adaptation, knowledge "
        "update; one line per object",
        RunRun},

@@ -41,10 +41,23 @@ void ReadAdaptOptions(Args& args, AdaptSettings& settings) {
   if (const auto negatives = args.Value("--adapt-negatives"))
     settings.negatives = ParsePseudoNegatives(*negatives);
   if (args.Flag("--no-rollback")) settings.rollback = false;
+  if (const auto mode = args.Value("--adapt-mode")) settings.mode = ParseAdaptMode(*mode);
+  if (const auto views = args.Value("--adapt-label-views"))
+    settings.label_views = ParseLabelViews(*views);
+  if (const auto confirm = args.Value("--adapt-confirm"))
+    settings.confirm = ParseAdaptConfirm(*confirm);
+  settings.consolidate_steps = args.Int("--consolidate-steps", settings.consolidate_steps);
+  settings.consolidate_batch = args.Int("--consolidate-batch", settings.consolidate_batch);
+  settings.buffer_views = args.Int("--consolidate-buffer", settings.buffer_views);
   if (!(settings.learning_rate > 0) || settings.steps < 1 || settings.replay_samples < 0 ||
       settings.max_labels_per_view < 1) {
     Fail(ErrorKind::kInvalid, args.command(),
          "need --adapt-lr > 0, --adapt-steps >= 1, --adapt-replay >= 0, --adapt-labels >= 1");
+  }
+  if (settings.consolidate_steps < 0 || settings.consolidate_batch < 1 ||
+      settings.buffer_views < 1) {
+    Fail(ErrorKind::kInvalid, args.command(),
+         "need --consolidate-steps >= 0, --consolidate-batch >= 1, --consolidate-buffer >= 1");
   }
 }
 

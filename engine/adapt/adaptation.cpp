@@ -6,9 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "engine/adapt/embodied_labels.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/files.hpp"
 #include "engine/gnet/processing.hpp"
@@ -34,6 +36,49 @@ PseudoNegatives ParsePseudoNegatives(const std::string& text) {
        "expected everywhere or off-object, got '" + text + "'");
 }
 
+const char* ToString(AdaptMode mode) {
+  switch (mode) {
+    case AdaptMode::kPool:
+      return "pool";
+    case AdaptMode::kConsolidate:
+      return "consolidate";
+    case AdaptMode::kContinual:
+      return "continual";
+    case AdaptMode::kEpisodic:
+      return "episodic";
+  }
+  return "?";
+}
+
+AdaptMode ParseAdaptMode(const std::string& text) {
+  for (AdaptMode m :
+       {AdaptMode::kPool, AdaptMode::kConsolidate, AdaptMode::kContinual, AdaptMode::kEpisodic})
+    if (text == ToString(m)) return m;
+  Fail(ErrorKind::kInvalid, "adapt mode",
+       "expected pool, consolidate, continual or episodic, got '" + text + "'");
+}
+
+const char* ToString(LabelViews views) {
+  return views == LabelViews::kDecided ? "decided" : "explored";
+}
+
+LabelViews ParseLabelViews(const std::string& text) {
+  if (text == "decided") return LabelViews::kDecided;
+  if (text == "explored") return LabelViews::kExplored;
+  Fail(ErrorKind::kInvalid, "adapt label views",
+       "expected decided or explored, got '" + text + "'");
+}
+
+const char* ToString(AdaptConfirm confirm) {
+  return confirm == AdaptConfirm::kNone ? "none" : "lift";
+}
+
+AdaptConfirm ParseAdaptConfirm(const std::string& text) {
+  if (text == "none") return AdaptConfirm::kNone;
+  if (text == "lift") return AdaptConfirm::kLift;
+  Fail(ErrorKind::kInvalid, "adapt confirm", "expected none or lift, got '" + text + "'");
+}
+
 nlohmann::json ToJson(const AdaptSettings& s) {
   return {{"enabled", s.enabled},
           {"views", ToString(s.views)},
@@ -45,6 +90,12 @@ nlohmann::json ToJson(const AdaptSettings& s) {
           {"max_labels_per_view", s.max_labels_per_view},
           {"negatives", ToString(s.negatives)},
           {"source_guard_tolerance", s.source_guard_tolerance},
+          {"mode", ToString(s.mode)},
+          {"label_views", ToString(s.label_views)},
+          {"confirm", ToString(s.confirm)},
+          {"consolidate_steps", s.consolidate_steps},
+          {"consolidate_batch", s.consolidate_batch},
+          {"buffer_views", s.buffer_views},
           {"seed", s.seed}};
 }
 
@@ -66,6 +117,8 @@ nlohmann::json ToJson(const AdaptReport& r) {
           {"source_loss_before", finite(r.source_loss_before)},
           {"source_loss_after", finite(r.source_loss_after)},
           {"note", r.note},
+          {"projected_views", r.projected_views},
+          {"unconfirmed", r.unconfirmed},
           {"ms", r.ms}};
 }
 
@@ -100,6 +153,8 @@ std::vector<PseudoLabelView> CollectPseudoLabels(const std::vector<StepRecord>& 
     view.group = step.group;
     view.depth = step.frame.depth;
     view.rgb = step.frame.rgb;
+    view.intrinsics = step.frame.intrinsics;
+    view.pose = step.frame.pose;
     view.mask = step.mask;
     view.crop_origin = CentredCropOrigin(step.frame.depth.size());
     view.labels = AcceptedCandidates(step.decision, max_labels_per_view);
@@ -107,6 +162,91 @@ std::vector<PseudoLabelView> CollectPseudoLabels(const std::vector<StepRecord>& 
     if (views == AdaptViews::kSingle) break;  // the first visited view only
   }
   return out;
+}
+
+std::vector<PseudoLabelView> AdaptationViews(const std::vector<StepRecord>& steps,
+                                             const std::vector<CapturedView>& extra_views,
+                                             const AdaptSettings& settings,
+                                             AdaptationViewCounts* counts) {
+  AdaptationViewCounts unused;
+  if (!counts) counts = &unused;
+  *counts = {};
+  std::vector<PseudoLabelView> views =
+      CollectPseudoLabels(steps, settings.views, settings.max_labels_per_view);
+  if (settings.confirm == AdaptConfirm::kLift) {
+    // The view whose decision was executed: the last grasp-deciding view before the grasp step.
+    int executed_view = -1;
+    for (const StepRecord& step : steps) {
+      if (step.kind == StepKind::kView && step.decision.action == ViewAction::kGrasp)
+        executed_view = step.index;
+      if (step.kind == StepKind::kGrasp && step.outcome && step.outcome->attempted &&
+          !step.outcome->success) {
+        const size_t before = views.size();
+        views.erase(
+            std::remove_if(views.begin(), views.end(),
+                           [&](const PseudoLabelView& v) { return v.step_index == executed_view; }),
+            views.end());
+        if (views.size() < before) counts->unconfirmed = true;
+      }
+    }
+  }
+  if (settings.label_views != LabelViews::kExplored || settings.views != AdaptViews::kMulti ||
+      views.empty())
+    return views;
+  // Every captured view not already labelled, in capture order (the loop's steps, then t1 when it
+  // was captured apart and no step visited its viewpoint).
+  struct Target {
+    const Frame* frame;
+    const cv::Mat* mask;
+    int step_index, viewpoint, group;
+  };
+  std::vector<Target> targets;
+  const auto labelled = [&](int step_index) {
+    for (const auto& v : views)
+      if (v.step_index == step_index) return true;
+    return false;
+  };
+  std::vector<int> visited;
+  for (const StepRecord& step : steps) {
+    if (step.kind != StepKind::kView || step.frame.depth.empty()) continue;
+    visited.push_back(step.viewpoint);
+    if (!labelled(step.index))
+      targets.push_back({&step.frame, &step.mask, step.index, step.viewpoint, step.group});
+  }
+  for (const CapturedView& extra : extra_views) {
+    if (extra.frame.depth.empty() ||
+        std::find(visited.begin(), visited.end(), extra.viewpoint) != visited.end())
+      continue;
+    targets.push_back({&extra.frame, &extra.mask, -1, extra.viewpoint, -1});
+  }
+  std::map<int, const StepRecord*> by_index;
+  for (const StepRecord& step : steps) by_index[step.index] = &step;
+  const std::vector<PseudoLabelView> sources = views;
+  for (const Target& target : targets) {
+    PseudoLabelView view;
+    view.step_index = target.step_index;
+    view.viewpoint = target.viewpoint;
+    view.group = target.group;
+    view.depth = target.frame->depth;
+    view.rgb = target.frame->rgb;
+    view.intrinsics = target.frame->intrinsics;
+    view.pose = target.frame->pose;
+    view.mask = *target.mask;
+    view.crop_origin = CentredCropOrigin(target.frame->depth.size());
+    for (const PseudoLabelView& source : sources) {
+      const Frame& from = by_index.at(source.step_index)->frame;
+      for (const ImageGrasp& label : source.labels) {
+        if (static_cast<int>(view.labels.size()) >= settings.max_labels_per_view) break;
+        if (auto projected = ProjectLabel(label, from, *target.frame, *target.mask))
+          view.labels.push_back(*projected);
+      }
+    }
+    if (!view.labels.empty()) {
+      views.push_back(std::move(view));
+      ++counts->projected_views;
+    }
+  }
+  return views;
 }
 
 std::vector<TrainingSample> MakePseudoLabelSamples(const std::vector<PseudoLabelView>& views,
@@ -215,8 +355,10 @@ AdaptReport AdaptGnet(GraspNetwork& network, const std::vector<TrainingSample>& 
 
 AdaptReport AdaptOnEpisode(GraspNetwork& network, const std::vector<StepRecord>& steps,
                            const std::vector<TrainingSample>& replay, const AdaptSettings& settings,
-                           const Relabel& relabel) {
-  auto views = CollectPseudoLabels(steps, settings.views, settings.max_labels_per_view);
+                           const Relabel& relabel, const std::vector<CapturedView>& extra_views,
+                           std::vector<TrainingSample>* samples_out) {
+  AdaptationViewCounts counts;
+  auto views = AdaptationViews(steps, extra_views, settings, &counts);
   if (relabel) {
     relabel(views);
     views.erase(std::remove_if(views.begin(), views.end(),
@@ -227,6 +369,11 @@ AdaptReport AdaptOnEpisode(GraspNetwork& network, const std::vector<StepRecord>&
       MakePseudoLabelSamples(views, network.info().input_channels, settings.negatives);
   AdaptReport report = AdaptGnet(network, samples, replay, settings);
   for (const auto& v : views) report.labels += static_cast<int>(v.labels.size());
+  report.projected_views = counts.projected_views;
+  report.unconfirmed = counts.unconfirmed;
+  if (report.note == "no pseudo-labels" && counts.unconfirmed)
+    report.note = "the executed grasp did not lift (its labels were dropped)";
+  if (samples_out) *samples_out = samples;
   return report;
 }
 

@@ -36,6 +36,25 @@ namespace eta {
 
 enum class AdaptViews { kSingle, kMulti };
 enum class PseudoNegatives { kEverywhere, kOffObject };
+// Where the next object's adaptation starts (docs/method.md §7, "Where knowledge lives"):
+//   kPool         the GNet stored with the retrieved pool entry when retrieval matched, else the
+//                 consolidated base; the object's adapted GNet is stored with its own pool entry
+//   kConsolidate  the base, trained after every object on all pseudo-labelled views so far
+//   kContinual    the last adapted network (the first reading of the paper)
+//   kEpisodic     the source weights, every object (a lower reference)
+enum class AdaptMode { kPool, kConsolidate, kContinual, kEpisodic };
+// Which views carry labels: kDecided = the views whose decision was grasp (or the first view,
+// single-view); kExplored = also every other captured view of the object (t1 included) into
+// which an accepted grasp projects visibly (the embodied labels, docs/method.md §7).
+enum class LabelViews { kDecided, kExplored };
+// kLift: the labels of an executed grasp that did not lift are dropped.
+enum class AdaptConfirm { kNone, kLift };
+const char* ToString(AdaptMode mode);  // "pool" | "consolidate" | "continual" | "episodic"
+AdaptMode ParseAdaptMode(const std::string& text);
+const char* ToString(LabelViews views);  // "decided" | "explored"
+LabelViews ParseLabelViews(const std::string& text);
+const char* ToString(AdaptConfirm confirm);  // "none" | "lift"
+AdaptConfirm ParseAdaptConfirm(const std::string& text);
 const char* ToString(PseudoNegatives negatives);  // "everywhere" | "off-object"
 PseudoNegatives ParsePseudoNegatives(const std::string& text);
 const char* ToString(AdaptViews views);               // "single" | "multi"
@@ -54,16 +73,27 @@ struct AdaptSettings {
   int max_labels_per_view = 10;  // accepted candidates used per view, best S first
   PseudoNegatives negatives = PseudoNegatives::kOffObject;
   double source_guard_tolerance = 0.1;  // < 0: no forgetting guard
+  AdaptMode mode = AdaptMode::kContinual;
+  LabelViews label_views = LabelViews::kDecided;
+  AdaptConfirm confirm = AdaptConfirm::kNone;
+  // Consolidation of the base (kPool, kConsolidate): after each object, `consolidate_steps` Adam
+  // steps from the base on `consolidate_batch` views drawn from the last `buffer_views`
+  // pseudo-labelled views (+ replay_samples source samples), learning_rate and trainable as above.
+  int consolidate_steps = 10;
+  int consolidate_batch = 4;
+  int buffer_views = 64;
   uint64_t seed = 0;
 };
 
 nlohmann::json ToJson(const AdaptSettings& settings);
 
 struct PseudoLabelView {
-  int step_index = -1;
+  int step_index = -1;  // -1: a view captured outside the loop's steps (I_t1)
   int viewpoint = -1;
   int group = -1;
   cv::Mat depth, rgb;
+  Intrinsics intrinsics;           // of the camera that captured it
+  CameraPose pose;                 // camera -> world at capture time
   cv::Mat mask;                    // the object mask (full image; empty = unknown)
   cv::Point crop_origin;           // the detector's 300x300 window (centred)
   std::vector<ImageGrasp> labels;  // accepted candidates, full-image pixels, best S first
@@ -73,6 +103,23 @@ struct PseudoLabelView {
 std::vector<ImageGrasp> AcceptedCandidates(const ViewDecision& decision, int max_labels = 1 << 30);
 std::vector<PseudoLabelView> CollectPseudoLabels(const std::vector<StepRecord>& steps,
                                                  AdaptViews views, int max_labels_per_view = 10);
+// A view the robot captured of the object outside the loop's steps (I_t1 at Begin), with its mask.
+struct CapturedView {
+  Frame frame;
+  cv::Mat mask;
+  int viewpoint = 0;
+};
+// The views adaptation trains on, as `settings` say: CollectPseudoLabels (settings.views), minus
+// the labels of a grasp that did not lift (confirm = lift), plus the embodied projections into
+// the other captured views (label_views = explored, multi-view; engine/adapt/embodied_labels.hpp).
+struct AdaptationViewCounts {
+  int projected_views = 0;   // views labelled by projection only
+  bool unconfirmed = false;  // a view's labels were dropped: its grasp did not lift
+};
+std::vector<PseudoLabelView> AdaptationViews(const std::vector<StepRecord>& steps,
+                                             const std::vector<CapturedView>& extra_views,
+                                             const AdaptSettings& settings,
+                                             AdaptationViewCounts* counts = nullptr);
 std::vector<TrainingSample> MakePseudoLabelSamples(
     const std::vector<PseudoLabelView>& views, int channels,
     PseudoNegatives negatives = PseudoNegatives::kOffObject);
@@ -86,7 +133,9 @@ struct AdaptReport {
   bool rolled_back = false;
   // The forgetting guard's loss on its source samples before / after (0 when not run).
   double source_loss_before = 0.0, source_loss_after = 0.0;
-  std::string note;  // why nothing happened or why it rolled back
+  std::string note;          // why nothing happened or why it rolled back
+  int projected_views = 0;   // views labelled by projecting accepted grasps (label_views explored)
+  bool unconfirmed = false;  // labels dropped: the executed grasp did not lift (confirm lift)
   double ms = 0.0;
 };
 
@@ -105,7 +154,9 @@ AdaptReport AdaptGnet(GraspNetwork& network, const std::vector<TrainingSample>& 
 using Relabel = std::function<void(std::vector<PseudoLabelView>& views)>;
 AdaptReport AdaptOnEpisode(GraspNetwork& network, const std::vector<StepRecord>& steps,
                            const std::vector<TrainingSample>& replay, const AdaptSettings& settings,
-                           const Relabel& relabel = {});
+                           const Relabel& relabel = {},
+                           const std::vector<CapturedView>& extra_views = {},
+                           std::vector<TrainingSample>* samples_out = nullptr);
 // L_act as the paper reports it: the loss the kept weights have on the pseudo-labels.
 inline double KeptLoss(const AdaptReport& report) {
   if (!report.attempted) return 0.0;

@@ -177,7 +177,9 @@ nlohmann::json ToJson(const ObjectOutcome& o) {
           {"adapt_rolled_back", o.adapt_rolled_back},
           {"pseudo_labels", o.pseudo_labels},
           {"pseudo_labels_correct", o.pseudo_labels_correct},
-          {"adapt_ms", o.adapt_ms}};
+          {"adapt_ms", o.adapt_ms},
+          {"start_network", o.start_network},
+          {"correct_end", o.correct_end}};
 }
 
 ObjectOutcome ObjectOutcomeFromJson(const nlohmann::json& json, const std::string& context) {
@@ -207,6 +209,8 @@ ObjectOutcome ObjectOutcomeFromJson(const nlohmann::json& json, const std::strin
   o.pseudo_labels = FieldOr<int>(json, "pseudo_labels", 0, context);
   o.pseudo_labels_correct = FieldOr<int>(json, "pseudo_labels_correct", 0, context);
   o.adapt_ms = FieldOr<double>(json, "adapt_ms", 0.0, context);
+  o.start_network = FieldOr<std::string>(json, "start_network", "", context);
+  o.correct_end = FieldOr<int>(json, "correct_end", -1, context);
   if (o.eval_views < 0 || o.correct < 0 || o.correct > o.eval_views ||
       o.correct_before > o.eval_views) {
     Fail(ErrorKind::kParse, context, "need 0 <= correct, correct_before <= eval_views");
@@ -224,9 +228,12 @@ double Fraction(const std::vector<ObjectOutcome>& objects, Value value) {
   return sum / static_cast<double>(objects.size());
 }
 
-double ViewAccuracy(const std::vector<ObjectOutcome>& objects, bool before, int first = 0) {
+// `first`: skip that many objects; `visit` > 0: only the objects of that visit.
+double ViewAccuracy(const std::vector<ObjectOutcome>& objects, bool before, int first = 0,
+                    int visit = 0) {
   int views = 0, correct = 0;
   for (size_t i = static_cast<size_t>(first); i < objects.size(); ++i) {
+    if (visit > 0 && objects[i].visit != visit) continue;
     views += objects[i].eval_views;
     correct += before ? objects[i].correct_before : objects[i].correct;
   }
@@ -237,7 +244,21 @@ double ViewAccuracy(const std::vector<ObjectOutcome>& objects, bool before, int 
 
 double UnitResult::accuracy() const { return ViewAccuracy(objects, false); }
 double UnitResult::accuracy_before() const { return ViewAccuracy(objects, true); }
-double UnitResult::transfer() const { return ViewAccuracy(objects, true, 1); }
+double UnitResult::transfer() const { return ViewAccuracy(objects, true, 1, 1); }
+
+double UnitResult::accuracy_before_at_visit(int visit) const {
+  return ViewAccuracy(objects, true, 0, visit);
+}
+
+double UnitResult::end_accuracy() const {
+  int views = 0, correct = 0;
+  for (const auto& o : objects) {
+    if (o.visit != 1 || o.correct_end < 0) continue;
+    views += std::min(1, o.eval_views);
+    correct += o.correct_end;
+  }
+  return views == 0 ? -1.0 : static_cast<double>(correct) / views;
+}
 
 double UnitResult::success() const {
   return Fraction(objects, [](const ObjectOutcome& o) { return o.success ? 1.0 : 0.0; });
@@ -439,6 +460,14 @@ std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
     row.adapt_ms_mean = mean_of([](const UnitResult& u) { return u.mean_adapt_ms(); });
     row.first_visit_accuracy = mean_of([](const UnitResult& u) { return u.accuracy_at_visit(1); });
     row.second_visit_accuracy = mean_of([](const UnitResult& u) { return u.accuracy_at_visit(2); });
+    row.second_visit_before =
+        mean_of([](const UnitResult& u) { return u.accuracy_before_at_visit(2); });
+    {
+      std::vector<double> end;
+      for (const UnitResult* m : members)
+        if (m->end_accuracy() >= 0) end.push_back(m->end_accuracy());
+      if (!end.empty()) row.end_mean = Mean(end);
+    }
     if (!source_before.empty()) row.source_before_mean = Mean(source_before);
     if (!source_after.empty()) row.source_after_mean = Mean(source_after);
     std::map<std::string, std::vector<double>> object_correct, object_ee;
@@ -650,25 +679,30 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
           Percent(r.executed_correct_mean) + " | " +
           MeanStd(r.success_mean, r.success_std, r.seeds, true) + " |\n";
   }
-  // Adaptation sweep (validation objects): own views right after adapting, the next objects
-  // before theirs (transfer), forgetting on the source split, how often the top-1 moved.
+  // Adaptation sweep (validation objects, every object met twice): the first visit's own t1 right
+  // after adapting, the next objects' t1 before theirs (transfer), the second visit at a new
+  // placement before and after its adaptation, the end-of-run network on the first visits' t1
+  // (forgetting), forgetting on the source split, how often the top-1 moved and updates were kept.
   header = false;
   for (const auto& r : rows) {
     if (r.kind != ExperimentKind::kAdaptation) continue;
     if (!header) {
       md += std::string(md.empty() ? "" : "\n") +
-            "| setting | method | configuration | own views after adapting | next objects | top-1 "
-            "changed | adapted | source split before → after | ms per object |\n"
-            "|---|---|---|---|---|---|---|---|---|\n";
+            "| setting | method | configuration | own t1 after adapting | next objects | second "
+            "visit before → after | end of run on first visits | top-1 changed | updates kept | "
+            "source split before → after | ms per object |\n"
+            "|---|---|---|---|---|---|---|---|---|---|---|\n";
       header = true;
     }
     const std::string source = r.source_after_mean < 0 ? std::string("—")
                                                        : Percent(r.source_before_mean) + " → " +
                                                              Percent(r.source_after_mean);
     md += std::string("| ") + ToString(r.setting) + " | " + Label(r.method) + " | " + r.value +
-          " | " + MeanStd(r.accuracy_mean, r.accuracy_std, r.seeds, true) + " | " +
-          Percent(r.transfer_mean) + " | " + Percent(r.changed_mean) + " | " +
-          Percent(r.adapted_mean) + " | " + source + " | " + Fixed(r.adapt_ms_mean, 0) + " |\n";
+          " | " + Percent(r.first_visit_accuracy) + " | " + Percent(r.transfer_mean) + " | " +
+          Percent(r.second_visit_before) + " → " + Percent(r.second_visit_accuracy) + " | " +
+          (r.end_mean < 0 ? std::string("—") : Percent(r.end_mean)) + " | " +
+          Percent(r.changed_mean) + " | " + Percent(r.adapted_mean) + " | " + source + " | " +
+          Fixed(r.adapt_ms_mean, 0) + " |\n";
   }
   // Strategy ablation: all objects, and the paper's four (accuracy / EE), when in the run.
   header = false;

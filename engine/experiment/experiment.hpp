@@ -78,7 +78,11 @@ struct ObjectOutcome {
   double adapt_loss_before = 0.0, adapt_loss_after = 0.0;
   bool adapt_rolled_back = false;
   int pseudo_labels = 0, pseudo_labels_correct = 0;
-  double adapt_ms = 0.0;  // reported in the adaptation sweep only, never in the CSV
+  double adapt_ms = 0.0;      // reported in the adaptation sweep only, never in the CSV
+  std::string start_network;  // ETA: the network the object started from (NetworkStart)
+  // ETA: the network the next object would start from at the end of the run, on this object's
+  // t1 view (forgetting; the adaptation sweep); -1 when not measured.
+  int correct_end = -1;
 };
 
 nlohmann::json ToJson(const ObjectOutcome& outcome);
@@ -107,6 +111,9 @@ struct UnitResult {
   double mean_adapt_ms() const;
   // Accuracy over the objects with `visit` == v (revisit ablation).
   double accuracy_at_visit(int visit) const;
+  double accuracy_before_at_visit(int visit) const;
+  // First visits only: the end-of-run network on their t1 views (-1 when not measured).
+  double end_accuracy() const;
 };
 
 nlohmann::json ToJson(const UnitResult& result);
@@ -136,6 +143,8 @@ struct SummaryRow {
   double precision_mean = 0, adapt_ms_mean = 0;
   double source_before_mean = -1, source_after_mean = -1;
   double first_visit_accuracy = 0, second_visit_accuracy = 0;  // revisit only
+  double second_visit_before = 0;  // the second visit's start network, before its adaptation
+  double end_mean = -1;            // end-of-run network on the first visits' t1 views
   // Executed grasps over every seed, by how they ended (docs/method.md §1, "Why grasps fail"), and
   // the share of those with a correct rectangle that lifted the object (-1: none had one).
   std::map<GraspResult, int> grasp_results;

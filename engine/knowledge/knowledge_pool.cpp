@@ -1,12 +1,13 @@
 #include "engine/knowledge/knowledge_pool.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
 #include "engine/core/error.hpp"
-#include "engine/core/limits.hpp"
 #include "engine/core/files.hpp"
+#include "engine/core/limits.hpp"
 
 namespace eta {
 namespace {
@@ -64,6 +65,9 @@ class Reader {
     pos_ += n * sizeof(float);
   }
   size_t pos() const { return pos_; }
+  [[noreturn]] void Corrupt(const std::string& what) const {
+    Fail(ErrorKind::kParse, where_, what + " (corrupt file)");
+  }
   void Need(size_t n, const std::string& what) const {
     if (bytes_.size() - pos_ < n) {
       Fail(ErrorKind::kParse, where_,
@@ -77,6 +81,38 @@ class Reader {
   std::string where_;
   size_t pos_ = 0;
 };
+
+// One entry's stored GNet (version >= 2); null when the entry has none.
+std::shared_ptr<const StateDict> ReadGnet(Reader& r, const std::string& e) {
+  constexpr uint32_t kMaxTensors = 4096, kMaxRank = 8;
+  constexpr int64_t kMaxValues = int64_t{1} << 28;
+  const uint32_t tensors = r.Get<uint32_t>(e + " gnet tensor count");
+  if (tensors == 0) return nullptr;
+  if (tensors > kMaxTensors) r.Corrupt(e + " gnet tensor count " + std::to_string(tensors));
+  auto state = std::make_shared<StateDict>();
+  state->tensors.resize(tensors);
+  for (uint32_t i = 0; i < tensors; ++i) {
+    NamedTensor& t = state->tensors[i];
+    const std::string what = e + " gnet tensor " + std::to_string(i);
+    t.name = r.GetString(what + " name");
+    const uint32_t rank = r.Get<uint32_t>(what + " rank");
+    if (rank > kMaxRank) r.Corrupt(what + " rank " + std::to_string(rank));
+    int64_t numel = 1;
+    for (uint32_t d = 0; d < rank; ++d) {
+      const int64_t size = r.Get<int64_t>(what + " shape");
+      if (size < 0 || size > kMaxValues || numel * std::max<int64_t>(size, 1) > kMaxValues)
+        r.Corrupt(what + " shape " + std::to_string(size));
+      t.shape.push_back(size);
+      numel *= size;
+    }
+    t.values.resize(static_cast<size_t>(numel));
+    r.Floats(t.values.data(), t.values.size(), what + " values");
+    for (float v : t.values) {
+      if (!std::isfinite(v)) r.Corrupt(what + " (" + t.name + ") holds NaN/inf");
+    }
+  }
+  return state;
+}
 
 }  // namespace
 
@@ -96,6 +132,7 @@ void KnowledgePool::Reserve(size_t count) {
   objects_.reserve(count);
   categories_.reserve(count);
   provenance_.reserve(count);
+  gnets_.reserve(count);
 }
 
 void KnowledgePool::Add(KnowledgeEntry entry) {
@@ -120,6 +157,38 @@ void KnowledgePool::Add(KnowledgeEntry entry) {
   objects_.push_back(std::move(entry.object));
   categories_.push_back(std::move(entry.category));
   provenance_.push_back(std::move(entry.provenance));
+  gnets_.push_back(std::move(entry.gnet));
+}
+
+size_t KnowledgePool::entries_with_gnet() const {
+  size_t n = 0;
+  for (const auto& g : gnets_) n += g ? 1 : 0;
+  return n;
+}
+
+void KnowledgePool::CheckGnetsFit(const StateDict& network, std::string_view what) const {
+  for (size_t k = 0; k < size(); ++k) {
+    if (!gnets_[k]) continue;
+    const std::string entry =
+        "knowledge pool entry " + std::to_string(k) + " ('" + objects_[k] + "')";
+    const StateDict& stored = *gnets_[k];
+    if (stored.tensors.size() != network.tensors.size()) {
+      Fail(ErrorKind::kInvalid, entry,
+           "its stored GNet has " + std::to_string(stored.tensors.size()) + " parameters, " +
+               std::string(what) + " has " + std::to_string(network.tensors.size()) +
+               " (another architecture)");
+    }
+    for (size_t i = 0; i < stored.tensors.size(); ++i) {
+      const NamedTensor& a = stored.tensors[i];
+      const NamedTensor& b = network.tensors[i];
+      if (a.name != b.name || a.shape != b.shape) {
+        Fail(ErrorKind::kInvalid, entry,
+             "its stored GNet's parameter " + a.name + " " + a.ShapeString() + " does not fit " +
+                 std::string(what) + "'s " + b.name + " " + b.ShapeString() +
+                 " (another architecture or input channels)");
+      }
+    }
+  }
 }
 
 KnowledgeEntry KnowledgePool::entry(size_t index) const {
@@ -129,6 +198,7 @@ KnowledgeEntry KnowledgePool::entry(size_t index) const {
   e.object = objects_[index];
   e.category = categories_[index];
   e.provenance = provenance_[index];
+  e.gnet = gnets_[index];
   return e;
 }
 
@@ -208,6 +278,15 @@ std::string KnowledgePool::Serialize() const {
     PutString(out, categories_[k]);
     PutString(out, provenance_[k]);
     out.append(reinterpret_cast<const char*>(embedding(k)), sizeof(float) * dim_);
+    const StateDict* gnet = gnets_[k].get();
+    Put<uint32_t>(out, gnet ? static_cast<uint32_t>(gnet->tensors.size()) : 0u);
+    if (!gnet) continue;
+    for (const NamedTensor& t : gnet->tensors) {
+      PutString(out, t.name);
+      Put<uint32_t>(out, static_cast<uint32_t>(t.shape.size()));
+      for (int64_t d : t.shape) Put<int64_t>(out, d);
+      out.append(reinterpret_cast<const char*>(t.values.data()), sizeof(float) * t.values.size());
+    }
   }
   Put<uint64_t>(out, Fnv1a(out));
   return out;
@@ -258,6 +337,7 @@ KnowledgePool KnowledgePool::Deserialize(std::string_view bytes, std::string_vie
     entry.provenance = r.GetString(e + " provenance");
     entry.embedding.resize(dim);
     r.Floats(entry.embedding.data(), dim, e + " embedding");
+    if (version >= 2) entry.gnet = ReadGnet(r, e);
     try {
       pool.Add(std::move(entry));
     } catch (const Error& error) {
@@ -272,6 +352,11 @@ KnowledgePool KnowledgePool::Deserialize(std::string_view bytes, std::string_vie
   }
   if (stored != Fnv1a(bytes.substr(0, body))) {
     Fail(ErrorKind::kParse, where, "checksum mismatch: the file is corrupt");
+  }
+  if (version < 2 && count > 0) {
+    pool.load_note_ = where + ": knowledge pool version " + std::to_string(version) +
+                      " stores no adapted GNet; its " + std::to_string(count) +
+                      " entries start their objects from the base network";
   }
   return pool;
 }

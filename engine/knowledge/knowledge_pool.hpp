@@ -12,19 +12,28 @@
 // does. The result is therefore the double-precision brute-force top-1, bit for bit, including at
 // the threshold edge. Torch-free.
 //
+// An entry may also carry the GNet adapted on its object (docs/method.md §7, "Where knowledge
+// lives"): the `pool` adaptation mode starts a recognised object from it.
+//
 // Pool file (little-endian), written atomically:
-//   "ETAKPOOL" | u32 version (1) | u32 dim | u64 count | f64 novelty_threshold
-//   count x { i32 best_group | str object | str category | str provenance | dim x f32 }
+//   "ETAKPOOL" | u32 version (2) | u32 dim | u64 count | f64 novelty_threshold
+//   count x { i32 best_group | str object | str category | str provenance | dim x f32 |
+//             u32 tensors (0 = no GNet) | tensors x { str name | u32 rank | rank x i64 |
+//             numel x f32 } }
 //   u64 FNV-1a 64 of every preceding byte        (str = u32 length + UTF-8 bytes, <= 4096)
+// Version 1 (no tensors field) still loads: its entries carry no GNet, and load_note() says so.
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "engine/gnet/state_dict.hpp"
+
 namespace eta {
 
-inline constexpr int kKnowledgePoolVersion = 1;
+inline constexpr int kKnowledgePoolVersion = 2;
 inline constexpr double kDefaultNoveltyThreshold = 0.95;
 
 struct KnowledgeEntry {
@@ -33,6 +42,8 @@ struct KnowledgeEntry {
   std::string object;
   std::string category;
   std::string provenance;  // e.g. "run seed 3, object 5 (target domain)"
+  // The GNet adapted on this object (null: none stored). Shared: entries are copied cheaply.
+  std::shared_ptr<const StateDict> gnet;
 };
 
 struct Retrieval {
@@ -62,6 +73,13 @@ class KnowledgePool {
   int best_group(size_t index) const { return groups_[index]; }
   const std::string& object(size_t index) const { return objects_[index]; }
   const std::string& category(size_t index) const { return categories_[index]; }
+  const std::shared_ptr<const StateDict>& gnet(size_t index) const { return gnets_[index]; }
+  size_t entries_with_gnet() const;
+  // Error(kInvalid) naming the first entry whose stored GNet does not have exactly the parameters
+  // (names and shapes) of `network` (another architecture or input channels); `what` names it.
+  void CheckGnetsFit(const StateDict& network, std::string_view what) const;
+  // Why an older file loaded with less than this build stores (empty when nothing to say).
+  const std::string& load_note() const { return load_note_; }
 
   std::string Serialize() const;
   // `where` names the source in errors: bad magic / truncation / checksum / bad values -> kParse,
@@ -78,6 +96,8 @@ class KnowledgePool {
   std::vector<float> inv_norms_;  // 1 / |v_k| for the float pass
   std::vector<int> groups_;
   std::vector<std::string> objects_, categories_, provenance_;
+  std::vector<std::shared_ptr<const StateDict>> gnets_;
+  std::string load_note_;
 };
 
 }  // namespace eta

@@ -20,11 +20,16 @@ EpisodeSettings ForRobot(EpisodeSettings settings, const Robot& robot) {
 
 }  // namespace
 
-cv::Mat CaptureFirstView(Robot& robot, const std::vector<Viewpoint>& viewpoints) {
-  for (const auto& viewpoint : viewpoints) {
-    if (robot.MoveCameraTo(viewpoint.pose).ok) return robot.camera().Capture().rgb;
+std::optional<CapturedView> CaptureFirstFrame(Robot& robot,
+                                              const std::vector<Viewpoint>& viewpoints) {
+  for (size_t i = 0; i < viewpoints.size(); ++i) {
+    if (!robot.MoveCameraTo(viewpoints[i].pose).ok) continue;
+    CapturedView view;
+    view.frame = robot.camera().Capture();
+    view.viewpoint = static_cast<int>(i);
+    return view;
   }
-  return {};
+  return std::nullopt;
 }
 
 Episode::Episode(Robot& robot, GraspDetector& detector, Segmenter& segmenter,
@@ -32,6 +37,7 @@ Episode::Episode(Robot& robot, GraspDetector& detector, Segmenter& segmenter,
                  EpisodeSettings settings, EpisodeHooks hooks)
     : robot_(robot),
       detector_(detector),
+      segmenter_(segmenter),
       knowledge_(knowledge),
       settings_(ForRobot(std::move(settings), robot)),
       hooks_(std::move(hooks)),
@@ -48,25 +54,40 @@ void Episode::Begin(const EpisodeObject& object) {
   object_ = object;
   steps_.clear();
   embedding_.clear();
+  extra_views_.clear();
   result_ = EpisodeResult{};
   LoopSettings loop = settings_.loop;
   loop.seed = object.seed;
   loop_.set_settings(loop);
   int start_group = object.knowledge_group;
-  if (knowledge_) {
-    // I_t1 -> f_I -> top entry -> OPNet's start group (docs/method.md §3); the strategy decides
-    // whether the start group steers the visiting order, the retrieval itself always runs.
+  const bool explored_labels = settings_.adapt.label_views == LabelViews::kExplored &&
+                               settings_.adapt.views == AdaptViews::kMulti;
+  if (knowledge_ || explored_labels) {
+    // I_t1: the encoder's input, and a view the embodied labels may project into.
     const auto t0 = Clock::now();
-    const cv::Mat first_rgb =
-        CaptureFirstView(robot_, MakeViewpoints(loop.viewpoints, object.target));
+    auto first = CaptureFirstFrame(robot_, MakeViewpoints(loop.viewpoints, object.target));
     result_.timings.first_view_ms = MsSince(t0);
-    if (!first_rgb.empty()) {
-      result_.retrieval = knowledge_->Retrieve(first_rgb, embedding_);
+    if (first && knowledge_ && !first->frame.rgb.empty()) {
+      // f_I -> top entry -> OPNet's start group (docs/method.md §3); the strategy decides whether
+      // the start group steers the visiting order, the retrieval itself always runs.
+      result_.retrieval = knowledge_->Retrieve(first->frame.rgb, embedding_);
       result_.timings.encode_ms = result_.retrieval.encode_ms;
       result_.timings.retrieve_ms = result_.retrieval.retrieve_ms;
     }
+    if (first && explored_labels && !first->frame.depth.empty()) {
+      first->mask = segmenter_.Segment(first->frame);
+      extra_views_.push_back(std::move(*first));
+    }
     robot_.Home();
-    start_group = result_.retrieval.predicted_group;
+    if (knowledge_) start_group = result_.retrieval.predicted_group;
+  }
+  if (memory_) {
+    // The network this object explores with and adapts from (docs/method.md §7).
+    const StateDict* matched = nullptr;
+    const RetrievalResult& r = result_.retrieval;
+    if (knowledge_ && r.matched && r.entry >= 0)
+      matched = knowledge_->pool().gnet(static_cast<size_t>(r.entry)).get();
+    result_.start = memory_->Start(detector_.network(), matched, r.entry, r.entry_object);
   }
   loop_.BeginObject(object.name, object.category, object.target, start_group);
 }
@@ -83,7 +104,7 @@ AdaptReport Episode::Adapt(const std::vector<TrainingSample>& replay) {
   AdaptSettings adapt = settings_.adapt;
   adapt.enabled = true;
   adapt.seed = object_.seed;
-  return AdaptOnEpisode(detector_.network(), steps_, replay, adapt, hooks_.relabel);
+  return AdaptOnEpisode(detector_.network(), steps_, replay, adapt, hooks_.relabel, extra_views_);
 }
 
 EpisodeResult Episode::Finish(const std::vector<TrainingSample>& replay) {
@@ -92,8 +113,12 @@ EpisodeResult Episode::Finish(const std::vector<TrainingSample>& replay) {
   if (hooks_.before_adapt) hooks_.before_adapt(steps_);
 
   // Test-time adaptation of GNet on the episode's pseudo-labels (docs/method.md §7).
+  std::vector<TrainingSample> samples;
   if (settings_.adapt.enabled) {
-    result_.adapt = Adapt(replay);
+    AdaptSettings adapt = settings_.adapt;
+    adapt.seed = object_.seed;
+    result_.adapt = AdaptOnEpisode(detector_.network(), steps_, replay, adapt, hooks_.relabel,
+                                   extra_views_, &samples);
     result_.l_act = KeptLoss(result_.adapt);
     result_.timings.adapt_ms = result_.adapt.ms;
   } else {
@@ -111,9 +136,16 @@ EpisodeResult Episode::Finish(const std::vector<TrainingSample>& replay) {
     entry.object = object_.name;
     entry.category = object_.category;
     entry.provenance = object_.provenance;
+    if (memory_ && settings_.adapt.mode == AdaptMode::kPool)
+      entry.gnet = std::make_shared<const StateDict>(detector_.network().ExportStateDict());
     result_.l_know = knowledge_->Learn(std::move(entry));
     result_.pool_added = true;
     result_.timings.knowledge_ms = MsSince(t0);
+  }
+  // The object's samples join the memory; the base is consolidated on all of them so far.
+  if (memory_) {
+    result_.consolidation = memory_->Remember(samples, replay, object_.seed);
+    result_.timings.adapt_ms += result_.consolidation.ms;
   }
   return result_;
 }

@@ -17,10 +17,12 @@
 #include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/adapt/adaptation.hpp"
+#include "engine/adapt/network_memory.hpp"
 #include "engine/assess/reachability.hpp"
 #include "engine/gnet/detector.hpp"
 #include "engine/knowledge/knowledge_module.hpp"
@@ -30,8 +32,10 @@
 
 namespace eta {
 
-// The RGB image of the first reachable viewpoint (I_t1, the encoder's input); empty when none is.
-cv::Mat CaptureFirstView(Robot& robot, const std::vector<Viewpoint>& viewpoints);
+// I_t1: the first reachable viewpoint (the encoder's input, a view embodied labels project into).
+// The whole first reachable view (frame and viewpoint index; no mask); empty when none is.
+std::optional<CapturedView> CaptureFirstFrame(Robot& robot,
+                                              const std::vector<Viewpoint>& viewpoints);
 
 struct EpisodeSettings {
   LoopSettings loop;    // the caller picks the strategy (KR to let the retrieval steer the start)
@@ -54,7 +58,9 @@ struct EpisodeTimings {
 struct EpisodeResult {
   EpisodeSummary summary;  // steps (views_visited), ee(), decided_grasp, grasp_success ...
   RetrievalResult retrieval;
+  NetworkStart start;  // the network the object explored with and adapted from
   AdaptReport adapt;
+  ConsolidationReport consolidation;
   bool pool_added = false;
   double l_know = 0.0;  // OPNet's cross-entropy after its update (0 when not trained)
   double l_act = 0.0;   // GNet's Smooth L1 on the pseudo-labels after the update (0 when none)
@@ -97,11 +103,19 @@ class Episode {
   const EpisodeSettings& settings() const { return settings_; }
   // Changes take effect at the next Step (the strategy and viewpoints at the next Begin).
   void set_settings(const EpisodeSettings& settings);
+  // Where adaptation keeps its knowledge (null: the network simply carries over, as continual).
+  // Must outlive the episode; Begin loads the object's start network through it, Finish hands it
+  // the object's samples.
+  void set_memory(AdaptationMemory* memory) { memory_ = memory; }
+  const NetworkStart& start() const { return result_.start; }
 
  private:
   Robot& robot_;
   GraspDetector& detector_;
+  Segmenter& segmenter_;
   KnowledgeModule* knowledge_;
+  AdaptationMemory* memory_ = nullptr;
+  std::vector<CapturedView> extra_views_;  // I_t1 when it was captured at Begin
   EpisodeSettings settings_;
   EpisodeHooks hooks_;
   ExplorationLoop loop_;

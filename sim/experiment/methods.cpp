@@ -320,23 +320,67 @@ AdaptSettings ParseAdaptConfiguration(const std::string& text, const AdaptSettin
     if (slash == std::string::npos) break;
     start = slash + 1;
   }
-  if (fields.size() != 7) {
+  adapt.enabled = true;
+  if (text.find('=') != std::string::npos) {
+    // Keyed: only the named settings change, e.g. "mode=pool/trainable=decoder/steps=30".
+    for (const std::string& field : fields) {
+      const size_t eq = field.find('=');
+      if (eq == std::string::npos)
+        Fail(ErrorKind::kInvalid, "adaptation configuration '" + text + "'",
+             "field '" + field + "' is not key=value");
+      const std::string key = field.substr(0, eq), value = field.substr(eq + 1);
+      if (key == "mode")
+        adapt.mode = ParseAdaptMode(value);
+      else if (key == "trainable")
+        adapt.trainable = ParseTrainableSet(value);
+      else if (key == "lr")
+        adapt.learning_rate = ParseNumber(value, key, text);
+      else if (key == "steps")
+        adapt.steps = static_cast<int>(ParseNumber(value, key, text));
+      else if (key == "replay")
+        adapt.replay_samples = static_cast<int>(ParseNumber(value, key, text));
+      else if (key == "labels")
+        adapt.max_labels_per_view = static_cast<int>(ParseNumber(value, key, text));
+      else if (key == "guard")
+        adapt.source_guard_tolerance = ParseNumber(value, key, text);
+      else if (key == "negatives")
+        adapt.negatives = ParsePseudoNegatives(value);
+      else if (key == "label-views")
+        adapt.label_views = ParseLabelViews(value);
+      else if (key == "confirm")
+        adapt.confirm = ParseAdaptConfirm(value);
+      else if (key == "csteps")
+        adapt.consolidate_steps = static_cast<int>(ParseNumber(value, key, text));
+      else if (key == "cbatch")
+        adapt.consolidate_batch = static_cast<int>(ParseNumber(value, key, text));
+      else if (key == "buffer")
+        adapt.buffer_views = static_cast<int>(ParseNumber(value, key, text));
+      else
+        Fail(ErrorKind::kInvalid, "adaptation configuration '" + text + "'",
+             "unknown key '" + key +
+                 "' (mode, trainable, lr, steps, replay, labels, guard, negatives, label-views, "
+                 "confirm, csteps, cbatch, buffer)");
+    }
+  } else if (fields.size() == 7) {
+    adapt.trainable = ParseTrainableSet(fields[0]);
+    adapt.learning_rate = ParseNumber(fields[1], "learning rate", text);
+    adapt.steps = static_cast<int>(ParseNumber(fields[2], "steps", text));
+    adapt.replay_samples = static_cast<int>(ParseNumber(fields[3], "replay", text));
+    adapt.max_labels_per_view = static_cast<int>(ParseNumber(fields[4], "labels", text));
+    adapt.source_guard_tolerance = ParseNumber(fields[5], "guard", text);
+    adapt.negatives = ParsePseudoNegatives(fields[6]);
+  } else {
     Fail(ErrorKind::kInvalid, "adaptation configuration '" + text + "'",
-         "expected none or trainable/lr/steps/replay/labels/guard/negatives (7 fields), got " +
+         "expected none, key=value/... or trainable/lr/steps/replay/labels/guard/negatives (7 "
+         "fields), got " +
              std::to_string(fields.size()));
   }
-  adapt.enabled = true;
-  adapt.trainable = ParseTrainableSet(fields[0]);
-  adapt.learning_rate = ParseNumber(fields[1], "learning rate", text);
-  adapt.steps = static_cast<int>(ParseNumber(fields[2], "steps", text));
-  adapt.replay_samples = static_cast<int>(ParseNumber(fields[3], "replay", text));
-  adapt.max_labels_per_view = static_cast<int>(ParseNumber(fields[4], "labels", text));
-  adapt.source_guard_tolerance = ParseNumber(fields[5], "guard", text);
-  adapt.negatives = ParsePseudoNegatives(fields[6]);
   if (!(adapt.learning_rate > 0) || adapt.steps < 1 || adapt.replay_samples < 0 ||
-      adapt.max_labels_per_view < 1) {
-    Fail(ErrorKind::kInvalid, "adaptation configuration '" + text + "'",
-         "need lr > 0, steps >= 1, replay >= 0, labels >= 1");
+      adapt.max_labels_per_view < 1 || adapt.consolidate_steps < 0 || adapt.consolidate_batch < 1 ||
+      adapt.buffer_views < 1) {
+    Fail(
+        ErrorKind::kInvalid, "adaptation configuration '" + text + "'",
+        "need lr > 0, steps >= 1, replay >= 0, labels >= 1, csteps >= 0, cbatch >= 1, buffer >= 1");
   }
   return adapt;
 }
@@ -402,12 +446,17 @@ UnitResult EtaOutcomes(const BenchEnvironment& env, DomainSetting setting, uint6
     o.adapt_rolled_back = r.adapt.rolled_back;
     o.pseudo_labels = r.pseudo_labels;
     o.pseudo_labels_correct = r.pseudo_labels_correct;
-    o.adapt_ms = r.adapt.ms;
+    o.adapt_ms = r.adapt.ms + r.consolidation.ms;
+    o.start_network = r.start.Describe();
     result.objects.push_back(o);
     bar.Update(static_cast<int>(result.objects.size()), r.object);
   });
-  if (run.measure_forgetting)
+  if (run.measure_forgetting) {
+    const std::vector<NetworkScore> end = runner.ScoreEarlierObjects();
+    for (size_t i = 0; i < end.size() && i < result.objects.size(); ++i)
+      result.objects[i].correct_end = end[i].views > 0 && end[i].view_correct.front() ? 1 : 0;
     result.source_accuracy_after = SourceSplitAccuracy(runner.detector(), *source);
+  }
   return result;
 }
 
@@ -437,7 +486,7 @@ UnitResult RunUnit(const BenchEnvironment& env, const BenchUnit& unit, int numbe
     case Method::kEtaMulti:
     case Method::kEtaOracle: {
       std::vector<std::string> sequence = objects;
-      if (unit.kind == ExperimentKind::kRevisit) {
+      if (unit.kind == ExperimentKind::kRevisit || unit.kind == ExperimentKind::kAdaptation) {
         sequence.insert(sequence.end(), objects.begin(), objects.end());
       }
       EtaRun run;

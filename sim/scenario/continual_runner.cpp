@@ -90,7 +90,9 @@ nlohmann::json ToJson(const ObjectEpisode& r) {
           {"best_group", r.summary.best_group},
           {"grasp_score", Finite(r.summary.grasp_score)},
           {"retrieval", retrieval},
+          {"start_network", ToJson(r.start)},
           {"adapt", ToJson(r.adapt)},
+          {"consolidation", ToJson(r.consolidation)},
           {"pool_added", r.pool_added},
           {"l_act", Finite(r.l_act)},
           {"l_know", Finite(r.l_know)},
@@ -123,6 +125,16 @@ ContinualRunner::ContinualRunner(const ObjectCatalogue& catalogue, MeshLibrary& 
         std::move(*encoder), settings_.loop.viewpoints.observation_groups,
         settings_.novelty_threshold, settings_.opnet, settings_.seed);
   }
+  if (settings_.adapt.enabled)
+    memory_ = std::make_unique<AdaptationMemory>(detector_.network(), settings_.adapt);
+}
+
+std::vector<NetworkScore> ContinualRunner::ScoreEarlierObjects() {
+  std::vector<NetworkScore> scores;
+  if (memory_) memory_->Start(detector_.network());
+  for (const Evaluation& evaluation : evaluations_)
+    scores.push_back(ScoreNetwork(detector_, evaluation));
+  return scores;
 }
 
 ContinualRunner::~ContinualRunner() = default;
@@ -196,7 +208,6 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
         settings_.eval_views);
     if (!evaluation.views.empty())
       result.truth_rectangles_t1 = static_cast<int>(evaluation.views.front().truth.size());
-    result.before = ScoreNetwork(detector_, evaluation);
     result.timings.truth_ms = Ms(t0, Clock::now());
   }
   hooks.before_adapt = [&](const std::vector<StepRecord>& steps) {
@@ -232,15 +243,10 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
       Fail(ErrorKind::kInvalid, "continual runner", "the oracle needs evaluate (ground truth)");
     // The views the method would adapt on, labelled with their own ground truth.
     hooks.relabel = [&](std::vector<PseudoLabelView>& views) {
-      std::map<int, const StepRecord*> by_index;
-      for (const StepRecord& step : episode_steps_) by_index[step.index] = &step;
       for (PseudoLabelView& view : views) {
         view.labels.clear();
-        const auto found = by_index.find(view.step_index);
-        if (found == by_index.end()) continue;
-        const Frame& frame = found->second->frame;
         for (const GraspRectangle& rectangle :
-             ProjectTruthGrasps(truth, frame.intrinsics, frame.pose))
+             ProjectTruthGrasps(truth, view.intrinsics, view.pose))
           view.labels.push_back(FromRectangle(rectangle));
       }
     };
@@ -250,6 +256,7 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
       scenario.robot(), detector_, segmenter,
       std::make_shared<IkReachability>(scenario.robot().arm(), scenario.robot().grasp_motion()),
       knowledge_.get(), episode_settings, hooks);
+  episode.set_memory(memory_.get());
   EpisodeObject object;
   object.name = result.object;
   object.category = result.category;
@@ -259,10 +266,10 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
                       std::to_string(result.index) + " (" +
                       std::string(ToString(settings_.domain)) + " domain)";
   episode.Begin(object);
+  // GNet before the episode: the network this object starts from (loaded by Begin).
+  if (settings_.evaluate) result.before = ScoreNetwork(detector_, evaluation);
   while (!episode.done()) episode.Step();
-  episode_steps_ = episode.steps();
   const EpisodeResult finished = episode.Finish(replay_);
-  episode_steps_.clear();
   if (settings_.evaluate) {
     result.after = ScoreNetwork(detector_, evaluation);
     result.top1_changed = Top1Changed(result.before, result.after);
@@ -270,7 +277,9 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
 
   result.summary = finished.summary;
   result.retrieval = finished.retrieval;
+  result.start = finished.start;
   result.adapt = finished.adapt;
+  result.consolidation = finished.consolidation;
   result.pool_added = finished.pool_added;
   result.l_know = finished.l_know;
   result.l_act = finished.l_act;
@@ -295,6 +304,10 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
   if (after_object_) after_object_(scenario, result, episode.steps(), evaluation, truth);
   result.timings.total_ms = Ms(t_start, Clock::now());
   results_.push_back(result);
+  if (settings_.evaluate) {
+    if (evaluation.views.size() > 1) evaluation.views.resize(1);  // t1 is enough for forgetting
+    evaluations_.push_back(std::move(evaluation));
+  }
   if (session_) {
     nlohmann::json objects = nlohmann::json::array();
     for (const auto& r : results_) objects.push_back(ToJson(r));

@@ -76,7 +76,9 @@ struct ObjectEpisode {
   bool top1_changed = false;
   int pseudo_labels = 0, pseudo_labels_correct = 0;  // the adaptation's labels against the truth
   RetrievalResult retrieval;
+  NetworkStart start;  // the network the object explored with and adapted from
   AdaptReport adapt;
+  ConsolidationReport consolidation;
   bool pool_added = false;
   double l_know = 0.0;  // OPNet's cross-entropy after its update (0 when not trained)
   double l_act = 0.0;   // GNet's Smooth L1 on the pseudo-labels after the update (0 when none)
@@ -109,6 +111,13 @@ class ContinualRunner {
   OpNet* opnet() { return knowledge_ ? &knowledge_->opnet() : nullptr; }
   ImageEncoder* encoder() { return knowledge_ ? &knowledge_->encoder() : nullptr; }
   const std::vector<ObjectEpisode>& results() const { return results_; }
+  // Where adaptation keeps its knowledge (null when adaptation is disabled).
+  AdaptationMemory* memory() { return memory_.get(); }
+  // Forgetting: the network the next object would start from (no pool match: the base in the pool
+  // and consolidate modes, the source in episodic, the last in continual) on every earlier
+  // object's evaluation views (needs evaluate); per object, in run order. The detector keeps that
+  // network afterwards.
+  std::vector<NetworkScore> ScoreEarlierObjects();
   // Called with each object's scenario after its episode, before the next object (the demo
   // renders its pictures there); the scenario is gone afterwards. `truth` is the object's ground
   // truth at its pose before the episode (a grasp may have moved the object since).
@@ -124,12 +133,13 @@ class ContinualRunner {
   GraspDetector detector_;
   ContinualSettings settings_;
   std::unique_ptr<KnowledgeModule> knowledge_;  // null: knowledge disabled
+  std::unique_ptr<AdaptationMemory> memory_;    // null: adaptation disabled
+  std::vector<Evaluation> evaluations_;         // per object, for ScoreEarlierObjects
   const KnowledgePool no_pool_{1};
   std::vector<TrainingSample> replay_;
   SessionWriter* session_ = nullptr;
   TruthCache* truth_cache_ = nullptr;
   std::optional<StepRecorder> recorder_;
-  std::vector<StepRecord> episode_steps_;  // the running episode's steps, for the oracle
   std::vector<ObjectEpisode> results_;
   AfterObject after_object_;
 };

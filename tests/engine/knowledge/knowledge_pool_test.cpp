@@ -149,7 +149,7 @@ void ExpectError(const std::string& bytes, ErrorKind kind, const std::string& ne
 TEST(KnowledgePool, RejectsCorruptFilesWithClearErrors) {
   const std::string good = SmallPool().Serialize();
   std::string flipped = good;
-  flipped[good.size() / 2] ^= 0x5A;  // inside an entry
+  flipped[good.size() - 14] ^= 0x5A;  // inside the last entry's embedding
   ExpectError(flipped, ErrorKind::kParse, "corrupt");
   ExpectError(good.substr(0, good.size() - 13), ErrorKind::kParse, "truncated");
   ExpectError(good.substr(0, 20), ErrorKind::kParse, "");
@@ -190,6 +190,104 @@ TEST(KnowledgePool, RefusesEntriesBeyondTheConfiguredLimit) {
   }
   ::unsetenv("ETA_MAX_POOL_ENTRIES");
   EXPECT_EQ(pool.size(), 2u);
+}
+
+}  // namespace
+}  // namespace eta
+
+namespace eta {
+namespace {
+
+std::shared_ptr<const StateDict> TinyGnet(float value, int64_t channels = 1) {
+  auto state = std::make_shared<StateDict>();
+  state->tensors.push_back({"conv1.weight", {2, channels, 3, 3}, {}});
+  state->tensors.back().values.assign(static_cast<size_t>(2 * channels * 9), value);
+  state->tensors.push_back({"conv1.bias", {2}, {value, -value}});
+  return state;
+}
+
+// A version-1 file as the earlier build wrote it: no tensor count after the embedding.
+std::string VersionOneBytes(const std::vector<KnowledgeEntry>& entries, uint32_t dim) {
+  std::string out = "ETAKPOOL";
+  const auto put = [&](auto value) {
+    out.append(reinterpret_cast<const char*>(&value), sizeof(value));
+  };
+  const auto put_string = [&](const std::string& s) {
+    put(static_cast<uint32_t>(s.size()));
+    out += s;
+  };
+  put(uint32_t{1});
+  put(dim);
+  put(static_cast<uint64_t>(entries.size()));
+  put(0.95);
+  for (const auto& e : entries) {
+    put(static_cast<int32_t>(e.best_group));
+    put_string(e.object);
+    put_string(e.category);
+    put_string(e.provenance);
+    out.append(reinterpret_cast<const char*>(e.embedding.data()), sizeof(float) * dim);
+  }
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : out) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  put(h);
+  return out;
+}
+
+TEST(KnowledgePool, StoresEachEntrysAdaptedGnetAndRoundTripsIt) {
+  KnowledgePool pool(3);
+  KnowledgeEntry with = Entry({1, 0, 0}, 1, "comb");
+  with.gnet = TinyGnet(0.25f);
+  pool.Add(with);
+  pool.Add(Entry({0, 1, 0}, 2, "knife"));  // no stored GNet
+  EXPECT_EQ(pool.entries_with_gnet(), 1u);
+  const KnowledgePool loaded = KnowledgePool::Deserialize(pool.Serialize(), "pool.etapool");
+  ASSERT_TRUE(loaded.gnet(0));
+  EXPECT_FALSE(loaded.gnet(1));
+  EXPECT_EQ(loaded.gnet(0)->tensors.size(), 2u);
+  EXPECT_EQ(loaded.gnet(0)->tensors[0].shape, (std::vector<int64_t>{2, 1, 3, 3}));
+  EXPECT_EQ(loaded.gnet(0)->tensors[0].values, with.gnet->tensors[0].values);
+  EXPECT_EQ(loaded.gnet(0)->tensors[1].values, (std::vector<float>{0.25f, -0.25f}));
+  EXPECT_TRUE(loaded.load_note().empty());
+  EXPECT_EQ(loaded.Serialize(), pool.Serialize());
+  // Cut inside the stored GNet: refused, naming what was cut.
+  const std::string bytes = pool.Serialize();
+  ExpectError(bytes.substr(0, bytes.size() - 8 - 4 - 40), ErrorKind::kParse, "truncated");
+}
+
+TEST(KnowledgePool, AVersionOneFileLoadsWithANoteAndNoGnets) {
+  const std::vector<KnowledgeEntry> entries = {Entry({1, 0, 0}, 1, "comb"),
+                                               Entry({0, 0, 1}, 0, "apple")};
+  const KnowledgePool loaded =
+      KnowledgePool::Deserialize(VersionOneBytes(entries, 3), "old.etapool");
+  ASSERT_EQ(loaded.size(), 2u);
+  EXPECT_EQ(loaded.object(1), "apple");
+  EXPECT_EQ(loaded.entries_with_gnet(), 0u);
+  EXPECT_NE(loaded.load_note().find("old.etapool"), std::string::npos) << loaded.load_note();
+  EXPECT_NE(loaded.load_note().find("version 1"), std::string::npos) << loaded.load_note();
+  // Saved again, it is a current file.
+  EXPECT_TRUE(KnowledgePool::Deserialize(loaded.Serialize(), "new").load_note().empty());
+}
+
+TEST(KnowledgePool, StoredGnetsOfAnotherNetworkAreRefusedNamingTheEntry) {
+  KnowledgePool pool(3);
+  pool.Add(Entry({1, 0, 0}, 1, "comb"));
+  KnowledgeEntry rgb = Entry({0, 1, 0}, 1, "spoon");
+  rgb.gnet = TinyGnet(0.5f, /*channels=*/4);
+  pool.Add(rgb);
+  pool.CheckGnetsFit(*TinyGnet(0.0f, 4), "the 4-channel network");  // fits
+  try {
+    pool.CheckGnetsFit(*TinyGnet(0.0f, 1), "the depth-only network");
+    ADD_FAILURE() << "a 4-channel GNet passed for a 1-channel network";
+  } catch (const Error& error) {
+    const std::string what = error.what();
+    EXPECT_EQ(error.kind(), ErrorKind::kInvalid);
+    EXPECT_NE(what.find("entry 1 ('spoon')"), std::string::npos) << what;
+    EXPECT_NE(what.find("[2, 4, 3, 3]"), std::string::npos) << what;
+    EXPECT_NE(what.find("[2, 1, 3, 3]"), std::string::npos) << what;
+  }
 }
 
 }  // namespace
