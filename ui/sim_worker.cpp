@@ -407,6 +407,17 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
     case WorkerCommand::Kind::kAdaptNow:
       AdaptNow(state);
       break;
+    case WorkerCommand::Kind::kResetGnet:
+      if (!memory_ || !detector_) {
+        state.status = "no GNet loaded";
+        break;
+      }
+      memory_->ResetToSource(detector_->network());
+      source_accuracy_.reset();
+      state.start_network = "source (reset)";
+      state.status = "GNet reset to the source weights (the consolidated base and its buffer too)";
+      Log(state, state.status);
+      break;
     case WorkerCommand::Kind::kSetBackend:
       SetBackend(command.flag, state);
       break;
@@ -463,6 +474,8 @@ bool SimWorker::EnsureDetector(WorkbenchSnapshot& state) {
     return false;
   }
   detector_ = std::make_unique<GraspDetector>(GraspDetector::Load(options_.weights));
+  memory_ = std::make_unique<AdaptationMemory>(detector_->network(), options_.adapt);
+  state.adapt_mode = ToString(options_.adapt.mode);
   return true;
 }
 
@@ -562,6 +575,7 @@ void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
   };
   episode_ = std::make_unique<Episode>(robot, *detector_, segmenter, reachability, knowledge_.get(),
                                        settings, hooks);
+  episode_->set_memory(memory_.get());
   EpisodeObject object;
   object.name = scenario_->object().name;
   object.category = scenario_->object().category;
@@ -570,6 +584,14 @@ void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
   object.provenance = "workbench, seed " + std::to_string(state.scenario.seed);
   episode_->Begin(object);
   state.retrieval = episode_->retrieval();
+  state.start_network = episode_->start().Describe();
+  // The t1 top-1 "before" is the network this object starts from, loaded by Begin.
+  if (effect_.t1_scored && !real_active_) {
+    t1_before_ = sim::ScoreNetwork(*detector_, t1_evaluation_);
+    effect_.top1_before = t1_before_.top1.front();
+    effect_.correct_before = t1_before_.view_correct.front();
+    state.current_effect = effect_;
+  }
   state.settings = episode_->loop().settings();
   state.loop_available = true;
   state.episode_done = false;
@@ -663,6 +685,9 @@ void SimWorker::FinishEpisode(WorkbenchSnapshot& state) {
   result.effect = effect_;
   result.object = state.summary.object;
   result.category = state.summary.category;
+  result.start_network = finished.start.Describe();
+  for (const FinishedObject& earlier : state.objects)
+    if (earlier.object == result.object) ++result.visit;
   result.views_visited = state.summary.views_visited;
   result.ee = state.summary.ee();
   result.decided_grasp = state.summary.decided_grasp;

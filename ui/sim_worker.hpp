@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "engine/adapt/adaptation.hpp"
+#include "engine/adapt/network_memory.hpp"
 #include "engine/eval/rectangle_metric.hpp"
 #include "engine/explore/viewpoints.hpp"
 #include "engine/knowledge/knowledge_module.hpp"
@@ -65,6 +66,8 @@ struct AdaptationEffect {
 struct FinishedObject {
   std::string object;
   std::string category;
+  int visit = 1;              // how many times this object has been met, this one included
+  std::string start_network;  // the network it explored with and adapted from
   int views_visited = 0;
   double ee = 0.0;
   bool decided_grasp = false;
@@ -150,6 +153,10 @@ struct WorkbenchSnapshot {
   bool auto_adapt = true;  // adapt GNet after every finished episode (the method)
   std::optional<AdaptReport> last_adaptation;
   int adaptations_total = 0;
+  // The network the current object explores with and adapts from (docs/method.md §7): "source",
+  // "base (k objects)" or "pool entry k (object)"; and the adaptation mode.
+  std::string start_network;
+  std::string adapt_mode;
   AdaptationEffect current_effect;  // of the current object, so far
   std::string source_status;        // the source split's state ("16 held-out views", why none)
   std::vector<std::string> step_log;
@@ -184,6 +191,7 @@ struct WorkerCommand {
     kSetSettings,
     kSaveAnnotation,
     kAdaptNow,      // adapt GNet now on the current episode's pseudo-labels
+    kResetGnet,     // GNet, the consolidated base and the buffer back to the source weights
     kSetAutoAdapt,  // flag: adapt after every finished episode
     kSetBackend,    // flag: true = the real robot, false = the simulated one
     kQuit
@@ -272,7 +280,8 @@ class SimWorker {
   std::unique_ptr<sim::Scenario> scenario_;
   std::unique_ptr<GraspDetector> detector_;
   std::unique_ptr<Segmenter> segmenter_;
-  std::unique_ptr<Episode> episode_;  // the current object's ETA pipeline
+  std::unique_ptr<Episode> episode_;          // the current object's ETA pipeline
+  std::unique_ptr<AdaptationMemory> memory_;  // where adaptation keeps its knowledge
   std::unique_ptr<KnowledgeModule> knowledge_;
   std::optional<RobotBinding> real_;  // built on first use, kept for the worker's life
   bool real_active_ = false;

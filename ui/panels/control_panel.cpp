@@ -190,6 +190,21 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
     worker.Post(command);
   }
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("adapt GNet after every finished object");
+  // Which network this object explores with and adapts from (docs/method.md §7).
+  if (!snapshot.start_network.empty()) {
+    ImGui::Text("GNet from: %s", snapshot.start_network.c_str());
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip(
+          "adaptation mode %s: the network this object explores with and adapts from\n"
+          "(source, the consolidated base, or the GNet stored with the matched pool entry)",
+          snapshot.adapt_mode.c_str());
+  }
+  ImGui::BeginDisabled(!snapshot.loop_available || snapshot.running);
+  if (ImGui::Button("Reset GNet to source", ImVec2(-1, 0)))
+    worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kResetGnet));
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("GNet, the consolidated base and its buffer back to the pretrained weights");
+  ImGui::EndDisabled();
   if (snapshot.last_adaptation) {
     const AdaptReport& a = *snapshot.last_adaptation;
     if (a.attempted) {

@@ -91,6 +91,8 @@ void AdaptationCells(const AdaptationRow& r) {
   ImGui::Text("%s%s", r.object.c_str(), r.current ? " *" : "");
   const bool hovered = ImGui::IsItemHovered();
   ImGui::TableNextColumn();
+  ImGui::Text("%d", r.visit);
+  ImGui::TableNextColumn();
   if (e.t1_scored) {
     RightWrong(e.correct_before);
     ImGui::SameLine(0, 4);
@@ -141,13 +143,19 @@ void AdaptationCells(const AdaptationRow& r) {
 void DrawAdaptationTable(const WorkbenchSnapshot& snapshot, float width, float height) {
   const std::vector<AdaptationRow> rows = AdaptationRows(snapshot);
   int scored = 0, right_before = 0, right_after = 0;
+  // Per visit (first, second and later): t1 right after adapting / scored.
+  int visit_scored[2] = {0, 0}, visit_right[2] = {0, 0};
   double first_source = NAN, last_source = NAN;
   for (const AdaptationRow& r : rows) {
     const AdaptationEffect& e = r.effect;
     if (e.t1_scored) {
       ++scored;
       right_before += e.correct_before ? 1 : 0;
-      right_after += (e.scored_after ? e.correct_after : e.correct_before) ? 1 : 0;
+      const bool right = e.scored_after ? e.correct_after : e.correct_before;
+      right_after += right ? 1 : 0;
+      const int v = r.visit > 1 ? 1 : 0;
+      ++visit_scored[v];
+      visit_right[v] += right ? 1 : 0;
     }
     if (!std::isfinite(first_source) && std::isfinite(e.source_before))
       first_source = e.source_before;
@@ -161,6 +169,10 @@ void DrawAdaptationTable(const WorkbenchSnapshot& snapshot, float width, float h
   } else {
     ImGui::Text("t1 top-1 right %d -> %d of %d", right_before, right_after, scored);
   }
+  if (visit_scored[1] > 0) {
+    ImGui::Text("first visits %d / %d, second visits %d / %d", visit_right[0], visit_scored[0],
+                visit_right[1], visit_scored[1]);
+  }
   if (ImGui::IsItemHovered()) {
     ImGui::SetTooltip(
         "per object: GNet's top-1 on its t1 view (captured at setup) against the ground truth,\n"
@@ -170,9 +182,10 @@ void DrawAdaptationTable(const WorkbenchSnapshot& snapshot, float width, float h
   }
   const ImGuiTableFlags flags = ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg |
                                 ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
-  if (!ImGui::BeginTable("adaptation", 4, flags, ImVec2(width, height))) return;
+  if (!ImGui::BeginTable("adaptation", 5, flags, ImVec2(width, height))) return;
   ImGui::TableSetupScrollFreeze(0, 1);
   ImGui::TableSetupColumn("object", 0, 1.3f);
+  ImGui::TableSetupColumn("visit", 0, 0.4f);
   ImGui::TableSetupColumn("t1 top-1", 0, 1.5f);
   ImGui::TableSetupColumn("change", 0, 1.0f);
   ImGui::TableSetupColumn("source", 0, 1.3f);
@@ -196,6 +209,7 @@ std::vector<AdaptationRow> AdaptationRows(const WorkbenchSnapshot& snapshot) {
   for (const FinishedObject& o : snapshot.objects) {
     AdaptationRow row;
     row.object = o.object;
+    row.visit = o.visit;
     row.effect = o.effect;
     if (o.effect.adaptations == 0) {
       row.note = o.adaptations.empty()

@@ -17,6 +17,7 @@ namespace eta::ui {
 // One row of the adaptation table.
 struct AdaptationRow {
   std::string object;
+  int visit = 1;         // 2: the second time this object was met (placed anew)
   bool current = false;  // the object being explored, adapted with "Adapt now" before finishing
   AdaptationEffect effect;
   std::string note;  // why it was not adapted (empty when it was)
