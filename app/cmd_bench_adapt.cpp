@@ -2,10 +2,15 @@
 //   adapt_ms          median over objects of one object's GNet adaptation (pseudo-labels -> target
 //                     maps -> Smooth L1 steps -> rollback check), from real episodes;
 //   retrieval_ms_100k median of one exact top-1 query against a 100 000-entry pool;
-//   encode_ms         median of one first-view encoding (crop, resize, ResNet forward).
+//   encode_ms         median of one first-view encoding (crop, resize, ResNet forward);
+//   pool_load_ms      loading a --gnet-pool entry pool (default 1000) whose entries each carry an
+//                     adapted GNet, from a file (gnet_entry_bytes: one entry's weights).
+#include <unistd.h>
 #include <algorithm>
+
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <random>
@@ -40,11 +45,13 @@ int RunBenchAdapt(Args& args) {
   const int object_count = args.Int("--objects", 6);
   const int pool_size = args.Int("--pool", 100000);
   const int queries = args.Int("--queries", 50);
+  const int gnet_pool_size = args.Int("--gnet-pool", 1000);
   ContinualOptions options = ReadContinualOptions(args);
   const bool json = args.Flag("--json");
   args.Finish();
-  if (object_count < 1 || pool_size < 1 || queries < 1) {
-    Fail(ErrorKind::kInvalid, args.command(), "--objects, --pool and --queries must be >= 1");
+  if (object_count < 1 || pool_size < 1 || queries < 1 || gnet_pool_size < 1) {
+    Fail(ErrorKind::kInvalid, args.command(),
+         "--objects, --pool, --gnet-pool and --queries must be >= 1");
   }
   auto& s = options.settings;
   s.evaluate = false;
@@ -100,23 +107,58 @@ int RunBenchAdapt(Args& args) {
   sim::MeshLibrary meshes;
   sim::ContinualRunner runner(catalogue, meshes, sim::LoadDetectorOrFail(options.weights),
                               std::move(encoder), s);
-  std::vector<double> adapt_ms;
+  std::vector<double> adapt_ms, consolidate_ms;
   int rolled_back = 0;
   for (const auto& name : objects) {
     const sim::ObjectEpisode r = runner.RunObject(name);
     if (r.adapt.attempted) {
-      adapt_ms.push_back(r.adapt.ms);
+      // One object's whole cost: its own update and the consolidation of the base after it.
+      adapt_ms.push_back(r.adapt.ms + r.consolidation.ms);
+      consolidate_ms.push_back(r.consolidation.ms);
       rolled_back += r.adapt.rolled_back ? 1 : 0;
     }
     if (!json) {
-      std::printf("  %-14s adapt %s %.1f ms (%d views, %d labels, L_act %.4f -> %.4f)%s\n",
-                  name.c_str(), r.adapt.attempted ? "" : "skipped:", r.adapt.ms, r.adapt.views,
-                  r.adapt.labels, r.adapt.loss_before, r.adapt.loss_after,
-                  r.adapt.rolled_back ? " rolled back" : "");
+      std::printf(
+          "  %-14s adapt %s %.1f ms + consolidation %.1f ms (%d views, %d labels, L_act %.4f -> "
+          "%.4f)%s\n",
+          name.c_str(), r.adapt.attempted ? "" : "skipped:", r.adapt.ms, r.consolidation.ms,
+          r.adapt.views, r.adapt.labels, r.adapt.loss_before, r.adapt.loss_after,
+          r.adapt.rolled_back ? " rolled back" : "");
     }
   }
+
+  // A pool whose entries each carry an adapted GNet (the pool mode): bytes and load time.
+  const auto gnet =
+      std::make_shared<const StateDict>(runner.detector().network().ExportStateDict());
+  KnowledgePool gnet_pool(dim);
+  for (int k = 0; k < gnet_pool_size; ++k) {
+    KnowledgeEntry e;
+    e.embedding.resize(static_cast<size_t>(dim));
+    for (auto& v : e.embedding) v = unit(rng);
+    e.object = std::string("object_").append(std::to_string(k));
+    e.gnet = gnet;
+    gnet_pool.Add(std::move(e));
+  }
+  const auto pool_file = std::filesystem::temp_directory_path() /
+                         ("eta_bench_pool_" + std::to_string(::getpid()) + ".etapool");
+  gnet_pool.Save(pool_file);
+  const auto pool_bytes = std::filesystem::file_size(pool_file);
+  const auto t_load = Clock::now();
+  const KnowledgePool loaded = KnowledgePool::Load(pool_file);
+  const double pool_load_ms = Ms(t_load, Clock::now());
+  std::filesystem::remove(pool_file);
+  int64_t gnet_values = 0;
+  for (const auto& t : gnet->tensors) gnet_values += t.numel();
+  const int64_t gnet_entry_bytes = gnet_values * static_cast<int64_t>(sizeof(float));
   const nlohmann::json result = {
       {"adapt_ms", Median(adapt_ms)},
+      {"consolidate_ms", Median(consolidate_ms)},
+      {"adapt_mode", ToString(s.adapt.mode)},
+      {"adapt_label_views", ToString(s.adapt.label_views)},
+      {"gnet_entry_bytes", gnet_entry_bytes},
+      {"pool_entries_with_gnet", loaded.entries_with_gnet()},
+      {"pool_file_bytes", pool_bytes},
+      {"pool_load_ms", pool_load_ms},
       {"adapt_objects", adapt_ms.size()},
       {"adapt_rolled_back", rolled_back},
       {"adapt_steps", s.adapt.steps},
@@ -132,10 +174,12 @@ int RunBenchAdapt(Args& args) {
       {"torch_threads", TorchThreads()}};
   if (!json) {
     std::printf(
-        "adapt_ms (median over %zu objects, %d steps) %.1f ms; retrieval %d x %d: %.3f ms "
-        "(%d / %d exact); encode %.2f ms\n",
+        "adapt_ms (median over %zu objects, %d steps, with consolidation) %.1f ms; retrieval %d "
+        "x %d: %.3f ms (%d / %d exact); encode %.2f ms; a %zu-entry pool with GNets (%.1f MB, "
+        "%lld bytes of weights per entry) loads in %.0f ms\n",
         adapt_ms.size(), s.adapt.steps, Median(adapt_ms), pool_size, dim, Median(retrieval_ms),
-        exact, queries, Median(encode_ms));
+        exact, queries, Median(encode_ms), loaded.size(), pool_bytes / 1e6,
+        static_cast<long long>(gnet_entry_bytes), pool_load_ms);
   }
   std::printf("%s\n", result.dump().c_str());
   return 0;

@@ -45,6 +45,7 @@ int RunRun(Args& args) {
   ContinualOptions options = ReadContinualOptions(args);
   const bool json = args.Flag("--json");
   const auto session_dir = args.Value("--session");
+  const auto pool_file = args.Value("--pool");
   args.Finish();
   const std::vector<std::string> objects = SplitList(objects_text);
   if (objects.empty()) Fail(ErrorKind::kInvalid, args.command(), "--objects lists no object");
@@ -55,6 +56,11 @@ int RunRun(Args& args) {
   sim::ContinualRunner runner(catalogue, meshes, sim::LoadDetectorOrFail(options.weights),
                               sim::LoadEncoderFor(options.settings.use_knowledge, options.encoder),
                               options.settings);
+  if (pool_file) {
+    // Knowledge from an earlier run (its session's knowledge/pool.etapool); the file is only read.
+    const std::string note = runner.LoadPool(*pool_file);
+    if (!note.empty()) std::fprintf(stderr, "warning: %s\n", note.c_str());
+  }
   std::optional<SessionWriter> session;
   if (session_dir) {
     SessionInfo info;
@@ -72,8 +78,9 @@ int RunRun(Args& args) {
         static_cast<unsigned long long>(s.seed), s.use_knowledge ? "on" : "off",
         s.adapt.enabled ? "on" : "off", ToString(s.adapt.views), s.adapt.learning_rate,
         s.adapt.steps, ToString(s.adapt.trainable));
-    std::printf("%3s %-14s %5s %5s %4s %4s %-26s %4s %8s %8s %8s %7s\n", "#", "object", "steps",
-                "EE", "succ", "rect", "retrieval", "pred", "L_act", "L_know", "L", "adapt");
+    std::printf("%3s %-14s %5s %5s %4s %4s %-26s %4s %8s %8s %8s %7s  %s\n", "#", "object", "steps",
+                "EE", "succ", "rect", "retrieval", "pred", "L_act", "L_know", "L", "adapt",
+                "GNet from");
   }
   int correct = 0, success = 0;
   double ee_sum = 0;
@@ -100,10 +107,11 @@ int RunRun(Args& args) {
     } else {
       std::snprintf(adapt, sizeof(adapt), "-");
     }
-    std::printf("%3d %-14.14s %5d %5.3f %4s %4s %-26s   o%d %8.4f %8.4f %8.4f %7s\n", r.index,
+    std::printf("%3d %-14.14s %5d %5.3f %4s %4s %-26s   o%d %8.4f %8.4f %8.4f %7s  %s\n", r.index,
                 r.object.c_str(), r.summary.views_visited, r.summary.ee(),
                 r.summary.grasp_success ? "yes" : "no", r.rect_correct ? "yes" : "no", retrieval,
-                r.retrieval.predicted_group + 1, r.l_act, r.l_know, r.loss_total(), adapt);
+                r.retrieval.predicted_group + 1, r.l_act, r.l_know, r.loss_total(), adapt,
+                r.start.Describe().c_str());
     std::fflush(stdout);
   });
   const double n = static_cast<double>(objects.size());

@@ -1,6 +1,9 @@
 #include "engine/knowledge/knowledge_module.hpp"
 
+#include <algorithm>
 #include <chrono>
+
+#include "engine/core/error.hpp"
 
 namespace eta {
 namespace {
@@ -48,6 +51,28 @@ RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, std::vector<
   }
   result.retrieve_ms = MsSince(t1);
   return result;
+}
+
+void KnowledgeModule::Adopt(const KnowledgePool& pool, const std::string& where) {
+  if (pool.dim() != encoder_.embedding_dim()) {
+    Fail(ErrorKind::kInvalid, where,
+         "the knowledge pool holds " + std::to_string(pool.dim()) +
+             "-value embeddings, the encoder (" + encoder_.info().origin + ") produces " +
+             std::to_string(encoder_.embedding_dim()) +
+             "; use the encoder the pool was made with (--encoder)");
+  }
+  KnowledgePool adopted(pool.dim(), pool_.novelty_threshold());
+  adopted.Reserve(pool.size());
+  for (size_t k = 0; k < pool.size(); ++k) adopted.Add(pool.entry(k));
+  pool_ = std::move(adopted);
+  if (pool_.empty()) return;
+  std::vector<std::vector<float>> x;
+  std::vector<int> y;
+  for (size_t k = 0; k < pool_.size(); ++k) {
+    x.emplace_back(pool_.embedding(k), pool_.embedding(k) + pool_.dim());
+    y.push_back(std::min(pool_.best_group(k), opnet_->settings().outputs - 1));
+  }
+  opnet_->Train(x, y);
 }
 
 double KnowledgeModule::Learn(KnowledgeEntry entry) {

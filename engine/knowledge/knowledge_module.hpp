@@ -36,6 +36,10 @@ class KnowledgeModule {
   RetrievalResult Retrieve(const cv::Mat& first_rgb, std::vector<float>& embedding);
   // Appends the entry and trains OPNet on the whole pool; returns L_know after the update.
   double Learn(KnowledgeEntry entry);
+  // Starts from an earlier pool (e.g. a session's knowledge/pool.etapool): its entries replace
+  // this pool's (under this module's novelty threshold) and OPNet is trained on them. A pool of
+  // another embedding size is an Error(kInvalid) naming both sizes and `where`.
+  void Adopt(const KnowledgePool& pool, const std::string& where);
 
   const KnowledgePool& pool() const { return pool_; }
   OpNet& opnet() { return *opnet_; }

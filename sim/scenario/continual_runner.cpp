@@ -154,6 +154,17 @@ void ContinualRunner::AttachSession(SessionWriter* session) {
   session_->SetModels(models);
 }
 
+std::string ContinualRunner::LoadPool(const std::filesystem::path& file) {
+  if (!knowledge_)
+    Fail(ErrorKind::kInvalid, file.string(),
+         "a knowledge pool needs knowledge on (not --no-knowledge)");
+  const KnowledgePool pool = KnowledgePool::Load(file);
+  pool.CheckGnetsFit(detector_.network().ExportStateDict(),
+                     "the GNet (" + detector_.network().info().origin + ")");
+  knowledge_->Adopt(pool, file.string());
+  return pool.load_note();
+}
+
 void ContinualRunner::SetReplaySamples(std::vector<TrainingSample> samples) {
   replay_ = std::move(samples);
 }

@@ -17,6 +17,7 @@
 // Deterministic for a seed (same settings + seed -> same results). The caller must hold a current
 // GL context (sim::CreateHeadlessContext) on the calling thread for the runner's lifetime.
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -99,6 +100,10 @@ class ContinualRunner {
   void AttachSession(SessionWriter* session);
   // Ground truth from (and into) `cache` instead of computing it per object (must outlive use).
   void SetTruthCache(TruthCache* cache) { truth_cache_ = cache; }
+  // Starts from an earlier knowledge pool (knowledge must be on): its embeddings must have the
+  // encoder's size and its stored GNets must fit the detector's network (errors name both).
+  // Returns the pool's load note (an older format), empty when none.
+  std::string LoadPool(const std::filesystem::path& file);
   // Source samples mixed into adaptation steps when settings.adapt.replay_samples > 0.
   void SetReplaySamples(std::vector<TrainingSample> samples);
 
