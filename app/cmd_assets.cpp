@@ -113,10 +113,10 @@ int ListCatalogue(const fs::path& path, bool as_json) {
     return 0;
   }
   std::printf("%s: %zu objects\n", path.string().c_str(), catalogue.size());
-  std::printf("%-24s %-7s %-10s %10s  %-27s %s\n", "name", "set", "category", "triangles",
+  std::printf("%-24s %-10s %-10s %10s  %-27s %s\n", "name", "set", "category", "triangles",
               "bounding box (m)", "file");
   for (const auto& e : catalogue.entries()) {
-    std::printf("%-24s %-7s %-10s %10zu  %-27s %s\n", e.name.c_str(),
+    std::printf("%-24s %-10s %-10s %10zu  %-27s %s\n", e.name.c_str(),
                 std::string(sim::ToString(e.set)).c_str(), e.category.c_str(), e.triangles,
                 Dimensions(e.dimensions).c_str(), Relative(e.mesh_path, dir).c_str());
   }
@@ -129,9 +129,10 @@ int RunAssetsGenerate(Args& args) {
   const std::filesystem::path out = args.ValueOr("--out", sim::DefaultObjectsDir().string());
   args.Finish();
   const sim::AssetGenerationReport report = sim::GenerateObjectAssets(out);
-  std::printf("wrote %zu objects (%zu target, %zu source), %zu triangles, %.2f MB to %s\n",
-              report.objects, report.targets, report.sources, report.triangles,
-              static_cast<double>(report.bytes) / (1024.0 * 1024.0), out.string().c_str());
+  std::printf(
+      "wrote %zu objects (%zu target, %zu source, %zu validation), %zu triangles, %.2f MB to %s\n",
+      report.objects, report.targets, report.sources, report.validation, report.triangles,
+      static_cast<double>(report.bytes) / (1024.0 * 1024.0), out.string().c_str());
   std::printf("catalogue: %s\n", report.catalogue.string().c_str());
   return 0;
 }

@@ -139,13 +139,24 @@ std::array<double, 3> ColourForName(const std::string& name) {
 
 }  // namespace
 
-std::string_view ToString(ObjectSet set) { return set == ObjectSet::kSource ? "source" : "target"; }
+std::string_view ToString(ObjectSet set) {
+  switch (set) {
+    case ObjectSet::kSource:
+      return "source";
+    case ObjectSet::kTarget:
+      return "target";
+    case ObjectSet::kValidation:
+      return "validation";
+  }
+  return "unknown";  // not an ObjectSet value; ParseObjectSet refuses it
+}
 
 ObjectSet ParseObjectSet(std::string_view text, std::string_view where) {
   if (text == "source") return ObjectSet::kSource;
   if (text == "target") return ObjectSet::kTarget;
+  if (text == "validation") return ObjectSet::kValidation;
   Fail(ErrorKind::kInvalid, where,
-       "set must be \"source\" or \"target\", got \"" + std::string(text) + "\"");
+       "set must be \"source\", \"target\" or \"validation\", got \"" + std::string(text) + "\"");
 }
 
 const std::vector<std::string>& ObjectCategories() {

@@ -1,7 +1,8 @@
 #pragma once
-// The object catalogue: which objects exist, which domain set they belong to (source = Cornell-like
-// pre-training objects, target = the household test objects), their shape category (the label the
-// knowledge pool groups by), physical properties and mesh file. Stored as JSON next to the meshes;
+// The object catalogue: which objects exist, which set they belong to (source = Cornell-like
+// pre-training objects, target = the household test objects, validation = other household objects
+// of the same kinds, for choosing defaults), their shape category (the label the knowledge pool
+// groups by), physical properties and mesh file. Stored as JSON next to the meshes;
 // built-in objects live in assets/objects/catalogue.json, and a folder of the user's own meshes
 // (e.g. YCB .obj/.stl/.ply) becomes a catalogue with FromMeshFolder.
 #include <array>
@@ -17,9 +18,11 @@ namespace eta::sim {
 
 inline constexpr int kCatalogueFormatVersion = 1;
 
-enum class ObjectSet { kSource, kTarget };
+// kValidation: household objects like the targets but never the same ones; hyper-parameters are
+// chosen on them so that no test object is seen before a test table.
+enum class ObjectSet { kSource, kTarget, kValidation };
 std::string_view ToString(ObjectSet set);
-// "source" | "target"; anything else throws Error(kInvalid) naming `where`.
+// "source" | "target" | "validation"; anything else throws Error(kInvalid) naming `where`.
 ObjectSet ParseObjectSet(std::string_view text, std::string_view where);
 
 // The fixed category vocabulary, in this order: handle, round, box, cylinder, ring, container,

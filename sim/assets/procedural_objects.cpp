@@ -164,7 +164,17 @@ AssetGenerationReport GenerateObjectAssets(const fs::path& out_dir) {
     ObjectEntry entry = object.entry;
     entry.mesh_path = fs::absolute(file);
     entries.push_back(std::move(entry));
-    ++(object.entry.set == ObjectSet::kTarget ? report.targets : report.sources);
+    switch (object.entry.set) {
+      case ObjectSet::kTarget:
+        ++report.targets;
+        break;
+      case ObjectSet::kSource:
+        ++report.sources;
+        break;
+      case ObjectSet::kValidation:
+        ++report.validation;
+        break;
+    }
   }
   const ObjectCatalogue catalogue(std::move(entries), out_dir / "catalogue.json");
   report.catalogue = out_dir / "catalogue.json";

@@ -25,6 +25,7 @@ struct AssetGenerationReport {
   size_t objects = 0;
   size_t targets = 0;
   size_t sources = 0;
+  size_t validation = 0;
   size_t triangles = 0;
   size_t bytes = 0;  // mesh files + catalogue
   std::filesystem::path catalogue;

@@ -60,6 +60,22 @@ TEST(Catalogue, LoadsFindsAndFilters) {
   ExpectError(ErrorKind::kNotFound, [&] { catalogue.Find("mugg"); }, {"mugg", "close names: mug"});
 }
 
+TEST(Catalogue, ValidationSetLoadsAndRoundTrips) {
+  ScratchDir dir("cat");
+  json catalogue = WriteSmallCatalogue(dir);
+  catalogue["objects"][1]["set"] = "validation";
+  WriteJson(dir / "catalogue.json", catalogue);
+  const ObjectCatalogue loaded = ObjectCatalogue::Load(dir / "catalogue.json");
+  EXPECT_EQ(loaded.Find("puck").set, ObjectSet::kValidation);
+  ASSERT_EQ(loaded.InSet(ObjectSet::kValidation).size(), 1u);
+  EXPECT_EQ(loaded.InSet(ObjectSet::kSource).size(), 1u);
+  loaded.Save(dir / "copy.json");
+  EXPECT_EQ(ObjectCatalogue::Load(dir / "copy.json").Find("puck").set, ObjectSet::kValidation);
+  // A catalogue written before the validation set existed (source and target only) still loads.
+  WriteJson(dir / "old.json", WriteSmallCatalogue(dir));
+  EXPECT_TRUE(ObjectCatalogue::Load(dir / "old.json").InSet(ObjectSet::kValidation).empty());
+}
+
 TEST(Catalogue, SaveThenLoadRoundTrips) {
   ScratchDir dir("cat");
   WriteJson(dir / "catalogue.json", WriteSmallCatalogue(dir));
@@ -225,7 +241,12 @@ TEST(Catalogue, CategoryVocabularyIsFixed) {
   EXPECT_FALSE(IsKnownCategory("Handle"));
   EXPECT_EQ(ParseObjectSet("source", "x"), ObjectSet::kSource);
   EXPECT_EQ(ToString(ObjectSet::kTarget), "target");
-  ExpectError(ErrorKind::kInvalid, [] { ParseObjectSet("train", "where"); }, {"where", "train"});
+  for (ObjectSet set : {ObjectSet::kSource, ObjectSet::kTarget, ObjectSet::kValidation}) {
+    EXPECT_EQ(ParseObjectSet(ToString(set), "x"), set);
+  }
+  EXPECT_EQ(ToString(ObjectSet::kValidation), "validation");
+  ExpectError(ErrorKind::kInvalid, [] { ParseObjectSet("train", "where"); },
+              {"where", "train", "validation"});
   ExpectError(ErrorKind::kInvalid, [] { ObjectCatalogue(std::vector<ObjectEntry>{}); },
               {"no objects"});
 }
