@@ -29,6 +29,12 @@ struct Spec {
   const char* description;
 };
 
+// A target shape with its parameters bound; no parameters: the test object itself.
+template <typename Params>
+Shape With(Parts (*shape)(const Params&), Params params = {}) {
+  return [shape, params] { return shape(params); };
+}
+
 // The 54 objects, in catalogue order: targets, then sources. One row each; the shapes live in
 // procedural_shapes.cpp.
 std::vector<Spec> Specs() {
@@ -37,33 +43,33 @@ std::vector<Spec> Specs() {
   // clang-format off
   return {
     // name, category, set, mass (kg, 0: from density), density (kg/m^3), friction, colour, shape, description
-    {"adhesive_tape",    "ring",      T, 0.120, 0,    0.8, {0.80, 0.66, 0.44}, AdhesiveTape, "packing-tape roll lying flat: annulus 100 mm x 48 mm, 12 mm wall"},
-    {"fuji_apple",       "round",     T, 0.200, 0,    0.6, {0.76, 0.14, 0.12}, FujiApple, "Fuji apple, 68 mm, dimpled top and bottom, stem"},
-    {"comb",             "handle",    T, 0.015, 0,    0.5, {0.10, 0.10, 0.12}, Comb, "180 mm comb lying flat: solid handle, coarse and fine teeth"},
-    {"knife",            "handle",    T, 0.080, 0,    0.5, {0.55, 0.56, 0.60}, Knife, "table knife 235 mm: rounded handle, 2 mm blade"},
-    {"mug",              "container", T, 0.320, 0,    0.7, {0.20, 0.45, 0.70}, Mug, "ceramic mug 80 mm x 95 mm, 5 mm wall, C handle"},
-    {"bottle",           "cylinder",  T, 0.350, 0,    0.6, {0.55, 0.75, 0.90}, Bottle, "500 ml plastic bottle standing: 65 mm x 208 mm with cap"},
-    {"banana",           "elongated", T, 0.120, 0,    0.7, {0.95, 0.80, 0.22}, Banana, "banana lying on its side, curved 86 degrees, 35 mm thick"},
-    {"scissors",         "handle",    T, 0.080, 0,    0.5, {0.15, 0.35, 0.75}, Scissors, "office scissors lying flat, slightly open, finger loops"},
-    {"spoon",            "handle",    T, 0.045, 0,    0.5, {0.78, 0.78, 0.80}, Spoon, "tablespoon face up: oval bowl and a raised handle"},
-    {"fork",             "handle",    T, 0.045, 0,    0.5, {0.74, 0.75, 0.78}, Fork, "table fork face up: four tines, raised handle"},
-    {"toothbrush",       "handle",    T, 0.018, 0,    0.6, {0.25, 0.65, 0.85}, Toothbrush, "toothbrush lying on its back, bristles up"},
-    {"screwdriver",      "handle",    T, 0.090, 0,    0.7, {0.85, 0.25, 0.15}, Screwdriver, "flat screwdriver lying down: fluted 29 mm handle, 6 mm shaft"},
-    {"marker",           "elongated", T, 0.016, 0,    0.6, {0.10, 0.25, 0.80}, Marker, "whiteboard marker lying down, 21 mm, capped, clip up"},
-    {"cup",              "container", T, 0.012, 0,    0.6, {0.95, 0.95, 0.92}, Cup, "paper cup standing: 51 mm base, 72 mm rim, 92 mm tall"},
-    {"bowl",             "container", T, 0.350, 0,    0.7, {0.92, 0.90, 0.85}, Bowl, "cereal bowl 150 mm x 60 mm with a foot ring"},
-    {"box",              "box",       T, 0.100, 0,    0.6, {0.80, 0.55, 0.30}, CardboardBox, "cardboard tea box 120 x 65 x 50 mm"},
-    {"can",              "cylinder",  T, 0.350, 0,    0.5, {0.80, 0.12, 0.14}, Can, "330 ml drinks can standing: 66 mm x 122 mm"},
-    {"lemon",            "round",     T, 0.110, 0,    0.6, {0.98, 0.88, 0.20}, Lemon, "lemon lying down: 85 mm long, 58 mm thick, pointed ends"},
-    {"orange",           "round",     T, 0.180, 0,    0.7, {1.00, 0.55, 0.05}, Orange, "orange, 69 mm, slightly flattened, navel"},
-    {"ball",             "round",     T, 0.058, 0,    0.9, {0.80, 0.92, 0.20}, Ball, "tennis ball, 67 mm"},
-    {"hairbrush",        "handle",    T, 0.090, 0,    0.7, {0.45, 0.25, 0.55}, Hairbrush, "paddle hairbrush lying bristles up, 213 mm"},
-    {"spatula",          "handle",    T, 0.070, 0,    0.6, {0.20, 0.20, 0.22}, Spatula, "kitchen turner lying down: 103 x 75 mm blade, raised handle"},
-    {"wrench",           "handle",    T, 0.100, 0,    0.5, {0.62, 0.64, 0.68}, Wrench, "double open-end wrench 158 mm, 6 mm thick"},
-    {"remote",           "box",       T, 0.120, 0,    0.8, {0.12, 0.12, 0.14}, Remote, "TV remote 170 x 45 x 20 mm with buttons"},
-    {"stapler",          "box",       T, 0.250, 0,    0.6, {0.70, 0.12, 0.15}, Stapler, "desk stapler 152 x 38 x 50 mm: base, arm, anvil"},
-    {"glasses_case",     "box",       T, 0.090, 0,    0.7, {0.10, 0.30, 0.28}, GlassesCase, "hard glasses case 161 x 60 x 39 mm with seam and hinge"},
-    {"sponge",           "box",       T, 0.015, 0,    1.0, {0.98, 0.85, 0.30}, Sponge, "kitchen sponge 95 x 65 x 30 mm with scour pad"},
+    {"adhesive_tape",    "ring",      T, 0.120, 0,    0.8, {0.80, 0.66, 0.44}, With(AdhesiveTape), "packing-tape roll lying flat: annulus 100 mm x 48 mm, 12 mm wall"},
+    {"fuji_apple",       "round",     T, 0.200, 0,    0.6, {0.76, 0.14, 0.12}, With(FujiApple), "Fuji apple, 68 mm, dimpled top and bottom, stem"},
+    {"comb",             "handle",    T, 0.015, 0,    0.5, {0.10, 0.10, 0.12}, With(Comb), "180 mm comb lying flat: solid handle, coarse and fine teeth"},
+    {"knife",            "handle",    T, 0.080, 0,    0.5, {0.55, 0.56, 0.60}, With(Knife), "table knife 235 mm: rounded handle, 2 mm blade"},
+    {"mug",              "container", T, 0.320, 0,    0.7, {0.20, 0.45, 0.70}, With(Mug), "ceramic mug 80 mm x 95 mm, 5 mm wall, C handle"},
+    {"bottle",           "cylinder",  T, 0.350, 0,    0.6, {0.55, 0.75, 0.90}, With(Bottle), "500 ml plastic bottle standing: 65 mm x 208 mm with cap"},
+    {"banana",           "elongated", T, 0.120, 0,    0.7, {0.95, 0.80, 0.22}, With(Banana), "banana lying on its side, curved 86 degrees, 35 mm thick"},
+    {"scissors",         "handle",    T, 0.080, 0,    0.5, {0.15, 0.35, 0.75}, With(Scissors), "office scissors lying flat, slightly open, finger loops"},
+    {"spoon",            "handle",    T, 0.045, 0,    0.5, {0.78, 0.78, 0.80}, With(Spoon), "tablespoon face up: oval bowl and a raised handle"},
+    {"fork",             "handle",    T, 0.045, 0,    0.5, {0.74, 0.75, 0.78}, With(Fork), "table fork face up: four tines, raised handle"},
+    {"toothbrush",       "handle",    T, 0.018, 0,    0.6, {0.25, 0.65, 0.85}, With(Toothbrush), "toothbrush lying on its back, bristles up"},
+    {"screwdriver",      "handle",    T, 0.090, 0,    0.7, {0.85, 0.25, 0.15}, With(Screwdriver), "flat screwdriver lying down: fluted 29 mm handle, 6 mm shaft"},
+    {"marker",           "elongated", T, 0.016, 0,    0.6, {0.10, 0.25, 0.80}, With(Marker), "whiteboard marker lying down, 21 mm, capped, clip up"},
+    {"cup",              "container", T, 0.012, 0,    0.6, {0.95, 0.95, 0.92}, With(Cup), "paper cup standing: 51 mm base, 72 mm rim, 92 mm tall"},
+    {"bowl",             "container", T, 0.350, 0,    0.7, {0.92, 0.90, 0.85}, With(Bowl), "cereal bowl 150 mm x 60 mm with a foot ring"},
+    {"box",              "box",       T, 0.100, 0,    0.6, {0.80, 0.55, 0.30}, With(CardboardBox), "cardboard tea box 120 x 65 x 50 mm"},
+    {"can",              "cylinder",  T, 0.350, 0,    0.5, {0.80, 0.12, 0.14}, With(Can), "330 ml drinks can standing: 66 mm x 122 mm"},
+    {"lemon",            "round",     T, 0.110, 0,    0.6, {0.98, 0.88, 0.20}, With(Lemon), "lemon lying down: 85 mm long, 58 mm thick, pointed ends"},
+    {"orange",           "round",     T, 0.180, 0,    0.7, {1.00, 0.55, 0.05}, With(Orange), "orange, 69 mm, slightly flattened, navel"},
+    {"ball",             "round",     T, 0.058, 0,    0.9, {0.80, 0.92, 0.20}, With(Ball), "tennis ball, 67 mm"},
+    {"hairbrush",        "handle",    T, 0.090, 0,    0.7, {0.45, 0.25, 0.55}, With(Hairbrush), "paddle hairbrush lying bristles up, 213 mm"},
+    {"spatula",          "handle",    T, 0.070, 0,    0.6, {0.20, 0.20, 0.22}, With(Spatula), "kitchen turner lying down: 103 x 75 mm blade, raised handle"},
+    {"wrench",           "handle",    T, 0.100, 0,    0.5, {0.62, 0.64, 0.68}, With(Wrench), "double open-end wrench 158 mm, 6 mm thick"},
+    {"remote",           "box",       T, 0.120, 0,    0.8, {0.12, 0.12, 0.14}, With(Remote), "TV remote 170 x 45 x 20 mm with buttons"},
+    {"stapler",          "box",       T, 0.250, 0,    0.6, {0.70, 0.12, 0.15}, With(Stapler), "desk stapler 152 x 38 x 50 mm: base, arm, anvil"},
+    {"glasses_case",     "box",       T, 0.090, 0,    0.7, {0.10, 0.30, 0.28}, With(GlassesCase), "hard glasses case 161 x 60 x 39 mm with seam and hinge"},
+    {"sponge",           "box",       T, 0.015, 0,    1.0, {0.98, 0.85, 0.30}, With(Sponge), "kitchen sponge 95 x 65 x 30 mm with scour pad"},
 
     {"cube_block",       "box",       S, 0,     600,  0.6, {0.85, 0.35, 0.30}, Block("block", 0.05f, 0.05f, 0.05f), "wooden cube, 50 mm"},
     {"long_block",       "box",       S, 0,     600,  0.6, {0.30, 0.60, 0.85}, Block("block", 0.15f, 0.035f, 0.03f), "block 150 x 35 x 30 mm"},

@@ -81,6 +81,34 @@ std::vector<V2> WrenchHead(float centre_x, float radius, float shaft_half_width,
   return points;
 }
 
+// Scales about the origin; identity factors return the mesh untouched (the test objects' bytes
+// must not change).
+TriangleMesh Scaled(TriangleMesh mesh, const V3& factors) {
+  if (factors == V3::Ones()) return mesh;
+  Eigen::Affine3f scale = Eigen::Affine3f::Identity();
+  scale.linear() = factors.asDiagonal();
+  return Transformed(std::move(mesh), scale);
+}
+
+std::vector<V2> Scaled2D(std::vector<V2> points, const V2& factors) {
+  for (auto& p : points) p = p.cwiseProduct(factors);  // x 1.0f is exact
+  return points;
+}
+
+// Sweep of a handle given as rows of {x, half width, half height, z}, stretched by `scale`
+// (length, width, rise).
+TriangleMesh HandleSweep(const std::vector<std::array<float, 4>>& rows, const V3& scale,
+                         float exponent) {
+  std::vector<SweepSection> path;
+  for (const auto& s : rows) {
+    path.push_back({V3(s[0] * scale.x(), 0.0f, s[3] * scale.z()), s[1] * scale.y(), s[2]});
+  }
+  SweepOptions options;
+  options.segments = 14;
+  options.exponent = exponent;
+  return MakeSweep(path, options);
+}
+
 Parts Single(const char* name, TriangleMesh mesh) { return {{name, std::move(mesh)}}; }
 
 Parts PyramidParts(float base, float height) {
@@ -128,41 +156,42 @@ Parts RingParts(float inner, float outer, float height, int segments, bool lying
 // ------------------------------------------------------------------------------------------------
 // Target objects (household test set).
 
-Parts AdhesiveTape() {
-  // Packing-tape roll lying flat: annulus r 38..50 mm, 48 mm wide, rounded edges.
-  std::vector<V2> profile =
-      Translated2D(RoundedRectangleOutline(0.012f, 0.048f, 0.0015f, 3), V2(0.044f, 0.024f));
+Parts AdhesiveTape(const TapeShape& s) {
+  // Tape roll lying flat: an annulus with rounded edges.
+  std::vector<V2> profile = Translated2D(RoundedRectangleOutline(s.wall, s.width, 0.0015f, 3),
+                                         V2(s.mid_radius, 0.5f * s.width));
   LatheOptions options = Lathe(48);
   options.closed_profile = true;
   return {{"roll", MakeLathe(profile, options)}};
 }
 
-Parts FujiApple() {
+Parts FujiApple(const AppleShape& s) {
   std::vector<V2> profile;
   const int n = 20;
   for (int i = 0; i <= n; ++i) {
     const float t = kPi * i / n;  // 0 = bottom pole, pi = top pole
     const float from_top = kPi - t;
-    const float r = 0.0335f * std::sin(t) * (1.0f - 0.05f * std::cos(t));  // broader shoulders
-    const float z = -0.0315f * std::cos(t) - 0.010f * std::exp(-std::pow(from_top / 0.4f, 2.0f)) +
-                    0.005f * std::exp(-std::pow(t / 0.35f, 2.0f));
+    const float r = s.radius * std::sin(t) * (1.0f - s.shoulder * std::cos(t));  // shoulders
+    const float z = -s.half_height * std::cos(t) -
+                    s.top_dimple * std::exp(-std::pow(from_top / 0.4f, 2.0f)) +
+                    s.bottom_dimple * std::exp(-std::pow(t / 0.35f, 2.0f));
     profile.emplace_back(i == 0 || i == n ? 0.0f : r, z);
   }
   TriangleMesh fruit = MakeLathe(profile, Lathe(32, 60.0f));
   const float top = profile.back().y();
-  TriangleMesh stem =
-      Transformed(MakeCylinder(0.0015f, 0.014f, 8),
-                  Eigen::Translation3f(0.0f, 0.0f, top - 0.003f) * Rotation(15.0f, V3::UnitY()));
+  TriangleMesh stem = Transformed(
+      MakeCylinder(0.0015f, s.stem_length, 8),
+      Eigen::Translation3f(0.0f, 0.0f, top - 0.003f) * Rotation(s.stem_tilt_degrees, V3::UnitY()));
   return {{"fruit", fruit}, {"stem", stem}};
 }
 
-Parts Comb() {
-  // 180 mm comb lying flat, 5 mm thick: a solid handle, coarse teeth, then fine teeth.
+Parts Comb(const CombShape& s) {
+  // A comb lying flat: a solid handle, coarse teeth, then fine teeth.
   std::vector<V2> outline;
-  const float tip = -0.014f, root = 0.003f, top = 0.014f;
-  outline.emplace_back(-0.088f, -0.011f);
-  outline.emplace_back(-0.036f, -0.011f);
-  float x = -0.036f;
+  const float tip = s.tip, root = s.root, top = s.top, ls = s.length_scale;
+  outline.emplace_back(-0.088f * ls, s.handle_bottom);
+  outline.emplace_back(s.handle_end, s.handle_bottom);
+  float x = s.handle_end;
   auto teeth = [&](float end, float pitch, float width) {
     while (x + width <= end + 1e-6f) {
       outline.emplace_back(x, tip + 0.0005f);
@@ -174,43 +203,45 @@ Parts Comb() {
       if (x + width <= end + 1e-6f) outline.emplace_back(x, root);
     }
   };
-  teeth(0.025f, 0.0034f, 0.0016f);
+  teeth(s.coarse_end, s.coarse_pitch, s.coarse_width);
   x += 0.0004f;
   outline.emplace_back(x, root);
-  teeth(0.088f, 0.0021f, 0.0011f);
-  outline.emplace_back(0.090f, root);
-  outline.emplace_back(0.090f, top - 0.002f);
-  outline.emplace_back(0.088f, top);
-  outline.emplace_back(-0.086f, top);
-  outline.emplace_back(-0.090f, top - 0.004f);
-  outline.emplace_back(-0.090f, -0.009f);
-  return {{"comb", MakeExtrusion(outline, 0.0f, 0.005f)}};
+  teeth(0.088f * ls, s.fine_pitch, s.fine_width);
+  outline.emplace_back(0.090f * ls, root);
+  outline.emplace_back(0.090f * ls, top - 0.002f);
+  outline.emplace_back(0.088f * ls, top);
+  outline.emplace_back(-0.086f * ls, top);
+  outline.emplace_back(-0.090f * ls, top - 0.004f);
+  outline.emplace_back(-0.090f * ls, s.handle_bottom + 0.002f);
+  return {{"comb", MakeExtrusion(outline, 0.0f, s.thickness)}};
 }
 
-Parts Knife() {
-  TriangleMesh handle =
-      Translated(MakeSuperellipsoid(V3(0.0525f, 0.0105f, 0.0085f), 0.5f, 0.3f, 32, 12),
-                 V3(-0.0625f, 0.0f, 0.0085f));
+Parts Knife(const KnifeShape& s) {
+  TriangleMesh handle = Translated(MakeSuperellipsoid(s.handle_radii, 0.5f, 0.3f, 32, 12),
+                                   V3(s.handle_centre_x, 0.0f, s.handle_radii.z()));
   const std::vector<V2> blade_outline = {
       {-0.015f, -0.0105f}, {0.020f, -0.0110f}, {0.060f, -0.0092f},
       {0.090f, -0.0055f},  {0.110f, -0.0010f}, {0.120f, 0.0060f},
       {0.100f, 0.0085f},   {0.040f, 0.0090f},  {-0.015f, 0.0090f}};
-  TriangleMesh blade = MakeExtrusion(blade_outline, 0.0075f, 0.0095f);
+  TriangleMesh blade =
+      MakeExtrusion(Scaled2D(blade_outline, s.blade_scale), s.blade_z.x(), s.blade_z.y());
   return {{"handle", handle}, {"blade", blade}};
 }
 
-Parts Mug() {
+Parts Mug(const MugShape& s) {
   const std::vector<V2> profile = {{0.0f, 0.0f},       {0.036f, 0.0f},     {0.0385f, 0.001f},
                                    {0.040f, 0.004f},   {0.040f, 0.092f},   {0.0396f, 0.0938f},
                                    {0.0385f, 0.0949f}, {0.0375f, 0.0951f}, {0.0362f, 0.0946f},
                                    {0.0353f, 0.0935f}, {0.035f, 0.092f},   {0.035f, 0.010f},
                                    {0.0335f, 0.0072f}, {0.031f, 0.006f},   {0.0f, 0.006f}};
-  TriangleMesh body = MakeLathe(profile, Lathe(40));
+  TriangleMesh body = MakeLathe(Scaled2D(profile, s.body_scale), Lathe(40));
   std::vector<SweepSection> handle_path;
+  const float wall_x = 0.040f * s.body_scale.x();  // the outer wall, where the handle is buried
   for (int i = 0; i <= 16; ++i) {
-    const float a = Radians(100.0f - 200.0f * i / 16);
+    const float a = Radians(0.5f * s.handle_arc_degrees - s.handle_arc_degrees * i / 16);
     handle_path.push_back(
-        {V3(0.040f + 0.026f * std::cos(a), 0.0f, 0.050f + 0.028f * std::sin(a)), 0.0045f, 0.0060f});
+        {V3(wall_x + s.handle_rx * std::cos(a), 0.0f, s.handle_z + s.handle_rz * std::sin(a)),
+         s.handle_half_width, s.handle_half_height});
   }
   SweepOptions options;
   options.segments = 12;
@@ -218,7 +249,7 @@ Parts Mug() {
   return {{"body", body}, {"handle", MakeSweep(handle_path, options)}};
 }
 
-Parts Bottle() {
+Parts Bottle(const BottleShape& s) {
   const std::vector<V2> body_profile = {
       {0.0f, 0.0f},      {0.029f, 0.0f},    {0.0318f, 0.002f}, {0.0325f, 0.005f}, {0.0325f, 0.060f},
       {0.0312f, 0.068f}, {0.0305f, 0.075f}, {0.0312f, 0.082f}, {0.0325f, 0.090f}, {0.0325f, 0.135f},
@@ -228,44 +259,47 @@ Parts Bottle() {
   const std::vector<V2> cap_profile = {
       {0.0f, 0.1895f}, {0.0150f, 0.1895f}, {0.0150f, 0.2060f}, {0.0142f, 0.2078f}, {0.0f, 0.2080f}};
   LatheOptions cap_options = Lathe(32);
-  cap_options.lobes = 24;  // grip ridges
+  cap_options.lobes = s.cap_ridges;  // grip ridges
   cap_options.lobe_depth = 0.04f;
-  return {{"body", MakeLathe(body_profile, Lathe(40, 30.0f))},
-          {"cap", MakeLathe(cap_profile, cap_options)}};
+  return {{"body", MakeLathe(Scaled2D(body_profile, s.scale), Lathe(40, 30.0f))},
+          {"cap", MakeLathe(Scaled2D(cap_profile, s.scale), cap_options)}};
 }
 
-Parts Banana() {
+Parts Banana(const BananaShape& s) {
   std::vector<SweepSection> path;
   const int n = 24;
-  const float curvature_radius = 0.13f, arc = Radians(86.0f);
+  const float curvature_radius = s.bend_radius, arc = Radians(s.arc_degrees);
   for (int i = 0; i <= n; ++i) {
-    const float s = static_cast<float>(i) / n;
-    const float a = -0.5f * arc + arc * s;
-    const float body = std::pow(std::sin(kPi * std::clamp((s - 0.06f) / 0.92f, 0.0f, 1.0f)), 0.6f);
-    const float r = std::max(0.0045f, 0.0175f * body);
+    const float t = static_cast<float>(i) / n;
+    const float a = -0.5f * arc + arc * t;
+    const float body = std::pow(std::sin(kPi * std::clamp((t - 0.06f) / 0.92f, 0.0f, 1.0f)), 0.6f);
+    const float r = std::max(s.tip_radius, s.radius * body);
     path.push_back(
-        {V3(curvature_radius * std::sin(a), curvature_radius * (1.0f - std::cos(a)), 0.0175f), r,
+        {V3(curvature_radius * std::sin(a), curvature_radius * (1.0f - std::cos(a)), s.radius), r,
          r});
   }
   SweepOptions options;
   options.segments = 14;
-  options.exponent = 2.6f;  // the ridged, slightly square section of a banana
+  options.exponent = s.squareness;  // the ridged, slightly square section of a banana
   return {{"fruit", MakeSweep(path, options)}};
 }
 
-Parts Scissors() {
+Parts Scissors(const ScissorsShape& s) {
   // One half in its own frame: pivot at the origin, blade along +x, shank towards the -y loop.
-  const V2 loop_centre(-0.050f, -0.026f);
-  const float loop_a = 0.020f, loop_b = 0.013f;
+  const V2 loop_centre = s.loop_centre;
+  const float loop_a = s.loop_radii.x(), loop_b = s.loop_radii.y();
   auto on_loop = [&](float degrees) {
     return V2(loop_centre.x() + loop_a * std::cos(Radians(degrees)),
               loop_centre.y() + loop_b * std::sin(Radians(degrees)));
   };
-  const std::vector<V2> half_outline = {
-      {0.105f, 0.0010f},   {0.080f, 0.0045f},   {0.040f, 0.0065f},  {0.005f, 0.0070f},
-      {-0.010f, 0.0040f},  {-0.024f, -0.0080f}, on_loop(50.0f),     on_loop(20.0f),
-      {-0.018f, -0.0125f}, {-0.006f, -0.0060f}, {0.000f, -0.0045f}, {0.040f, -0.0030f},
-      {0.080f, -0.0015f}};
+  std::vector<V2> half_outline = {{0.105f, 0.0010f},   {0.080f, 0.0045f},  {0.040f, 0.0065f},
+                                  {0.005f, 0.0070f},   {-0.010f, 0.0040f}, {-0.024f, -0.0080f},
+                                  on_loop(50.0f),      on_loop(20.0f),     {-0.018f, -0.0125f},
+                                  {-0.006f, -0.0060f}, {0.000f, -0.0045f}, {0.040f, -0.0030f},
+                                  {0.080f, -0.0015f}};
+  for (auto& p : half_outline) {
+    if (p.x() > 0.0f) p.x() *= s.blade_scale;  // the blade, beyond the pivot
+  }
   std::vector<SweepSection> loop_path;
   for (int i = 0; i < 28; ++i) {
     const float a = 360.0f * i / 28;
@@ -278,9 +312,9 @@ Parts Scissors() {
   const TriangleMesh loop = MakeSweep(loop_path, loop_options);
   Eigen::Affine3f mirror = Eigen::Affine3f::Identity();
   mirror.linear() = Eigen::Vector3f(1.0f, -1.0f, 1.0f).asDiagonal();
-  const Eigen::Affine3f upper = Rotation(3.0f, V3::UnitZ());
+  const Eigen::Affine3f upper = Rotation(s.open_degrees, V3::UnitZ());
   const Eigen::Affine3f lower =
-      Eigen::Translation3f(0.0f, 0.0f, 0.0015f) * Rotation(-3.0f, V3::UnitZ()) * mirror;
+      Eigen::Translation3f(0.0f, 0.0f, 0.0015f) * Rotation(-s.open_degrees, V3::UnitZ()) * mirror;
   return {{"blade_a", Transformed(blade, upper)},
           {"loop_a", Transformed(loop, upper)},
           {"blade_b", Transformed(blade, lower)},
@@ -288,10 +322,10 @@ Parts Scissors() {
           {"pivot", Translated(MakeCylinder(0.0035f, 0.0060f, 12), V3(0.0f, 0.0f, 0.0015f))}};
 }
 
-Parts Spoon() {
-  // Oval bowl: a thin lathe shell, scaled to 50 x 36 mm; the handle rises from it and comes down.
+Parts Spoon(const SpoonShape& s) {
+  // Oval bowl: a thin lathe shell stretched to an oval; the handle rises from it and comes down.
   std::vector<V2> shell;
-  const float radius = 0.021f, depth = 0.010f, wall = 0.0022f;
+  const float radius = s.bowl_radius, depth = s.bowl_depth, wall = s.wall;
   for (int i = 0; i <= 7; ++i) {
     const float t = 0.5f * kPi * i / 7;
     shell.emplace_back(radius * std::sin(t), depth * (1.0f - std::cos(t)));
@@ -304,7 +338,7 @@ Parts Spoon() {
   shell.front().x() = 0.0f;
   shell.back().x() = 0.0f;
   Eigen::Affine3f oval = Eigen::Affine3f::Identity();
-  oval.linear() = V3(1.19f, 0.857f, 1.0f).asDiagonal();
+  oval.linear() = V3(s.bowl_oval.x(), s.bowl_oval.y(), 1.0f).asDiagonal();
   TriangleMesh bowl = Transformed(MakeLathe(shell, Lathe(32, 50.0f)), oval);
   const std::vector<std::array<float, 4>> handle = {
       // x, half width, half height, z
@@ -313,15 +347,10 @@ Parts Spoon() {
       {0.090f, 0.0052f, 0.0016f, 0.0095f},  {0.115f, 0.0060f, 0.0016f, 0.0070f},
       {0.140f, 0.0066f, 0.0016f, 0.0050f},  {0.158f, 0.0062f, 0.0016f, 0.0040f},
       {0.166f, 0.0040f, 0.0016f, 0.0037f}};
-  std::vector<SweepSection> path;
-  for (const auto& s : handle) path.push_back({V3(s[0], 0.0f, s[3]), s[1], s[2]});
-  SweepOptions options;
-  options.segments = 14;
-  options.exponent = 3.0f;
-  return {{"bowl", bowl}, {"handle", MakeSweep(path, options)}};
+  return {{"bowl", bowl}, {"handle", HandleSweep(handle, s.handle_scale, 3.0f)}};
 }
 
-Parts Fork() {
+Parts Fork(const ForkShape& s) {
   const std::vector<V2> head_outline = {
       {0.000f, -0.0040f}, {0.012f, -0.0070f}, {0.025f, -0.0123f}, {0.063f, -0.0123f},
       {0.065f, -0.0100f}, {0.065f, -0.0078f}, {0.032f, -0.0078f}, {0.032f, -0.0056f},
@@ -335,16 +364,11 @@ Parts Fork() {
       {-0.030f, 0.0038f, 0.0017f, 0.0070f}, {-0.055f, 0.0048f, 0.0017f, 0.0072f},
       {-0.080f, 0.0056f, 0.0017f, 0.0062f}, {-0.105f, 0.0063f, 0.0017f, 0.0050f},
       {-0.118f, 0.0060f, 0.0017f, 0.0045f}, {-0.125f, 0.0040f, 0.0017f, 0.0043f}};
-  std::vector<SweepSection> path;
-  for (const auto& s : handle) path.push_back({V3(s[0], 0.0f, s[3]), s[1], s[2]});
-  SweepOptions options;
-  options.segments = 14;
-  options.exponent = 3.0f;
-  return {{"head", MakeExtrusion(head_outline, 0.0f, 0.0025f)},
-          {"handle", MakeSweep(path, options)}};
+  return {{"head", MakeExtrusion(Scaled2D(head_outline, s.head_scale), 0.0f, 0.0025f)},
+          {"handle", HandleSweep(handle, s.handle_scale, 3.0f)}};
 }
 
-Parts Toothbrush() {
+Parts Toothbrush(const ToothbrushShape& s) {
   const std::vector<std::array<float, 4>> handle = {
       // x, half width, half height, z
       {0.000f, 0.0055f, 0.0045f, 0.0060f}, {0.010f, 0.0068f, 0.0058f, 0.0062f},
@@ -352,51 +376,68 @@ Parts Toothbrush() {
       {0.110f, 0.0048f, 0.0042f, 0.0058f}, {0.130f, 0.0032f, 0.0028f, 0.0050f},
       {0.145f, 0.0028f, 0.0024f, 0.0046f}, {0.160f, 0.0034f, 0.0024f, 0.0045f}};
   std::vector<SweepSection> path;
-  for (const auto& s : handle) path.push_back({V3(s[0], 0.0f, s[3]), s[1], s[2]});
+  for (const auto& r : handle) {
+    path.push_back({V3(r[0] * s.length_scale, 0.0f, r[3]), r[1] * s.handle_section.x(),
+                    r[2] * s.handle_section.y()});
+  }
   SweepOptions options;
   options.segments = 14;
   options.exponent = 2.4f;
+  const V2& head_scale = s.head_scale;
   TriangleMesh head =
-      Translated(MakeSuperellipsoid(V3(0.015f, 0.006f, 0.0026f), 0.4f, 0.35f, 20, 8),
-                 V3(0.171f, 0.0f, 0.0046f));
-  TriangleMesh bristles = Box(V3(0.026f, 0.0105f, 0.0105f), V3(0.1715f, 0.0f, 0.0117f));
+      Translated(MakeSuperellipsoid(V3(0.015f * head_scale.x(), 0.006f * head_scale.y(), 0.0026f),
+                                    0.4f, 0.35f, 20, 8),
+                 V3(0.171f * s.length_scale, 0.0f, 0.0046f));
+  TriangleMesh bristles = Box(V3(0.026f * head_scale.x(), 0.0105f * head_scale.y(), 0.0105f),
+                              V3(0.1715f * s.length_scale, 0.0f, 0.0117f));
   return {{"handle", MakeSweep(path, options)}, {"head", head}, {"bristles", bristles}};
 }
 
-Parts Screwdriver() {
+Parts Screwdriver(const ScrewdriverShape& s) {
   const std::vector<V2> grip = {
       {0.0f, 0.0f},      {0.011f, 0.0f},    {0.0135f, 0.003f}, {0.0145f, 0.008f}, {0.0145f, 0.070f},
       {0.0137f, 0.080f}, {0.0110f, 0.089f}, {0.0088f, 0.097f}, {0.0078f, 0.104f}, {0.0f, 0.104f}};
   LatheOptions grip_options = Lathe(48, 40.0f);
-  grip_options.lobes = 6;
+  grip_options.lobes = s.grip_flutes;
   grip_options.lobe_depth = 0.12f;
-  TriangleMesh handle = MakeLathe(grip, grip_options);
-  TriangleMesh shaft = Translated(MakeCylinder(0.003f, 0.106f, 12), V3(0.0f, 0.0f, 0.100f));
-  TriangleMesh tip = Box(V3(0.0058f, 0.0012f, 0.009f), V3(0.0f, 0.0f, 0.2065f));
+  TriangleMesh handle = MakeLathe(Scaled2D(grip, s.grip_scale), grip_options);
+  const float shaft_start = 0.100f * s.grip_scale.y();  // buried in the grip
+  TriangleMesh shaft =
+      Translated(MakeCylinder(s.shaft_radius, s.shaft_length, 12), V3(0.0f, 0.0f, shaft_start));
+  const float tip_z = shaft_start + s.shaft_length + 0.0005f;
+  TriangleMesh tip = Box(V3(0.0058f, 0.0012f, 0.009f), V3(0.0f, 0.0f, tip_z));
+  if (s.cross_tip) {
+    tip = Box(V3(0.0050f, 0.0014f, 0.008f), V3(0.0f, 0.0f, tip_z));
+    AppendMesh(tip, Box(V3(0.0014f, 0.0050f, 0.008f), V3(0.0f, 0.0f, tip_z)));
+  }
   return {{"handle", AxisAlongX(handle)}, {"shaft", AxisAlongX(shaft)}, {"tip", AxisAlongX(tip)}};
 }
 
-Parts Marker() {
+Parts Marker(const MarkerShape& s) {
   const std::vector<V2> body = {
       {0.0f, 0.0f}, {0.0085f, 0.0f}, {0.0095f, 0.0015f}, {0.0095f, 0.0950f}, {0.0f, 0.0950f}};
   const std::vector<V2> cap = {{0.0f, 0.085f},     {0.0105f, 0.085f},  {0.0105f, 0.128f},
                                {0.0098f, 0.1320f}, {0.0085f, 0.1350f}, {0.0f, 0.1350f}};
   // The clip sits at local -x, which the lay-down rotation turns to the top.
   TriangleMesh clip = Box(V3(0.0030f, 0.0050f, 0.030f), V3(-0.0112f, 0.0f, 0.113f));
-  return {{"barrel", AxisAlongX(MakeLathe(body, Lathe(24)))},
-          {"cap", AxisAlongX(MakeLathe(cap, Lathe(24)))},
-          {"clip", AxisAlongX(clip)}};
+  return {{"barrel", AxisAlongX(Scaled(MakeLathe(body, Lathe(24)), s.scale))},
+          {"cap", AxisAlongX(Scaled(MakeLathe(cap, Lathe(24)), s.scale))},
+          {"clip", AxisAlongX(Scaled(clip, s.scale))}};
 }
 
-Parts Cup() {
-  const std::vector<V2> profile = {{0.0f, 0.0f},       {0.0250f, 0.0f},    {0.0256f, 0.0008f},
-                                   {0.0355f, 0.0890f}, {0.0362f, 0.0900f}, {0.0362f, 0.0912f},
-                                   {0.0352f, 0.0921f}, {0.0338f, 0.0918f}, {0.0330f, 0.0905f},
-                                   {0.0330f, 0.0890f}, {0.0231f, 0.0035f}, {0.0f, 0.0035f}};
+Parts Cup(const CupShape& s) {
+  std::vector<V2> profile = {{0.0f, 0.0f},       {0.0250f, 0.0f},    {0.0256f, 0.0008f},
+                             {0.0355f, 0.0890f}, {0.0362f, 0.0900f}, {0.0362f, 0.0912f},
+                             {0.0352f, 0.0921f}, {0.0338f, 0.0918f}, {0.0330f, 0.0905f},
+                             {0.0330f, 0.0890f}, {0.0231f, 0.0035f}, {0.0f, 0.0035f}};
+  for (auto& p : profile) {  // every point is at the base or at the rim
+    p.x() *= p.y() < 0.045f ? s.base_scale : s.rim_scale;
+    p.y() *= s.height_scale;
+  }
   return {{"cup", MakeLathe(profile, Lathe(40, 40.0f))}};
 }
 
-Parts Bowl() {
+Parts Bowl(const BowlShape& s) {
   std::vector<V2> profile = {{0.0f, 0.003f}, {0.029f, 0.003f}, {0.030f, 0.0f}, {0.035f, 0.0f}};
   for (int i = 0; i <= 10; ++i) {  // outer wall, from the foot up to the rim
     const float z = 0.006f + 0.052f * i / 10;
@@ -414,57 +455,67 @@ Parts Bowl() {
         0.070f * std::pow(std::max(0.0f, 1.0f - std::pow((0.058f - z) / 0.049f, 2.0f)), 0.35f);
     profile.emplace_back(i == 0 ? 0.0f : r, z);
   }
-  return {{"bowl", MakeLathe(profile, Lathe(48, 40.0f))}};
+  return {{"bowl", MakeLathe(Scaled2D(profile, s.scale), Lathe(48, 40.0f))}};
 }
 
-Parts CardboardBox() { return {{"box", Box(V3(0.120f, 0.065f, 0.050f), V3(0.0f, 0.0f, 0.025f))}}; }
+Parts CardboardBox(const BoxShape& s) {
+  return {{"box", Box(s.size, V3(0.0f, 0.0f, 0.5f * s.size.z()))}};
+}
 
-Parts Can() {
+Parts Can(const CanShape& s) {
   const std::vector<V2> profile = {{0.0f, 0.0045f},    {0.018f, 0.0035f},  {0.0255f, 0.0015f},
                                    {0.0275f, 0.0f},    {0.0295f, 0.0f},    {0.0315f, 0.003f},
                                    {0.0330f, 0.011f},  {0.0330f, 0.111f},  {0.0308f, 0.1175f},
                                    {0.0308f, 0.1212f}, {0.0302f, 0.1220f}, {0.0294f, 0.1218f},
                                    {0.0290f, 0.1190f}, {0.0280f, 0.1184f}, {0.0f, 0.1184f}};
-  TriangleMesh tab = Box(V3(0.020f, 0.011f, 0.0012f), V3(0.008f, 0.0f, 0.1188f));
-  return {{"can", MakeLathe(profile, Lathe(40, 30.0f))}, {"tab", tab}};
+  TriangleMesh tab =
+      Box(V3(0.020f, 0.011f, 0.0012f), V3(0.008f * s.scale.x(), 0.0f, 0.1188f * s.scale.y()));
+  return {{"can", MakeLathe(Scaled2D(profile, s.scale), Lathe(40, 30.0f))}, {"tab", tab}};
 }
 
-Parts Lemon() {
-  std::vector<V2> profile = {{0.0f, -0.0425f}};
+Parts Lemon(const LemonShape& s) {
+  const float end = s.half_length + s.tip, span = s.half_length + 0.0002f;
+  std::vector<V2> profile = {{0.0f, -end}};
   const int n = 18;
   for (int i = 0; i <= n; ++i) {
-    const float z = -0.0400f * std::cos(kPi * i / n);
+    const float z = -s.half_length * std::cos(kPi * i / n);
     profile.emplace_back(
-        std::max(0.0028f,
-                 0.029f * std::pow(std::max(0.0f, 1.0f - (z / 0.0402f) * (z / 0.0402f)), 0.6f)),
+        std::max(s.tip_radius,
+                 s.radius * std::pow(std::max(0.0f, 1.0f - (z / span) * (z / span)), s.fullness)),
         z);
   }
-  profile.emplace_back(0.0f, 0.0425f);
+  profile.emplace_back(0.0f, end);
   return {{"fruit", AxisAlongX(MakeLathe(profile, Lathe(32, 70.0f)))}};
 }
 
-Parts Orange() {
+Parts Orange(const OrangeShape& s) {
   std::vector<V2> profile;
   const int n = 18;
   for (int i = 0; i <= n; ++i) {
     const float t = kPi * i / n;
-    const float z = -0.0330f * std::cos(t) - 0.0015f * std::exp(-std::pow((kPi - t) / 0.3f, 2.0f));
-    profile.emplace_back(i == 0 || i == n ? 0.0f : 0.0345f * std::sin(t), z);
+    const float z =
+        -s.half_height * std::cos(t) - s.navel * std::exp(-std::pow((kPi - t) / 0.3f, 2.0f));
+    profile.emplace_back(i == 0 || i == n ? 0.0f : s.radius * std::sin(t), z);
   }
   return {{"fruit", MakeLathe(profile, Lathe(32, 70.0f))}};
 }
 
-Parts Ball() { return {{"ball", MakeEllipsoid(V3(0.0335f, 0.0335f, 0.0335f), 32, 16)}}; }
+Parts Ball(const BallShape& s) {
+  return {{"ball", MakeEllipsoid(V3(s.radius, s.radius, s.radius), 32, 16)}};
+}
 
-Parts Hairbrush() {
+Parts Hairbrush(const HairbrushShape& s) {
+  const float hx = s.head_scale.x(), hy = s.head_scale.y();
   Parts parts;
-  parts.push_back({"head", MakeExtrusion(EllipseOutline(0.048f, 0.034f, 36), 0.0f, 0.012f)});
-  parts.push_back({"cushion", MakeExtrusion(EllipseOutline(0.043f, 0.029f, 36), 0.011f, 0.016f)});
+  parts.push_back(
+      {"head", MakeExtrusion(EllipseOutline(0.048f * hx, 0.034f * hy, 36), 0.0f, 0.012f)});
+  parts.push_back(
+      {"cushion", MakeExtrusion(EllipseOutline(0.043f * hx, 0.029f * hy, 36), 0.011f, 0.016f)});
   TriangleMesh bristles;
   for (int row = -3; row <= 3; ++row) {
     for (int col = -5; col <= 5; ++col) {
       const float x = 0.0072f * col + (row % 2 == 0 ? 0.0f : 0.0036f), y = 0.0070f * row;
-      if (std::pow(x / 0.039f, 2.0f) + std::pow(y / 0.025f, 2.0f) > 1.0f) continue;
+      if (std::pow(x / (0.039f * hx), 2.0f) + std::pow(y / (0.025f * hy), 2.0f) > 1.0f) continue;
       AppendMesh(bristles, Translated(MakeCylinder(0.0011f, 0.0145f, 6), V3(x, y, 0.0150f)));
     }
   }
@@ -475,7 +526,9 @@ Parts Hairbrush() {
       {-0.120f, 0.0120f, 0.0075f}, {-0.150f, 0.0135f, 0.0075f}, {-0.162f, 0.0120f, 0.0075f},
       {-0.166f, 0.0080f, 0.0075f}};
   std::vector<SweepSection> path;
-  for (const auto& s : handle) path.push_back({V3(s[0], 0.0f, s[2]), s[1], 0.0070f});
+  for (const auto& r : handle) {
+    path.push_back({V3(r[0] * s.handle_scale.x(), 0.0f, r[2]), r[1] * s.handle_scale.y(), 0.0070f});
+  }
   SweepOptions options;
   options.segments = 16;
   options.exponent = 3.0f;
@@ -483,7 +536,7 @@ Parts Hairbrush() {
   return parts;
 }
 
-Parts Spatula() {
+Parts Spatula(const SpatulaShape& s) {
   const std::vector<V2> blade_outline = {{0.000f, -0.0210f}, {0.082f, -0.0355f}, {0.092f, -0.0372f},
                                          {0.099f, -0.0340f}, {0.102f, -0.0200f}, {0.103f, 0.0000f},
                                          {0.102f, 0.0200f},  {0.099f, 0.0340f},  {0.092f, 0.0372f},
@@ -494,73 +547,84 @@ Parts Spatula() {
       {-0.030f, 0.0050f, 0.0032f, 0.0085f}, {-0.050f, 0.0070f, 0.0050f, 0.0120f},
       {-0.090f, 0.0095f, 0.0062f, 0.0115f}, {-0.140f, 0.0110f, 0.0068f, 0.0100f},
       {-0.170f, 0.0112f, 0.0068f, 0.0092f}, {-0.178f, 0.0080f, 0.0055f, 0.0090f}};
-  std::vector<SweepSection> path;
-  for (const auto& s : handle) path.push_back({V3(s[0], 0.0f, s[3]), s[1], s[2]});
-  SweepOptions options;
-  options.segments = 14;
-  options.exponent = 2.5f;
-  return {{"blade", MakeExtrusion(blade_outline, 0.0f, 0.0025f)},
-          {"handle", MakeSweep(path, options)}};
+  return {{"blade", MakeExtrusion(Scaled2D(blade_outline, s.blade_scale), 0.0f, 0.0025f)},
+          {"handle", HandleSweep(handle, s.handle_scale, 2.5f)}};
 }
 
-Parts Wrench() {
+Parts Wrench(const WrenchShape& s) {
   // Right head (lower shaft edge -> round the +x end -> upper edge), then the left head mirrored
   // and walked backwards (upper edge -> round the -x end -> lower edge); the straight shaft edges
   // are the closing segments between the two heads.
-  const float half_shaft = 0.0065f, centre = 0.065f;
-  std::vector<V2> outline = WrenchHead(centre, 0.0125f, half_shaft, 0.010f, 0.012f);
-  std::vector<V2> left = WrenchHead(centre, 0.0140f, half_shaft, 0.013f, 0.0135f);
+  const float half_shaft = s.half_shaft, centre = s.head_offset;
+  std::vector<V2> outline =
+      WrenchHead(centre, s.right.radius, half_shaft, s.right.jaw_width, s.right.jaw_depth);
+  std::vector<V2> left =
+      WrenchHead(centre, s.left.radius, half_shaft, s.left.jaw_width, s.left.jaw_depth);
   for (auto& p : left) p.x() = -p.x();
   outline.insert(outline.end(), left.rbegin(), left.rend());
-  return {{"wrench", MakeExtrusion(outline, 0.0f, 0.006f)}};
+  return {{"wrench", MakeExtrusion(outline, 0.0f, s.thickness)}};
 }
 
-Parts Remote() {
+Parts Remote(const RemoteShape& s) {
   Parts parts;
-  parts.push_back(
-      {"body", Translated(MakeSuperellipsoid(V3(0.085f, 0.0225f, 0.009f), 0.35f, 0.25f, 40, 14),
-                          V3(0.0f, 0.0f, 0.009f))});
+  parts.push_back({"body", Translated(MakeSuperellipsoid(s.half_extents, s.roundness.x(),
+                                                         s.roundness.y(), 40, 14),
+                                      V3(0.0f, 0.0f, s.half_extents.z()))});
   TriangleMesh buttons;
-  for (int row = 0; row < 5; ++row) {
+  for (int row = 0; row < s.button_rows; ++row) {
     for (int col = -1; col <= 1; ++col) {
-      AppendMesh(buttons, Translated(MakeCylinder(0.0036f, 0.0045f, 10),
-                                     V3(-0.045f + 0.014f * row, 0.0115f * col, 0.0155f)));
+      AppendMesh(buttons, Translated(MakeCylinder(s.button_radius, 0.0045f, 10),
+                                     V3(s.first_row_x + s.button_pitch.x() * row,
+                                        s.button_pitch.y() * col, s.button_z)));
     }
   }
-  AppendMesh(buttons, Translated(MakeCylinder(0.0050f, 0.0045f, 12), V3(0.060f, 0.0f, 0.0155f)));
+  AppendMesh(buttons,
+             Translated(MakeCylinder(0.0050f, 0.0045f, 12), V3(s.big_button_x, 0.0f, s.button_z)));
   parts.push_back({"buttons", buttons});
   return parts;
 }
 
-Parts Stapler() {
+Parts Stapler(const StaplerShape& s) {
   const std::vector<V2> arm_side = {{-0.075f, 0.0050f}, {-0.052f, 0.0050f},  {-0.045f, 0.0220f},
                                     {0.060f, 0.0200f},  {0.070f, 0.0150f},   {0.076f, 0.0180f},
                                     {0.0755f, 0.0300f}, {0.0620f, 0.0400f},  {0.000f, 0.0465f},
                                     {-0.060f, 0.0495f}, {-0.0725f, 0.0460f}, {-0.0760f, 0.0380f}};
-  return {{"base", MakeExtrusion(RoundedRectangleOutline(0.152f, 0.038f, 0.008f, 4), 0.0f, 0.008f)},
-          {"arm", ExtrudeSideView(arm_side, 0.0165f)},
-          {"anvil", Box(V3(0.030f, 0.020f, 0.0025f), V3(0.058f, 0.0f, 0.0080f))}};
+  const TriangleMesh base =
+      MakeExtrusion(RoundedRectangleOutline(0.152f, 0.038f, 0.008f, 4), 0.0f, 0.008f);
+  return {{"base", Scaled(base, s.scale)},
+          {"arm", Scaled(ExtrudeSideView(arm_side, 0.0165f), s.scale)},
+          {"anvil", Scaled(Box(V3(0.030f, 0.020f, 0.0025f), V3(0.058f, 0.0f, 0.0080f)), s.scale)}};
 }
 
-Parts GlassesCase() {
+Parts GlassesCase(const CaseShape& s) {
+  const V3& k = s.scale;
+  const float vertical = s.roundness.x(), horizontal = s.roundness.y();
   TriangleMesh shell =
-      Translated(MakeSuperellipsoid(V3(0.080f, 0.0295f, 0.0195f), 0.55f, 0.45f, 40, 16),
-                 V3(0.0f, 0.0f, 0.0195f));
+      Translated(MakeSuperellipsoid(V3(0.080f * k.x(), 0.0295f * k.y(), 0.0195f * k.z()), vertical,
+                                    horizontal, 40, 16),
+                 V3(0.0f, 0.0f, 0.0195f * k.z()));
   // The lid's seam: a 2 mm band standing 0.4 mm proud of the shell's widest section.
   TriangleMesh seam =
-      MakeExtrusion(SuperellipseOutline(0.0804f, 0.0299f, 0.45f, 48), 0.0185f, 0.0205f);
+      MakeExtrusion(SuperellipseOutline(0.0804f * k.x(), 0.0299f * k.y(), horizontal, 48),
+                    0.0185f * k.z(), 0.0205f * k.z());
+  if (!s.hinge) return {{"shell", shell}, {"seam", seam}};
   TriangleMesh hinge =
-      Transformed(MakeCylinder(0.0024f, 0.050f, 10),
-                  Eigen::Translation3f(-0.025f, -0.0290f, 0.0195f) * Rotation(90.0f, V3::UnitY()));
+      Transformed(MakeCylinder(0.0024f, 0.050f * k.x(), 10),
+                  Eigen::Translation3f(-0.025f * k.x(), -0.0290f * k.y(), 0.0195f * k.z()) *
+                      Rotation(90.0f, V3::UnitY()));
   return {{"shell", shell}, {"seam", seam}, {"hinge", hinge}};
 }
 
-Parts Sponge() {
-  return {
-      {"foam", Translated(MakeSuperellipsoid(V3(0.0475f, 0.0325f, 0.0120f), 0.2f, 0.2f, 32, 10),
-                          V3(0.0f, 0.0f, 0.0120f))},
-      {"scour_pad", Translated(MakeSuperellipsoid(V3(0.0475f, 0.0325f, 0.0035f), 0.2f, 0.2f, 32, 8),
-                               V3(0.0f, 0.0f, 0.0265f))}};
+Parts Sponge(const SpongeShape& s) {
+  const V3& foam = s.half_extents;
+  Parts parts = {{"foam", Translated(MakeSuperellipsoid(foam, s.roundness, s.roundness, 32, 10),
+                                     V3(0.0f, 0.0f, foam.z()))}};
+  if (s.pad > 0.0f) {  // sunk 1 mm into the foam
+    parts.push_back({"scour_pad", Translated(MakeSuperellipsoid(V3(foam.x(), foam.y(), s.pad),
+                                                                s.roundness, s.roundness, 32, 8),
+                                             V3(0.0f, 0.0f, 2.0f * foam.z() + s.pad - 0.001f))});
+  }
+  return parts;
 }
 
 // ------------------------------------------------------------------------------------------------
