@@ -12,6 +12,7 @@ namespace eta::sim {
 namespace fs = std::filesystem;
 namespace {
 
+using V2 = Eigen::Vector2f;
 using V3 = Eigen::Vector3f;
 using shapes::Parts;
 using shapes::Shape;
@@ -35,11 +36,11 @@ Shape With(Parts (*shape)(const Params&), Params params = {}) {
   return [shape, params] { return shape(params); };
 }
 
-// The 54 objects, in catalogue order: targets, then sources. One row each; the shapes live in
-// procedural_shapes.cpp.
+// The 81 objects, in catalogue order: targets, sources, then validation objects (appended, so the
+// first 54 keep their indices and bytes). One row each; the shapes live in procedural_shapes.cpp.
 std::vector<Spec> Specs() {
   using namespace shapes;
-  const ObjectSet T = ObjectSet::kTarget, S = ObjectSet::kSource;
+  const ObjectSet T = ObjectSet::kTarget, S = ObjectSet::kSource, V = ObjectSet::kValidation;
   // clang-format off
   return {
     // name, category, set, mass (kg, 0: from density), density (kg/m^3), friction, colour, shape, description
@@ -98,6 +99,35 @@ std::vector<Spec> Specs() {
     {"horseshoe",        "ring",      S, 0,     700,  0.6, {0.45, 0.45, 0.50}, Horseshoe, "U-shaped arc 80 mm outside, 15 mm band, 15 mm thick"},
     {"pyramid",          "box",       S, 0,     600,  0.6, {0.60, 0.85, 0.85}, Pyramid(0.06f, 0.07f), "square pyramid: 60 mm base, 70 mm tall"},
     {"cross_block",      "box",       S, 0,     600,  0.6, {0.85, 0.20, 0.60}, CrossBlock, "plus-shaped block 80 x 80 mm, 25 mm arms, 25 mm thick"},
+
+    // Validation: one per target, the same kind of thing in another size, proportion and colour.
+    {"masking_tape",         "ring",      V, 0.090, 0, 0.8, {0.93, 0.87, 0.68}, With(AdhesiveTape, {.mid_radius = 0.0435f, .wall = 0.010f, .width = 0.036f}), "masking-tape roll lying flat: annulus 97 mm x 36 mm, 10 mm wall"},
+    {"gala_apple",           "round",     V, 0.160, 0, 0.6, {0.86, 0.38, 0.20}, With(FujiApple, {.radius = 0.0295f, .half_height = 0.0300f, .shoulder = 0.09f, .top_dimple = 0.008f, .bottom_dimple = 0.006f, .stem_length = 0.011f, .stem_tilt_degrees = -10.0f}), "Gala apple, 59 mm, more conical, shallow dimples, short stem"},
+    {"pocket_comb",          "handle",    V, 0.010, 0, 0.5, {0.55, 0.35, 0.20}, With(Comb, {.length_scale = 0.75f, .handle_end = -0.045f, .coarse_end = -0.020f, .tip = -0.010f, .top = 0.011f, .handle_bottom = -0.008f, .thickness = 0.004f}), "135 mm pocket comb lying flat: short handle, a few coarse teeth, then fine teeth"},
+    {"butter_knife",         "handle",    V, 0.060, 0, 0.5, {0.70, 0.70, 0.72}, With(Knife, {.handle_radii = V3(0.046f, 0.0115f, 0.0085f), .handle_centre_x = -0.054f, .blade_scale = V2(0.82f, 1.25f)}), "butter knife 198 mm: rounded handle, broad 2 mm blade with a round tip"},
+    {"espresso_cup",         "container", V, 0.150, 0, 0.7, {0.95, 0.93, 0.88}, With(Mug, {.body_scale = V2(0.8f, 0.75f), .handle_rx = 0.016f, .handle_rz = 0.017f, .handle_z = 0.038f, .handle_half_width = 0.0035f, .handle_half_height = 0.0050f}), "espresso cup 64 mm x 71 mm, 4 mm wall, small C handle"},
+    {"water_bottle",         "cylinder",  V, 0.450, 0, 0.6, {0.45, 0.70, 0.55}, With(Bottle, {.scale = V2(0.88f, 1.12f), .cap_ridges = 32}), "slim water bottle standing: 57 mm x 233 mm with a ridged cap"},
+    {"plantain",             "elongated", V, 0.220, 0, 0.7, {0.55, 0.62, 0.20}, With(Banana, {.bend_radius = 0.17f, .arc_degrees = 72.0f, .radius = 0.0205f, .tip_radius = 0.006f, .squareness = 3.2f}), "plantain lying on its side, curved 72 degrees, 41 mm thick, squarer section"},
+    {"kitchen_scissors",     "handle",    V, 0.120, 0, 0.5, {0.10, 0.10, 0.10}, With(Scissors, {.blade_scale = 1.2f, .loop_centre = V2(-0.054f, -0.028f), .loop_radii = V2(0.023f, 0.015f), .open_degrees = 5.0f}), "kitchen scissors 204 mm lying flat, open 5 degrees: long blades, large loops"},
+    {"teaspoon",             "handle",    V, 0.025, 0, 0.5, {0.80, 0.76, 0.62}, With(Spoon, {.bowl_radius = 0.0165f, .bowl_depth = 0.0075f, .wall = 0.0018f, .bowl_oval = V2(1.22f, 0.84f), .handle_scale = V3(0.76f, 0.85f, 0.8f)}), "teaspoon face up: 40 x 28 mm bowl, 146 mm long"},
+    {"dessert_fork",         "handle",    V, 0.035, 0, 0.5, {0.66, 0.68, 0.72}, With(Fork, {.head_scale = V2(0.85f, 0.88f), .handle_scale = V3(0.85f, 0.9f, 0.9f)}), "dessert fork face up: four tines, 162 mm, raised handle"},
+    {"kids_toothbrush",      "handle",    V, 0.020, 0, 0.6, {0.95, 0.45, 0.60}, With(Toothbrush, {.length_scale = 0.78f, .handle_section = V2(1.3f, 1.3f), .head_scale = V2(0.8f, 0.95f)}), "child's toothbrush lying on its back: 146 mm, chunky handle, small head"},
+    {"phillips_screwdriver", "handle",    V, 0.085, 0, 0.7, {0.95, 0.75, 0.10}, With(Screwdriver, {.grip_scale = V2(0.9f, 0.92f), .grip_flutes = 8, .shaft_radius = 0.0028f, .shaft_length = 0.125f, .cross_tip = true}), "Phillips screwdriver lying down: 8-flute 26 mm handle, 5.6 mm shaft, cross tip"},
+    {"highlighter",          "elongated", V, 0.014, 0, 0.6, {0.95, 0.92, 0.15}, With(Marker, {.scale = V3(1.1f, 1.3f, 0.85f)}), "highlighter lying down: 115 mm, oval 23 x 27 mm cap, clip up"},
+    {"tumbler",              "container", V, 0.045, 0, 0.6, {0.60, 0.80, 0.85}, With(Cup, {.base_scale = 1.12f, .rim_scale = 0.97f, .height_scale = 1.12f}), "plastic tumbler standing: 56 mm base, 70 mm rim, 103 mm tall"},
+    {"salad_bowl",           "container", V, 0.400, 0, 0.7, {0.55, 0.75, 0.45}, With(Bowl, {.scale = V2(1.2f, 1.15f)}), "salad bowl 180 mm x 70 mm with a foot ring"},
+    {"cereal_box",           "box",       V, 0.045, 0, 0.6, {0.90, 0.75, 0.15}, With(CardboardBox, {.size = V3(0.150f, 0.055f, 0.062f)}), "single-serve cereal box 150 x 55 x 62 mm"},
+    {"soup_can",             "cylinder",  V, 0.430, 0, 0.5, {0.85, 0.80, 0.70}, With(Can, {.scale = V2(1.04f, 0.83f)}), "soup can standing: 69 mm x 101 mm, ring-pull lid"},
+    {"lime",                 "round",     V, 0.070, 0, 0.6, {0.40, 0.75, 0.20}, With(Lemon, {.half_length = 0.0310f, .tip = 0.0018f, .radius = 0.0255f, .fullness = 0.45f, .tip_radius = 0.0030f}), "lime lying down: 66 mm long, 51 mm thick, fuller than a lemon"},
+    {"clementine",           "round",     V, 0.080, 0, 0.7, {1.00, 0.45, 0.05}, With(Orange, {.radius = 0.0290f, .half_height = 0.0255f, .navel = 0.0020f}), "clementine, 58 mm, flattened, navel"},
+    {"baseball",             "round",     V, 0.145, 0, 0.8, {0.95, 0.94, 0.90}, With(Ball, {.radius = 0.0365f}), "baseball, 73 mm"},
+    {"travel_hairbrush",     "handle",    V, 0.060, 0, 0.7, {0.15, 0.55, 0.50}, With(Hairbrush, {.head_scale = V2(0.82f, 0.85f), .handle_scale = V2(0.8f, 1.1f)}), "travel paddle hairbrush lying bristles up, 172 mm, smaller head"},
+    {"pancake_turner",       "handle",    V, 0.060, 0, 0.6, {0.75, 0.20, 0.15}, With(Spatula, {.blade_scale = V2(1.12f, 1.1f), .handle_scale = V3(0.8f, 1.0f, 1.0f)}), "pancake turner lying down: 115 x 82 mm blade, shorter raised handle"},
+    {"small_wrench",         "handle",    V, 0.050, 0, 0.5, {0.70, 0.68, 0.62}, With(Wrench, {.half_shaft = 0.0055f, .head_offset = 0.050f, .right = {0.0105f, 0.008f, 0.0095f}, .left = {0.0115f, 0.010f, 0.011f}, .thickness = 0.005f}), "small double open-end wrench 120 mm, 5 mm thick"},
+    {"ac_remote",            "box",       V, 0.110, 0, 0.8, {0.90, 0.90, 0.88}, With(Remote, {.half_extents = V3(0.070f, 0.026f, 0.0115f), .roundness = V2(0.4f, 0.3f), .button_rows = 4, .button_pitch = V2(0.015f, 0.013f), .button_radius = 0.0042f, .first_row_x = -0.040f, .big_button_x = 0.045f, .button_z = 0.0205f}), "air-conditioner remote 140 x 52 x 25 mm, four rows of buttons"},
+    {"mini_stapler",         "box",       V, 0.100, 0, 0.6, {0.15, 0.35, 0.75}, With(Stapler, {.scale = V3(0.75f, 0.85f, 0.8f)}), "mini stapler 114 x 32 x 40 mm: base, arm, anvil"},
+    {"pencil_case",          "box",       V, 0.080, 0, 0.7, {0.55, 0.20, 0.45}, With(GlassesCase, {.scale = V3(1.2f, 0.9f, 0.95f), .roundness = V2(0.35f, 0.3f), .hinge = false}), "zip pencil case 193 x 54 x 37 mm, the seam all round"},
+    {"bath_sponge",          "box",       V, 0.025, 0, 1.0, {0.55, 0.80, 0.95}, With(Sponge, {.half_extents = V3(0.058f, 0.032f, 0.0175f), .roundness = 0.45f, .pad = 0.0f}), "bath sponge 116 x 64 x 35 mm, rounded, no scour pad"},
   };
   // clang-format on
 }

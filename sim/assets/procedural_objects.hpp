@@ -1,7 +1,9 @@
 #pragma once
-// The built-in object library: 27 household TARGET objects in the spirit of the paper's test set
-// and 27 SOURCE (Cornell-like) objects from other shape families, built from primitives with
-// realistic dimensions. Everything is deterministic: the same build gives byte-identical files.
+// The built-in object library: 27 household TARGET objects in the spirit of the paper's test set,
+// 27 SOURCE (Cornell-like) objects from other shape families, and 27 VALIDATION objects, one per
+// target: another instance of the same kind of thing, for choosing defaults and never in a test
+// table. Built from primitives with realistic dimensions. Everything is deterministic: the same
+// build gives byte-identical files.
 //
 // Frame of every generated mesh: metres, Z up, the object resting in its natural pose with the
 // origin at the centre of its bounding box's bottom face (so it stands on z = 0).
@@ -18,7 +20,7 @@ struct ProceduralObject {
   std::vector<MeshPart> parts;  // placed in the object frame, positions on the OBJ print grid
 };
 
-// All built-in objects, targets first, in catalogue order.
+// All built-in objects in catalogue order: targets, sources, validation objects.
 std::vector<ProceduralObject> BuildProceduralObjects();
 
 struct AssetGenerationReport {

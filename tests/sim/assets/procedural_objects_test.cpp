@@ -98,6 +98,10 @@ TEST(ProceduralObjects, GenerationIsByteIdentical) {
   const AssetGenerationReport a = GenerateObjectAssets(first.path());
   const AssetGenerationReport b = GenerateObjectAssets(second.path());
   EXPECT_EQ(a.bytes, b.bytes);
+  EXPECT_EQ(a.targets, 27u);
+  EXPECT_EQ(a.sources, 27u);
+  EXPECT_EQ(a.validation, 27u);
+  EXPECT_EQ(a.objects, 81u);
   const auto files_a = FilesIn(first.path()), files_b = FilesIn(second.path());
   ASSERT_EQ(files_a.size(), a.objects + 1);  // meshes + catalogue.json
   ASSERT_EQ(files_a.size(), files_b.size());
@@ -125,6 +129,7 @@ TEST(ProceduralObjects, CatalogueHasThePaperObjectsAndEnoughSources) {
   const ObjectCatalogue& catalogue = Committed();
   EXPECT_GE(catalogue.InSet(ObjectSet::kTarget).size(), 27u);
   EXPECT_GE(catalogue.InSet(ObjectSet::kSource).size(), 20u);
+  EXPECT_EQ(catalogue.InSet(ObjectSet::kValidation).size(), 27u);
   for (const char* name :
        {"adhesive_tape", "fuji_apple",   "comb",      "knife",   "mug",        "bottle",
         "banana",        "scissors",     "spoon",     "fork",    "toothbrush", "screwdriver",
@@ -147,6 +152,46 @@ TEST(ProceduralObjects, CatalogueHasThePaperObjectsAndEnoughSources) {
   EXPECT_EQ(target_categories, source_categories);
   EXPECT_FALSE(target_categories.count("other"));
   EXPECT_GE(target_categories.size(), 6u);
+}
+
+TEST(ProceduralObjects, ValidationSetMirrorsTheTargets) {
+  const ObjectCatalogue& catalogue = Committed();
+  const auto targets = catalogue.InSet(ObjectSet::kTarget);
+  const auto validation = catalogue.InSet(ObjectSet::kValidation);
+  ASSERT_EQ(targets.size(), 27u);
+  ASSERT_EQ(validation.size(), 27u);
+  EXPECT_EQ(catalogue.size(), 81u);
+  // Catalogue order: targets, sources, then validation, so the first 54 keep their indices.
+  EXPECT_EQ(catalogue.entries()[54].name, validation.front().name);
+  std::map<std::string, int> target_mix, validation_mix;
+  for (const auto& e : targets) ++target_mix[e.category];
+  for (const auto& e : validation) ++validation_mix[e.category];
+  EXPECT_EQ(validation_mix, target_mix);
+  const std::map<std::string, int> expected = {{"ring", 1},      {"round", 4},    {"handle", 10},
+                                               {"container", 3}, {"cylinder", 2}, {"elongated", 2},
+                                               {"box", 5}};
+  EXPECT_EQ(target_mix, expected);
+  std::set<std::string> target_names;
+  for (const auto& e : targets) target_names.insert(e.name);
+  // Row i of the validation set is another instance of target i: the same category, each axis
+  // within 0.7..1.4 of it, and not the same size (some axis at least 8 % off).
+  for (size_t i = 0; i < validation.size(); ++i) {
+    const ObjectEntry &v = validation[i], &t = targets[i];
+    SCOPED_TRACE(v.name + " (for " + t.name + ")");
+    EXPECT_FALSE(target_names.count(v.name)) << "a test object's name";
+    EXPECT_EQ(v.category, t.category);
+    EXPECT_NE(v.colour, t.colour);
+    double most_different = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double ratio = v.dimensions[k] / t.dimensions[k];
+      EXPECT_GE(ratio, 0.7) << "axis " << k;
+      EXPECT_LE(ratio, 1.4) << "axis " << k;
+      most_different = std::max(most_different, std::abs(ratio - 1.0));
+    }
+    EXPECT_GE(most_different, 0.08);
+    // Not a copy of the test mesh either.
+    EXPECT_NE(ReadFile(v.mesh_path), ReadFile(t.mesh_path));
+  }
 }
 
 TEST(ProceduralObjects, EveryObjectLoadsAsClosedOutwardParts) {
@@ -198,7 +243,7 @@ TEST(ProceduralObjects, PhysicalPropertiesAreRealisticAndMeshesSmall) {
     EXPECT_FALSE(e.description.empty());
     bytes += fs::file_size(e.mesh_path);
   }
-  EXPECT_LT(bytes, 3u << 20) << "committed meshes should stay under 3 MB";
+  EXPECT_LT(bytes, 4u << 20) << "committed meshes (three sets of 27) should stay under 4 MB";
 }
 
 TEST(ProceduralObjects, InMemoryObjectsMatchTheCatalogueOrder) {
