@@ -44,7 +44,7 @@ struct BenchUnit {
   std::string value;  // ablation value ("SE", "4", ...); empty for tables
   uint64_t seed = 0;
   int objects = 27;         // the first N objects of the target sequence
-  bool validation = false;  // the validation objects (source set, target environment) instead
+  bool validation = false;  // the validation objects (validation set, target environment) instead
 
   // A file-name-safe identifier, unique within a run: kind_setting_method[_value]_sN.
   std::string id() const;

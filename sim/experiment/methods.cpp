@@ -139,11 +139,11 @@ double ParseNumber(const std::string& text, const std::string& field, const std:
 
 std::vector<std::string> ValidationSequence(const ObjectCatalogue& catalogue, int count) {
   std::vector<std::string> names;
-  for (const auto& entry : catalogue.InSet(ObjectSet::kSource)) names.push_back(entry.name);
+  for (const auto& entry : catalogue.InSet(ObjectSet::kValidation)) names.push_back(entry.name);
   if (count < 1 || static_cast<size_t>(count) > names.size()) {
     Fail(ErrorKind::kInvalid, "--objects",
-         "the catalogue has " + std::to_string(names.size()) +
-             " validation (source-set) objects; asked for " + std::to_string(count));
+         catalogue.source().string() + " has " + std::to_string(names.size()) +
+             " validation objects (set \"validation\"); asked for " + std::to_string(count));
   }
   names.resize(static_cast<size_t>(count));
   return names;

@@ -59,8 +59,9 @@ struct BenchEnvironment {
 // The first N target objects in catalogue order (the paper's 27 by default); Error(kInvalid) when
 // the catalogue holds fewer.
 std::vector<std::string> TargetSequence(const ObjectCatalogue& catalogue, int count);
-// Validation objects: the first N source-set objects (never among the test objects), placed in
-// the target environment (docs/method.md §8).
+// Validation objects: the first N of the validation set (household objects of the test objects'
+// kinds, never the test objects themselves), placed in the target environment (docs/method.md §8).
+// Error(kInvalid) when the catalogue holds fewer.
 std::vector<std::string> ValidationSequence(const ObjectCatalogue& catalogue, int count);
 
 // The pretrained weights a setting starts from; Error(kNotFound) naming the command that makes
