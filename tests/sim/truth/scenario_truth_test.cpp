@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -66,17 +68,24 @@ TEST(ScenarioTruth, KindNamesRoundTripAndBadNamesSayWhatWasExpected) {
   EXPECT_NE(TruthSettingsKey({}), TruthSettingsKey({40, 100, TruthKind::kChecked}));
 }
 
-TEST(ScenarioTruth, EveryTargetObjectHasTruthInItsFirstView) {
+// Every object of `set` at its benchmark placement: it comes to rest in its catalogue pose (no
+// tip-over) and stays there, and its first view has truth rectangles.
+void ExpectRestingWithTruthInTheFirstView(ObjectSet set) {
   Library library;
-  const auto targets = library.catalogue.InSet(ObjectSet::kTarget);
-  ASSERT_GE(targets.size(), 27u);
+  const auto objects = library.catalogue.InSet(set);
+  ASSERT_EQ(objects.size(), 27u);
   const ContinualSettings run;
-  std::printf("%-14s %6s %6s %8s\n", "object", "truth", "t1", "ms");
+  std::printf("%-20s %6s %6s %6s %8s\n", "object", "tilt", "truth", "t1", "ms");
   double total_ms = 0.0;
   for (int i = 0; i < 27; ++i) {
-    const std::string& name = targets[static_cast<size_t>(i)].name;
+    const std::string& name = objects[static_cast<size_t>(i)].name;
     Scenario scenario(library.catalogue, library.meshes, RunnerPlacement(name, i));
     const Eigen::Isometry3d pose = scenario.scene().ObjectPose(scenario.object_id());
+    const double tilt_deg = std::acos(std::clamp(pose.linear()(2, 2), -1.0, 1.0)) * 180.0 / M_PI;
+    // A fluted or round grip may roll onto a flat (the test screwdriver: 23 degrees); more is a
+    // tip-over.
+    EXPECT_LT(tilt_deg, 30.0) << name << " did not rest in its catalogue pose";
+    EXPECT_NEAR(scenario.scene().ObjectBounds(scenario.object_id()).min().z(), 0.0, 0.004) << name;
     const auto start = std::chrono::steady_clock::now();
     const auto truth =
         ScenarioTruthGrasps(scenario, scenario.settings().seed, pose, RunnerTruthSettings());
@@ -88,8 +97,17 @@ TEST(ScenarioTruth, EveryTargetObjectHasTruthInItsFirstView) {
     ASSERT_TRUE(scenario.robot().MoveCameraTo(viewpoints.front().pose).ok) << name;
     const auto& camera = scenario.robot().sim_camera();
     const auto rectangles = ProjectTruthGrasps(truth, camera.intrinsics(), camera.pose());
-    std::printf("%-14s %6zu %6zu %8.1f\n", name.c_str(), truth.size(), rectangles.size(), ms);
+    std::printf("%-20s %6.1f %6zu %6zu %8.1f\n", name.c_str(), tilt_deg, truth.size(),
+                rectangles.size(), ms);
     EXPECT_GE(rectangles.size(), 10u) << name;
+    // At rest, not rocking: more physics leaves it where the truth was computed.
+    scenario.scene().Settle();
+    const Eigen::Isometry3d after = scenario.scene().ObjectPose(scenario.object_id());
+    EXPECT_LT((after.translation() - pose.translation()).norm(), 0.002) << name;
+    const double turned_deg =
+        Eigen::Quaterniond(after.linear()).angularDistance(Eigen::Quaterniond(pose.linear())) *
+        180.0 / M_PI;
+    EXPECT_LT(turned_deg, 2.0) << name;
     for (const auto& g : truth) {
       EXPECT_FALSE(g.checked) << name;  // geometric: no physics
       EXPECT_NEAR(g.closing_axis.z(), 0.0, 1e-12) << name;
@@ -97,6 +115,16 @@ TEST(ScenarioTruth, EveryTargetObjectHasTruthInItsFirstView) {
     }
   }
   std::printf("mean %.1f ms per object placement\n", total_ms / 27);
+}
+
+TEST(ScenarioTruth, EveryTargetObjectHasTruthInItsFirstView) {
+  ExpectRestingWithTruthInTheFirstView(ObjectSet::kTarget);
+}
+
+// The validation objects stand in for the test objects when defaults are chosen: they must be as
+// usable in the simulation.
+TEST(ScenarioTruth, EveryValidationObjectRestsAndHasTruthInItsFirstView) {
+  ExpectRestingWithTruthInTheFirstView(ObjectSet::kValidation);
 }
 
 TEST(ScenarioTruth, GeometricTruthIsTheSameForTheSameSeed) {
