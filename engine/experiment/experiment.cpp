@@ -170,6 +170,8 @@ nlohmann::json ToJson(const ObjectOutcome& o) {
           {"ee", o.ee},
           {"retrieval", o.retrieval},
           {"similarity", o.similarity},
+          {"retrieved_object", o.retrieved_object},
+          {"retrieved_category", o.retrieved_category},
           {"predicted_group", o.predicted_group},
           {"adapted", o.adapted},
           {"adapt_loss_before", o.adapt_loss_before},
@@ -210,6 +212,8 @@ ObjectOutcome ObjectOutcomeFromJson(const nlohmann::json& json, const std::strin
   o.pseudo_labels_correct = FieldOr<int>(json, "pseudo_labels_correct", 0, context);
   o.adapt_ms = FieldOr<double>(json, "adapt_ms", 0.0, context);
   o.start_network = FieldOr<std::string>(json, "start_network", "", context);
+  o.retrieved_object = FieldOr<std::string>(json, "retrieved_object", "", context);
+  o.retrieved_category = FieldOr<std::string>(json, "retrieved_category", "", context);
   o.correct_end = FieldOr<int>(json, "correct_end", -1, context);
   if (o.eval_views < 0 || o.correct < 0 || o.correct > o.eval_views ||
       o.correct_before > o.eval_views) {
@@ -248,6 +252,48 @@ double UnitResult::transfer() const { return ViewAccuracy(objects, true, 1, 1); 
 
 double UnitResult::accuracy_before_at_visit(int visit) const {
   return ViewAccuracy(objects, true, 0, visit);
+}
+
+namespace {
+
+// Share of the outcomes of `visit` for which `count` holds (0 when there are none).
+template <typename Count>
+double VisitShare(const std::vector<ObjectOutcome>& objects, int visit, Count count) {
+  int n = 0;
+  double sum = 0;
+  for (const auto& o : objects) {
+    if (o.visit != visit) continue;
+    ++n;
+    sum += count(o);
+  }
+  return n == 0 ? 0.0 : sum / n;
+}
+
+}  // namespace
+
+double UnitResult::ee_at_visit(int visit) const {
+  return VisitShare(objects, visit, [](const ObjectOutcome& o) { return o.ee; });
+}
+double UnitResult::success_at_visit(int visit) const {
+  return VisitShare(objects, visit, [](const ObjectOutcome& o) { return o.success ? 1.0 : 0.0; });
+}
+double UnitResult::recognised() const {
+  return VisitShare(objects, 2, [](const ObjectOutcome& o) {
+    return o.retrieval == "matched" && o.retrieved_object == o.object ? 1.0 : 0.0;
+  });
+}
+double UnitResult::false_match() const {
+  return VisitShare(objects, 1, [](const ObjectOutcome& o) {
+    return o.retrieval == "matched" && o.retrieved_object != o.object ? 1.0 : 0.0;
+  });
+}
+double UnitResult::same_category_match() const {
+  return VisitShare(objects, 1, [](const ObjectOutcome& o) {
+    return o.retrieval == "matched" && o.retrieved_object != o.object &&
+                   o.retrieved_category == o.category
+               ? 1.0
+               : 0.0;
+  });
 }
 
 double UnitResult::end_accuracy() const {
@@ -462,6 +508,15 @@ std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
     row.second_visit_accuracy = mean_of([](const UnitResult& u) { return u.accuracy_at_visit(2); });
     row.second_visit_before =
         mean_of([](const UnitResult& u) { return u.accuracy_before_at_visit(2); });
+    row.first_visit_before =
+        mean_of([](const UnitResult& u) { return u.accuracy_before_at_visit(1); });
+    row.first_ee = mean_of([](const UnitResult& u) { return u.ee_at_visit(1); });
+    row.second_ee = mean_of([](const UnitResult& u) { return u.ee_at_visit(2); });
+    row.first_success = mean_of([](const UnitResult& u) { return u.success_at_visit(1); });
+    row.second_success = mean_of([](const UnitResult& u) { return u.success_at_visit(2); });
+    row.recognised = mean_of([](const UnitResult& u) { return u.recognised(); });
+    row.false_match = mean_of([](const UnitResult& u) { return u.false_match(); });
+    row.same_category = mean_of([](const UnitResult& u) { return u.same_category_match(); });
     {
       std::vector<double> end;
       for (const UnitResult* m : members)
@@ -747,17 +802,25 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
   for (const auto& [epsilon, values] : by_epsilon) {
     md += "| average | " + epsilon + " | " + Percent(Mean(values)) + " | |\n";
   }
-  // Revisit ablation.
+  // Revisit ablation: every object met twice, the second time placed anew; per visit GNet's t1
+  // accuracy before -> after the object's adaptation, EE and grasp success; how retrieval did.
   header = false;
   for (const auto& r : rows) {
     if (r.kind != ExperimentKind::kRevisit) continue;
     if (!header) {
       md += std::string(md.empty() ? "" : "\n") +
-            "| setting | method | first visit | second visit |\n|---|---|---|---|\n";
+            "| setting | method | first visit: before → after | EE | success | second visit: "
+            "before → after | EE | success | recognised | false match (same category) |\n"
+            "|---|---|---|---|---|---|---|---|---|---|\n";
       header = true;
     }
     md += std::string("| ") + ToString(r.setting) + " | " + Label(r.method) + " | " +
-          Percent(r.first_visit_accuracy) + " | " + Percent(r.second_visit_accuracy) + " |\n";
+          Percent(r.first_visit_before) + " → " + Percent(r.first_visit_accuracy) + " | " +
+          Fixed(r.first_ee, 3) + " | " + Percent(r.first_success) + " | " +
+          Percent(r.second_visit_before) + " → " + Percent(r.second_visit_accuracy) + " | " +
+          Fixed(r.second_ee, 3) + " | " + Percent(r.second_success) + " | " +
+          Percent(r.recognised) + " | " + Percent(r.false_match) + " (" + Percent(r.same_category) +
+          ") |\n";
   }
   return md;
 }

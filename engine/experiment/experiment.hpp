@@ -73,6 +73,7 @@ struct ObjectOutcome {
   double ee = 0.0;        // 1 / SG, 0 when no view decided
   std::string retrieval;  // "new", "matched", or "" when the method has no knowledge module
   double similarity = 0.0;
+  std::string retrieved_object, retrieved_category;  // the top pool entry's (empty: none)
   int predicted_group = -1;
   bool adapted = false;  // an update was made and kept
   double adapt_loss_before = 0.0, adapt_loss_after = 0.0;
@@ -114,6 +115,14 @@ struct UnitResult {
   double accuracy_before_at_visit(int visit) const;
   // First visits only: the end-of-run network on their t1 views (-1 when not measured).
   double end_accuracy() const;
+  // Per visit: mean EE and grasp success; retrieval (docs/method.md §3, "Recognition"): second
+  // visits whose top entry is the same object at or above the threshold, first visits matched to
+  // another object, and to another object of the same category (shares of the visits).
+  double ee_at_visit(int visit) const;
+  double success_at_visit(int visit) const;
+  double recognised() const;
+  double false_match() const;
+  double same_category_match() const;
 };
 
 nlohmann::json ToJson(const UnitResult& result);
@@ -144,7 +153,10 @@ struct SummaryRow {
   double source_before_mean = -1, source_after_mean = -1;
   double first_visit_accuracy = 0, second_visit_accuracy = 0;  // revisit only
   double second_visit_before = 0;  // the second visit's start network, before its adaptation
-  double end_mean = -1;            // end-of-run network on the first visits' t1 views
+  double first_visit_before = 0;
+  double first_ee = 0, second_ee = 0, first_success = 0, second_success = 0;
+  double recognised = 0, false_match = 0, same_category = 0;
+  double end_mean = -1;  // end-of-run network on the first visits' t1 views
   // Executed grasps over every seed, by how they ended (docs/method.md §1, "Why grasps fail"), and
   // the share of those with a correct rectangle that lifted the object (-1: none had one).
   std::map<GraspResult, int> grasp_results;

@@ -326,8 +326,17 @@ std::string JsonSummaryLine(const std::vector<UnitResult>& results) {
     json[key][Label(r)]["success_when_correct"] =
         when_correct < 0 ? nlohmann::json(nullptr) : nlohmann::json(round4(when_correct));
     if (r.kind == ExperimentKind::kRevisit) {
-      json[key][Label(r)]["first_visit"] = r.first_visit_accuracy;
-      json[key][Label(r)]["second_visit"] = r.second_visit_accuracy;
+      auto& line = json[key][Label(r)];
+      line["first_accuracy"] = round4(r.first_visit_accuracy);
+      line["second_accuracy"] = round4(r.second_visit_accuracy);
+      line["first_accuracy_before"] = round4(r.first_visit_before);
+      line["second_accuracy_before"] = round4(r.second_visit_before);
+      line["first_ee"] = round4(r.first_ee);
+      line["second_ee"] = round4(r.second_ee);
+      line["recognised"] = round4(r.recognised);
+      line["false_match"] = round4(r.false_match);
+      line["same_category"] = round4(r.same_category);
+      line["second_success"] = round4(r.second_success);
     }
   }
   return json.dump();

@@ -438,6 +438,8 @@ UnitResult EtaOutcomes(const BenchEnvironment& env, DomainSetting setting, uint6
     if (r.retrieval.queried) {
       o.retrieval = r.retrieval.matched ? "matched" : "new";
       o.similarity = r.retrieval.similarity;
+      o.retrieved_object = r.retrieval.entry_object;
+      o.retrieved_category = r.retrieval.entry_category;
       o.predicted_group = r.retrieval.predicted_group;
     }
     o.adapted = r.adapt.attempted && !r.adapt.rolled_back;

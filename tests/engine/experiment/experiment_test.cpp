@@ -202,3 +202,64 @@ TEST(BarChart, DrawsBarsOfTheRightHeightAndRejectsBadShapes) {
 
 }  // namespace
 }  // namespace eta
+
+namespace eta {
+namespace {
+
+// One visit of an object in a revisit unit: what retrieval returned and how the network did.
+ObjectOutcome Visit(const std::string& object, const std::string& category, int visit,
+                    const std::string& retrieved, const std::string& retrieved_category,
+                    bool matched, bool correct, double ee) {
+  ObjectOutcome o;
+  o.object = object;
+  o.category = category;
+  o.visit = visit;
+  o.eval_views = 1;
+  o.correct = correct ? 1 : 0;
+  o.retrieval = matched ? "matched" : "new";
+  o.retrieved_object = retrieved;
+  o.retrieved_category = retrieved_category;
+  o.ee = ee;
+  o.decided = ee > 0;
+  o.success = correct;
+  return o;
+}
+
+TEST(Experiment, RevisitCountsRecognitionFalseMatchesAndEachVisit) {
+  UnitResult r;
+  r.unit.kind = ExperimentKind::kRevisit;
+  r.unit.method = Method::kEtaMulti;
+  // First visits: comb new; knife matched to the comb (false, same category); apple matched to
+  // the knife (false, another category); tape new.
+  r.objects = {Visit("comb", "handle", 1, "", "", false, false, 0.25),
+               Visit("knife", "handle", 1, "comb", "handle", true, true, 1.0),
+               Visit("apple", "round", 1, "knife", "handle", true, false, 0.5),
+               Visit("tape", "ring", 1, "apple", "round", false, false, 0.0),
+               // Second visits: comb and knife recognised, apple matched to the knife, tape new.
+               Visit("comb", "handle", 2, "comb", "handle", true, true, 1.0),
+               Visit("knife", "handle", 2, "knife", "handle", true, true, 1.0),
+               Visit("apple", "round", 2, "knife", "handle", true, false, 0.5),
+               Visit("tape", "ring", 2, "tape", "ring", false, true, 1.0)};
+  EXPECT_DOUBLE_EQ(r.recognised(), 0.5);            // comb, knife (tape's similarity fell short)
+  EXPECT_DOUBLE_EQ(r.false_match(), 0.5);           // knife -> comb, apple -> knife
+  EXPECT_DOUBLE_EQ(r.same_category_match(), 0.25);  // knife -> comb
+  EXPECT_DOUBLE_EQ(r.accuracy_at_visit(1), 0.25);
+  EXPECT_DOUBLE_EQ(r.accuracy_at_visit(2), 0.75);
+  EXPECT_DOUBLE_EQ(r.ee_at_visit(1), 0.4375);
+  EXPECT_DOUBLE_EQ(r.ee_at_visit(2), 0.875);
+  const auto line = nlohmann::json::parse(JsonSummaryLine({r}));
+  const auto& row = line.at("revisit:cross-domain").at("eta-multi");
+  EXPECT_DOUBLE_EQ(row.at("recognised").get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(row.at("false_match").get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(row.at("same_category").get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(row.at("second_accuracy").get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(row.at("second_success").get<double>(), 0.75);
+  for (const char* key : {"first_accuracy", "first_ee", "second_ee"})
+    EXPECT_TRUE(row.contains(key));
+  const std::string md = MarkdownTables(Summarise({r}));
+  EXPECT_NE(md.find("| recognised |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 50.00 % | 50.00 % (25.00 %) |"), std::string::npos) << md;
+}
+
+}  // namespace
+}  // namespace eta
