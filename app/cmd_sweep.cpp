@@ -266,7 +266,8 @@ int RunSweep(Args& args) {
                            "--adapt-confirm",
                            "--consolidate-steps",
                            "--consolidate-batch",
-                           "--consolidate-buffer"}) {
+                           "--consolidate-buffer",
+                           "--consolidate-lr"}) {
     if (const auto value = args.Value(flag)) {
       plan.bench_args.push_back(flag);
       plan.bench_args.push_back(*value);

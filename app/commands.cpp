@@ -46,8 +46,8 @@ const std::vector<Command>& AllCommands() {
        "[--session DIR [--resume]] [--json] [--width-rule ggcnn|opening|gripper] "
        "[--approach vertical|camera] [--approach-margin 0.02] [--finger-depth 0.015] "
        "[--candidates 200] [--peak-spacing 2] [--peak-threshold 0.2] [--epsilon 4] "
-       "[--adapt [--views single|multi] [--adapt-trainable heads|decoder|all|biases] "
-       "[--adapt-lr 0.001] [--adapt-steps 10] [--adapt-labels 10]]",
+       "[--adapt [--views single|multi] [--adapt-trainable decoder|heads|all|biases] "
+       "[--adapt-lr 0.001] [--adapt-steps 30] [--adapt-labels 10]]",
        "run one object end to end and print a per-step table (JSON summary last)", RunExplore},
       {"bench explore",
        "[--episodes N] [--object NAME] [--weights W] [--json] [--candidates N] [--peak-spacing PX] "
@@ -119,11 +119,12 @@ const std::vector<Command>& AllCommands() {
        "ggcnn|opening|gripper] [--approach vertical|camera] [--approach-margin 0.02] "
        "[--finger-depth 0.015] [--candidates 200] [--peak-spacing 2] [--peak-threshold 0.2] "
        "[--epsilon 4] [--no-adapt] [--views single|multi] [--adapt-trainable "
-       "heads|decoder|all|biases] [--adapt-lr 0.001] [--adapt-steps 10] [--adapt-replay 2] "
-       "[--adapt-labels 10] [--adapt-guard 0.1] [--adapt-negatives off-object|everywhere] "
+       "decoder|heads|all|biases] [--adapt-lr 0.001] [--adapt-steps 30] [--adapt-replay 2] "
+       "[--adapt-labels 10] [--adapt-guard -1] [--adapt-negatives off-object|everywhere] "
        "[--no-rollback] [--adapt-mode pool|consolidate|continual|episodic] "
        "[--adapt-label-views decided|explored] [--adapt-confirm none|lift] "
-       "[--consolidate-steps 10] [--consolidate-batch 4] [--consolidate-buffer 64]",
+       "[--consolidate-steps 0] [--consolidate-batch 4] [--consolidate-buffer 64] "
+       "[--consolidate-lr 0 (= --adapt-lr)]",
        "a sequence of objects continually: retrieval, exploration, grasp, adaptation, knowledge "
        "update; one line per object",
        RunRun},

@@ -49,6 +49,8 @@ void ReadAdaptOptions(Args& args, AdaptSettings& settings) {
   settings.consolidate_steps = args.Int("--consolidate-steps", settings.consolidate_steps);
   settings.consolidate_batch = args.Int("--consolidate-batch", settings.consolidate_batch);
   settings.buffer_views = args.Int("--consolidate-buffer", settings.buffer_views);
+  settings.consolidate_learning_rate =
+      args.Double("--consolidate-lr", settings.consolidate_learning_rate);
   if (!(settings.learning_rate > 0) || settings.steps < 1 || settings.replay_samples < 0 ||
       settings.max_labels_per_view < 1) {
     Fail(ErrorKind::kInvalid, args.command(),

@@ -96,6 +96,7 @@ nlohmann::json ToJson(const AdaptSettings& s) {
           {"consolidate_steps", s.consolidate_steps},
           {"consolidate_batch", s.consolidate_batch},
           {"buffer_views", s.buffer_views},
+          {"consolidate_learning_rate", s.consolidate_learning_rate},
           {"seed", s.seed}};
 }
 

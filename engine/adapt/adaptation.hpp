@@ -66,22 +66,24 @@ struct AdaptSettings {
   // Defaults chosen on validation objects by `eta bench ablation --kind adaptation --validation`
   // (docs/results.md, "Adaptation sweep"; the reasons in docs/method.md §7).
   double learning_rate = 1e-3;  // Adam
-  int steps = 10;               // full-batch steps per object
-  TrainableSet trainable = TrainableSet::kHeads;
+  int steps = 30;               // full-batch steps per object
+  TrainableSet trainable = TrainableSet::kDecoder;
   int replay_samples = 2;        // source samples mixed into every step (0 = none)
   bool rollback = true;          // restore the previous weights when L_act rises / is non-finite
   int max_labels_per_view = 10;  // accepted candidates used per view, best S first
   PseudoNegatives negatives = PseudoNegatives::kOffObject;
-  double source_guard_tolerance = 0.1;  // < 0: no forgetting guard
-  AdaptMode mode = AdaptMode::kContinual;
+  double source_guard_tolerance = -1.0;  // < 0: no forgetting guard
+  AdaptMode mode = AdaptMode::kPool;
   LabelViews label_views = LabelViews::kDecided;
   AdaptConfirm confirm = AdaptConfirm::kNone;
   // Consolidation of the base (kPool, kConsolidate): after each object, `consolidate_steps` Adam
   // steps from the base on `consolidate_batch` views drawn from the last `buffer_views`
-  // pseudo-labelled views (+ replay_samples source samples), learning_rate and trainable as above.
-  int consolidate_steps = 10;
+  // pseudo-labelled views (+ replay_samples source samples), at consolidate_learning_rate (0: the
+  // adaptation's), trainable as above.
+  int consolidate_steps = 0;  // 0: the base stays the source weights
   int consolidate_batch = 4;
   int buffer_views = 64;
+  double consolidate_learning_rate = 0.0;  // 0: learning_rate
   uint64_t seed = 0;
 };
 

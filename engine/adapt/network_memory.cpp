@@ -95,7 +95,8 @@ ConsolidationReport AdaptationMemory::Remember(const std::vector<TrainingSample>
   std::vector<const TrainingSample*> all;
   for (const auto& s : buffer_) all.push_back(&s);
   TrainerSettings ts;
-  ts.learning_rate = settings_.learning_rate;
+  ts.learning_rate = settings_.consolidate_learning_rate > 0 ? settings_.consolidate_learning_rate
+                                                             : settings_.learning_rate;
   ts.trainable = settings_.trainable;
   ts.seed = seed;
   GnetTrainer trainer(base_, ts);

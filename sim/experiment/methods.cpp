@@ -355,11 +355,13 @@ AdaptSettings ParseAdaptConfiguration(const std::string& text, const AdaptSettin
         adapt.consolidate_batch = static_cast<int>(ParseNumber(value, key, text));
       else if (key == "buffer")
         adapt.buffer_views = static_cast<int>(ParseNumber(value, key, text));
+      else if (key == "clr")
+        adapt.consolidate_learning_rate = ParseNumber(value, key, text);
       else
         Fail(ErrorKind::kInvalid, "adaptation configuration '" + text + "'",
              "unknown key '" + key +
                  "' (mode, trainable, lr, steps, replay, labels, guard, negatives, label-views, "
-                 "confirm, csteps, cbatch, buffer)");
+                 "confirm, csteps, cbatch, buffer, clr)");
     }
   } else if (fields.size() == 7) {
     adapt.trainable = ParseTrainableSet(fields[0]);

@@ -126,3 +126,27 @@ TEST(AdaptationMemory, PoolStartsARecognisedObjectFromItsEntrysGnet) {
 
 }  // namespace
 }  // namespace eta
+
+namespace eta {
+namespace {
+
+// Adam moves a parameter by about the learning rate per step at most: a consolidation of k steps
+// at rate r leaves every parameter within a few k * r of the source.
+TEST(AdaptationMemory, ConsolidationMovesTheBaseByItsStepsOnly) {
+  GraspNetwork network = GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 7);
+  const std::vector<float> source = Flat(network);
+  AdaptSettings settings = Mode(AdaptMode::kConsolidate);
+  settings.trainable = TrainableSet::kDecoder;
+  settings.consolidate_steps = 10;
+  settings.consolidate_learning_rate = 1e-4;
+  AdaptationMemory memory(network, settings);
+  memory.Remember(Samples(), {}, 1);
+  const std::vector<float> base = Flat(memory.base());
+  float drift = 0;
+  for (size_t i = 0; i < base.size(); ++i) drift = std::max(drift, std::abs(base[i] - source[i]));
+  EXPECT_GT(drift, 0.0f);
+  EXPECT_LT(drift, 10 * 1e-4 * 3);
+}
+
+}  // namespace
+}  // namespace eta
