@@ -46,6 +46,9 @@ int RunBenchAdapt(Args& args) {
   const int pool_size = args.Int("--pool", 100000);
   const int queries = args.Int("--queries", 50);
   const int gnet_pool_size = args.Int("--gnet-pool", 1000);
+  // The replayed source samples every adaptation step mixes in, as in the benchmarks (generated
+  // once into this folder); without it the adaptation runs on its pseudo-labels alone.
+  const auto replay_cache = args.Value("--cache");
   ContinualOptions options = ReadContinualOptions(args);
   const bool json = args.Flag("--json");
   args.Finish();
@@ -107,6 +110,18 @@ int RunBenchAdapt(Args& args) {
   sim::MeshLibrary meshes;
   sim::ContinualRunner runner(catalogue, meshes, sim::LoadDetectorOrFail(options.weights),
                               std::move(encoder), s);
+  size_t replay_samples = 0;
+  if (replay_cache) {
+    sim::BenchEnvironment env;
+    env.catalogue = &catalogue;
+    env.meshes = &meshes;
+    env.out = *replay_cache;
+    env.cache = *replay_cache;
+    env.progress = false;
+    auto source = sim::LoadSourceSamples(env, runner.detector().network().info().input_channels);
+    replay_samples = source.replay.size();
+    runner.SetReplaySamples(std::move(source.replay));
+  }
   std::vector<double> adapt_ms, consolidate_ms;
   int rolled_back = 0;
   for (const auto& name : objects) {
@@ -154,6 +169,7 @@ int RunBenchAdapt(Args& args) {
       {"adapt_ms", Median(adapt_ms)},
       {"consolidate_ms", Median(consolidate_ms)},
       {"adapt_mode", ToString(s.adapt.mode)},
+      {"adapt_replay_per_step", replay_samples > 0 ? s.adapt.replay_samples : 0},
       {"adapt_label_views", ToString(s.adapt.label_views)},
       {"gnet_entry_bytes", gnet_entry_bytes},
       {"pool_entries_with_gnet", loaded.entries_with_gnet()},

@@ -128,7 +128,9 @@ const std::vector<Command>& AllCommands() {
        "a sequence of objects continually: retrieval, exploration, grasp, adaptation, knowledge "
        "update; one line per object",
        RunRun},
-      {"bench adapt", "[--objects N] [--pool 100000] [--weights W] [--encoder E] [--json]",
+      {"bench adapt",
+       "[--objects N] [--pool 100000] [--gnet-pool 1000] [--cache DIR (replay source samples)] "
+       "[--weights W] [--encoder E] [--json]",
        "median time of one object's GNet adaptation (adapt_ms) and of a 100k-entry pool query "
        "(retrieval_ms_100k), plus the encoder's median encoding time",
        RunBenchAdapt},
