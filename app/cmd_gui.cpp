@@ -35,17 +35,6 @@ std::filesystem::path DefaultLayoutFile() {
   return error ? std::filesystem::path() : base / "eta" / "workbench.ini";
 }
 
-// $XDG_CACHE_HOME/eta/source_samples, else ~/.cache/eta/source_samples; empty when neither is set.
-std::filesystem::path DefaultSourceCache() {
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0') {
-    return std::filesystem::path(xdg) / "eta" / "source_samples";
-  }
-  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
-    return std::filesystem::path(home) / ".cache" / "eta" / "source_samples";
-  }
-  return {};
-}
-
 // A fresh directory name for the live run's session: <tmp>/eta-gui-20260131-140509-<pid>.
 std::filesystem::path DefaultRecordDir() {
   char stamp[32];

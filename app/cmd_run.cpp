@@ -1,6 +1,7 @@
 // eta run: a sequence of simulated objects, continually — knowledge retrieval, exploration, grasp,
 // adaptation, pool + OPNet update — with one line per object (JSON summary last with --json).
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -39,6 +40,16 @@ ContinualOptions ReadContinualOptions(Args& args) {
   return o;
 }
 
+std::filesystem::path DefaultSourceCache() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0') {
+    return std::filesystem::path(xdg) / "eta" / "source_samples";
+  }
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
+    return std::filesystem::path(home) / ".cache" / "eta" / "source_samples";
+  }
+  return {};
+}
+
 int RunRun(Args& args) {
   const auto catalogue = LoadCatalogue(args);
   const std::string objects_text = args.Require("--objects");
@@ -46,6 +57,9 @@ int RunRun(Args& args) {
   const bool json = args.Flag("--json");
   const auto session_dir = args.Value("--session");
   const auto pool_file = args.Value("--pool");
+  // The source samples every adaptation step replays (generated once into this folder), as the
+  // benchmarks do: without them the shipped update over-fits the object's few views.
+  const std::string source_cache = args.ValueOr("--source-cache", DefaultSourceCache().string());
   args.Finish();
   const std::vector<std::string> objects = SplitList(objects_text);
   if (objects.empty()) Fail(ErrorKind::kInvalid, args.command(), "--objects lists no object");
@@ -56,6 +70,17 @@ int RunRun(Args& args) {
   sim::ContinualRunner runner(catalogue, meshes, sim::LoadDetectorOrFail(options.weights),
                               sim::LoadEncoderFor(options.settings.use_knowledge, options.encoder),
                               options.settings);
+  if (options.settings.adapt.enabled && options.settings.adapt.replay_samples > 0 &&
+      source_cache != "none" && !source_cache.empty()) {
+    sim::BenchEnvironment env;
+    env.catalogue = &catalogue;
+    env.meshes = &meshes;
+    env.out = source_cache;
+    env.cache = source_cache;
+    env.progress = !json;
+    runner.SetReplaySamples(
+        sim::LoadSourceSamples(env, runner.detector().network().info().input_channels).replay);
+  }
   if (pool_file) {
     // Knowledge from an earlier run (its session's knowledge/pool.etapool); the file is only read.
     const std::string note = runner.LoadPool(*pool_file);

@@ -112,7 +112,8 @@ const std::vector<Command>& AllCommands() {
        "finished units are skipped",
        RunSweep},
       {"run",
-       "--objects a,b,c [--seed S] [--session DIR] [--pool FILE] [--json] [--domain source|target] "
+       "--objects a,b,c [--seed S] [--session DIR] [--pool FILE] [--source-cache DIR|none] [--json] "
+       "[--domain source|target] "
        "[--no-knowledge] [--strategy SE|RV|RO|SO] [--novelty 0.95] [--no-eval] "
        "[--eval-views t1|all] [--truth geometric|checked] [--oracle] [--weights W] [--encoder E] "
        "[--width-rule "

@@ -30,4 +30,8 @@ struct ContinualOptions {
 
 ContinualOptions ReadContinualOptions(Args& args);
 
+// $XDG_CACHE_HOME/eta/source_samples, else ~/.cache/eta/source_samples; empty when neither is set.
+// Where `eta run` and the workbench keep the source samples the adaptation replays.
+std::filesystem::path DefaultSourceCache();
+
 }  // namespace eta::app
