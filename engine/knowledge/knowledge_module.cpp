@@ -50,6 +50,18 @@ RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, std::vector<
     result.probabilities = prediction.probabilities;
   }
   result.retrieve_ms = MsSince(t1);
+  // For display, outside the timed retrieval: the three most similar entries.
+  for (const Retrieval& r : pool_.QueryTop(embedding, 3)) {
+    RetrievalCandidate c;
+    c.entry = r.index;
+    c.object = pool_.object(static_cast<size_t>(r.index));
+    c.category = pool_.category(static_cast<size_t>(r.index));
+    c.similarity = r.similarity;
+    c.matched = r.matched;
+    c.best_group = pool_.best_group(static_cast<size_t>(r.index));
+    c.has_gnet = static_cast<bool>(pool_.gnet(static_cast<size_t>(r.index)));
+    result.top.push_back(std::move(c));
+  }
   return result;
 }
 

@@ -16,14 +16,25 @@
 
 namespace eta {
 
+// One of the top pool entries for a query (the workbench's retrieval panel).
+struct RetrievalCandidate {
+  int entry = -1;
+  std::string object, category;
+  double similarity = 0.0;
+  bool matched = false;  // >= the novelty threshold
+  int best_group = 0;
+  bool has_gnet = false;  // the entry stores an adapted GNet (the pool mode may start from it)
+};
+
 struct RetrievalResult {
   bool queried = false;  // knowledge enabled and a first view was captured
   bool matched = false;  // similarity >= threshold
   int entry = -1;        // top-1 pool entry (-1: empty pool)
   std::string entry_object, entry_category;
   double similarity = 0.0;
-  int predicted_group = 0;            // the start group handed to the loop (0 = new object)
-  std::vector<double> probabilities;  // OPNet's softmax when matched
+  int predicted_group = 0;              // the start group handed to the loop (0 = new object)
+  std::vector<double> probabilities;    // OPNet's softmax when matched
+  std::vector<RetrievalCandidate> top;  // the 3 most similar entries, best first
   double encode_ms = 0.0, retrieve_ms = 0.0;
 };
 

@@ -266,6 +266,38 @@ Retrieval KnowledgePool::QueryBruteForce(const std::vector<float>& q) const {
   return result;
 }
 
+std::vector<Retrieval> KnowledgePool::QueryTop(const std::vector<float>& q, int k) const {
+  if (static_cast<int>(q.size()) != dim_) {
+    Fail(ErrorKind::kInvalid, "KnowledgePool::QueryTop",
+         "query has " + std::to_string(q.size()) + " values, the pool holds " +
+             std::to_string(dim_));
+  }
+  double qsq = 0;
+  for (float x : q) qsq += static_cast<double>(x) * x;
+  const double qnorm = std::sqrt(qsq);
+  std::vector<Retrieval> all;
+  if (!(qnorm > 0) || !std::isfinite(qnorm)) return all;
+  all.reserve(size());
+  for (size_t e = 0; e < size(); ++e) {
+    const float* row = embedding(e);
+    double dot = 0;
+    for (int i = 0; i < dim_; ++i) dot += static_cast<double>(row[i]) * q[static_cast<size_t>(i)];
+    Retrieval r;
+    r.index = static_cast<int>(e);
+    r.similarity = dot / (norms_[e] * qnorm);
+    r.matched = r.similarity >= threshold_;
+    all.push_back(r);
+  }
+  const size_t n = std::min(all.size(), static_cast<size_t>(std::max(0, k)));
+  std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(n), all.end(),
+                    [](const Retrieval& a, const Retrieval& b) {
+                      return a.similarity != b.similarity ? a.similarity > b.similarity
+                                                          : a.index < b.index;
+                    });
+  all.resize(n);
+  return all;
+}
+
 std::string KnowledgePool::Serialize() const {
   std::string out(kMagic, sizeof(kMagic));
   Put<uint32_t>(out, kKnowledgePoolVersion);

@@ -63,6 +63,9 @@ class KnowledgePool {
   Retrieval Query(const float* embedding) const;
   // The reference: double-precision cosine against every entry (tests and benchmarks).
   Retrieval QueryBruteForce(const std::vector<float>& embedding) const;
+  // The `k` most similar entries, best first (double-precision cosine, ties: the lower index);
+  // `matched` says whether each reaches the novelty threshold. For display: O(size x dim).
+  std::vector<Retrieval> QueryTop(const std::vector<float>& embedding, int k) const;
 
   int dim() const { return dim_; }
   size_t size() const { return groups_.size(); }

@@ -66,6 +66,16 @@ nlohmann::json ToJson(const ObjectEpisode& r) {
                               {"similarity", Finite(r.retrieval.similarity)},
                               {"predicted_group", r.retrieval.predicted_group},
                               {"probabilities", r.retrieval.probabilities}};
+  nlohmann::json top = nlohmann::json::array();
+  for (const RetrievalCandidate& c : r.retrieval.top)
+    top.push_back({{"entry", c.entry},
+                   {"object", c.object},
+                   {"category", c.category},
+                   {"similarity", Finite(c.similarity)},
+                   {"matched", c.matched},
+                   {"best_group", c.best_group},
+                   {"has_gnet", c.has_gnet}});
+  retrieval["top"] = top;
   const auto& t = r.timings;
   return {{"index", r.index},
           {"object", r.object},

@@ -232,6 +232,23 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
     }
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("knowledge pool: the first view's top entry and OPNet's start group");
+    // The three most similar entries against the novelty threshold, and whether this object
+    // started from the top one's stored GNet (docs/method.md §3, §7).
+    for (size_t i = 0; i < r.top.size(); ++i) {
+      const RetrievalCandidate& c = r.top[i];
+      const bool loaded =
+          snapshot.start_network.rfind("pool entry " + std::to_string(c.entry) + " ", 0) == 0;
+      ImGui::TextDisabled("%zu. #%d %.14s (%.10s) %.3f %s o%d%s", i + 1, c.entry, c.object.c_str(),
+                          c.category.c_str(), c.similarity, c.matched ? ">=" : "<",
+                          c.best_group + 1, loaded ? " GNet loaded" : (c.has_gnet ? " +GNet" : ""));
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip(
+            "pool entry %d: %s (%s), cosine %.4f %s the novelty threshold, best group o%d;\n%s",
+            c.entry, c.object.c_str(), c.category.c_str(), c.similarity,
+            c.matched ? "at or above" : "below", c.best_group + 1,
+            loaded ? "this object started from its stored GNet"
+                   : (c.has_gnet ? "it stores an adapted GNet" : "it stores no GNet"));
+    }
   } else {
     ImGui::TextDisabled("knowledge off");
     if (ImGui::IsItemHovered())

@@ -292,3 +292,30 @@ TEST(KnowledgePool, StoredGnetsOfAnotherNetworkAreRefusedNamingTheEntry) {
 
 }  // namespace
 }  // namespace eta
+
+namespace eta {
+namespace {
+
+TEST(KnowledgePool, TopEntriesComeBestFirstWithTheThresholdAndTiesByIndex) {
+  KnowledgePool pool(3, 0.95);
+  pool.Add(Entry({1, 0, 0}, 0, "a"));
+  pool.Add(Entry({0, 1, 0}, 1, "b"));
+  pool.Add(Entry({1, 0.1f, 0}, 2, "c"));
+  pool.Add(Entry({2, 0, 0}, 3, "d"));  // the same direction as "a": a tie, "a" first
+  const auto top = pool.QueryTop({1, 0, 0}, 3);
+  ASSERT_EQ(top.size(), 3u);
+  EXPECT_EQ(top[0].index, 0);
+  EXPECT_EQ(top[1].index, 3);
+  EXPECT_EQ(top[2].index, 2);
+  EXPECT_TRUE(top[2].matched);  // cos = 1 / sqrt(1.01) = 0.995
+  EXPECT_EQ(top[0].index, pool.Query(std::vector<float>{1, 0, 0}).index);
+  const auto all = pool.QueryTop({0, 1, 0}, 10);
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_EQ(all[0].index, 1);
+  EXPECT_FALSE(all[1].matched);
+  EXPECT_TRUE(pool.QueryTop({0, 0, 0}, 3).empty());
+  EXPECT_THROW(pool.QueryTop({1, 0}, 3), Error);
+}
+
+}  // namespace
+}  // namespace eta
