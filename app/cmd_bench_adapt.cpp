@@ -112,13 +112,8 @@ int RunBenchAdapt(Args& args) {
                               std::move(encoder), s);
   size_t replay_samples = 0;
   if (replay_cache) {
-    sim::BenchEnvironment env;
-    env.catalogue = &catalogue;
-    env.meshes = &meshes;
-    env.out = *replay_cache;
-    env.cache = *replay_cache;
-    env.progress = false;
-    auto source = sim::LoadSourceSamples(env, runner.detector().network().info().input_channels);
+    auto source = sim::LoadSourceSamples(catalogue, meshes, *replay_cache,
+                                         runner.detector().network().info().input_channels);
     replay_samples = source.replay.size();
     runner.SetReplaySamples(std::move(source.replay));
   }

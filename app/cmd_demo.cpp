@@ -72,21 +72,17 @@ int RunDemo(Args& args) {
   std::filesystem::create_directories(out / "objects");
   // A small replay pool of source samples (the adaptation's default replays 2 per step), cached
   // beside the report so a second demo starts at once.
-  sim::BenchEnvironment env;
-  env.catalogue = &catalogue;
-  env.meshes = &meshes;
-  env.out = out;
-  env.cache = out / "cache";
-  env.progress = false;
-  env.source_replay_samples = 16;
-  env.source_split_samples = 0;
+  const std::filesystem::path source_cache = out / "cache";
+  constexpr int kReplaySamples = 16;
   sim::ContinualRunner runner(catalogue, meshes, sim::LoadDetectorOrFail(weights),
                               sim::LoadEncoderFor(true, encoder), settings);
   if (settings.adapt.enabled && settings.adapt.replay_samples > 0) {
-    std::printf("demo: source samples for replay (%d, cached in %s)\n", env.source_replay_samples,
-                env.cache.string().c_str());
+    std::printf("demo: source samples for replay (%d, cached in %s)\n", kReplaySamples,
+                source_cache.string().c_str());
     runner.SetReplaySamples(
-        sim::LoadSourceSamples(env, runner.detector().network().info().input_channels).replay);
+        sim::LoadSourceSamples(catalogue, meshes, source_cache,
+                               runner.detector().network().info().input_channels, kReplaySamples, 0)
+            .replay);
   }
 
   std::ostringstream rows;

@@ -72,14 +72,12 @@ int RunRun(Args& args) {
                               options.settings);
   if (options.settings.adapt.enabled && options.settings.adapt.replay_samples > 0 &&
       source_cache != "none" && !source_cache.empty()) {
-    sim::BenchEnvironment env;
-    env.catalogue = &catalogue;
-    env.meshes = &meshes;
-    env.out = source_cache;
-    env.cache = source_cache;
-    env.progress = !json;
-    runner.SetReplaySamples(
-        sim::LoadSourceSamples(env, runner.detector().network().info().input_channels).replay);
+    const int channels = runner.detector().network().info().input_channels;
+    const sim::BenchEnvironment defaults;
+    runner.SetReplaySamples(sim::LoadSourceSamples(catalogue, meshes, source_cache, channels,
+                                                   defaults.source_replay_samples,
+                                                   defaults.source_split_samples, !json)
+                                .replay);
   }
   if (pool_file) {
     // Knowledge from an earlier run (its session's knowledge/pool.etapool); the file is only read.

@@ -414,7 +414,7 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
       }
       memory_->ResetToSource(detector_->network());
       source_accuracy_.reset();
-      state.start_network = "source (reset)";
+      state.start_network = NetworkStart{};  // the source, from now on
       state.status = "GNet reset to the source weights (the consolidated base and its buffer too)";
       Log(state, state.status);
       break;
@@ -584,7 +584,7 @@ void SimWorker::BeginEpisode(WorkbenchSnapshot& state) {
   object.provenance = "workbench, seed " + std::to_string(state.scenario.seed);
   episode_->Begin(object);
   state.retrieval = episode_->retrieval();
-  state.start_network = episode_->start().Describe();
+  state.start_network = episode_->start();
   // The t1 top-1 "before" is the network this object starts from, loaded by Begin.
   if (effect_.t1_scored && !real_active_) {
     t1_before_ = sim::ScoreNetwork(*detector_, t1_evaluation_);
@@ -733,15 +733,9 @@ std::vector<TrainingSample> SimWorker::PrepareAdaptation(WorkbenchSnapshot& stat
                    options_.source_cache.string() + ") ...";
     Publish(state);
     try {
-      sim::BenchEnvironment env;
-      env.catalogue = &catalogue_;
-      env.meshes = &meshes_;
-      env.out = options_.source_cache;
-      env.cache = options_.source_cache;
-      env.source_replay_samples = options_.source_replay_samples;
-      env.source_split_samples = options_.source_split_samples;
-      env.progress = false;
-      source_ = sim::LoadSourceSamples(env, detector_->network().info().input_channels);
+      source_ = sim::LoadSourceSamples(
+          catalogue_, meshes_, options_.source_cache, detector_->network().info().input_channels,
+          options_.source_replay_samples, options_.source_split_samples);
       state.source_status = std::to_string(source_->split.size()) + " held-out source views, " +
                             std::to_string(source_->replay.size()) + " replay samples";
     } catch (const std::exception& e) {

@@ -153,9 +153,9 @@ struct WorkbenchSnapshot {
   bool auto_adapt = true;  // adapt GNet after every finished episode (the method)
   std::optional<AdaptReport> last_adaptation;
   int adaptations_total = 0;
-  // The network the current object explores with and adapts from (docs/method.md §7): "source",
-  // "base (k objects)" or "pool entry k (object)"; and the adaptation mode.
-  std::string start_network;
+  // The network the current object explores with and adapts from (docs/method.md §7; empty until
+  // an episode begins) and the adaptation mode.
+  std::optional<NetworkStart> start_network;
   std::string adapt_mode;
   AdaptationEffect current_effect;  // of the current object, so far
   std::string source_status;        // the source split's state ("16 held-out views", why none)

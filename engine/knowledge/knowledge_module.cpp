@@ -73,22 +73,28 @@ void KnowledgeModule::Adopt(const KnowledgePool& pool, const std::string& where)
              std::to_string(encoder_.embedding_dim()) +
              "; use the encoder the pool was made with (--encoder)");
   }
+  const int groups = opnet_->settings().outputs;
   KnowledgePool adopted(pool.dim(), pool_.novelty_threshold());
   adopted.Reserve(pool.size());
-  for (size_t k = 0; k < pool.size(); ++k) adopted.Add(pool.entry(k));
-  pool_ = std::move(adopted);
-  if (pool_.empty()) return;
-  std::vector<std::vector<float>> x;
-  std::vector<int> y;
-  for (size_t k = 0; k < pool_.size(); ++k) {
-    x.emplace_back(pool_.embedding(k), pool_.embedding(k) + pool_.dim());
-    y.push_back(std::min(pool_.best_group(k), opnet_->settings().outputs - 1));
+  for (size_t k = 0; k < pool.size(); ++k) {
+    if (pool.best_group(k) >= groups) {
+      Fail(ErrorKind::kInvalid, where,
+           "knowledge pool entry " + std::to_string(k) + " ('" + pool.object(k) +
+               "') has best group o" + std::to_string(pool.best_group(k) + 1) + ", this run has " +
+               std::to_string(groups) + " observation groups");
+    }
+    adopted.Add(pool.entry(k));
   }
-  opnet_->Train(x, y);
+  pool_ = std::move(adopted);
+  TrainOpNet();
 }
 
 double KnowledgeModule::Learn(KnowledgeEntry entry) {
   pool_.Add(std::move(entry));
+  return TrainOpNet();
+}
+
+double KnowledgeModule::TrainOpNet() {
   std::vector<std::vector<float>> x;
   std::vector<int> y;
   for (size_t k = 0; k < pool_.size(); ++k) {

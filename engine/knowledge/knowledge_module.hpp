@@ -49,7 +49,8 @@ class KnowledgeModule {
   double Learn(KnowledgeEntry entry);
   // Starts from an earlier pool (e.g. a session's knowledge/pool.etapool): its entries replace
   // this pool's (under this module's novelty threshold) and OPNet is trained on them. A pool of
-  // another embedding size is an Error(kInvalid) naming both sizes and `where`.
+  // another embedding size, or with a best group beyond this run's observation groups, is an
+  // Error(kInvalid) naming both sizes (or the entry) and `where`.
   void Adopt(const KnowledgePool& pool, const std::string& where);
 
   const KnowledgePool& pool() const { return pool_; }
@@ -57,6 +58,9 @@ class KnowledgeModule {
   ImageEncoder& encoder() { return encoder_; }
 
  private:
+  // OPNet on the whole pool; L_know after the update (0 for an empty pool).
+  double TrainOpNet();
+
   ImageEncoder encoder_;
   KnowledgePool pool_;
   std::unique_ptr<OpNet> opnet_;

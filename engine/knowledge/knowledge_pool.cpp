@@ -248,22 +248,8 @@ Retrieval KnowledgePool::Query(const float* q) const {
 }
 
 Retrieval KnowledgePool::QueryBruteForce(const std::vector<float>& q) const {
-  Retrieval result;
-  double qsq = 0;
-  for (float x : q) qsq += static_cast<double>(x) * x;
-  const double qnorm = std::sqrt(qsq);
-  for (size_t k = 0; k < size(); ++k) {
-    const float* row = embedding(k);
-    double dot = 0;
-    for (int i = 0; i < dim_; ++i) dot += static_cast<double>(row[i]) * q[static_cast<size_t>(i)];
-    const double s = dot / (norms_[k] * qnorm);
-    if (result.index < 0 || s > result.similarity) {
-      result.index = static_cast<int>(k);
-      result.similarity = s;
-    }
-  }
-  result.matched = result.index >= 0 && result.similarity >= threshold_;
-  return result;
+  const std::vector<Retrieval> top = QueryTop(q, 1);
+  return top.empty() ? Retrieval{} : top.front();
 }
 
 std::vector<Retrieval> KnowledgePool::QueryTop(const std::vector<float>& q, int k) const {

@@ -61,7 +61,8 @@ class KnowledgePool {
   void Reserve(size_t count);
   Retrieval Query(const std::vector<float>& embedding) const;
   Retrieval Query(const float* embedding) const;
-  // The reference: double-precision cosine against every entry (tests and benchmarks).
+  // The reference: double-precision cosine against every entry, QueryTop's first (tests and
+  // benchmarks).
   Retrieval QueryBruteForce(const std::vector<float>& embedding) const;
   // The `k` most similar entries, best first (double-precision cosine, ties: the lower index);
   // `matched` says whether each reaches the novelty threshold. For display: O(size x dim).

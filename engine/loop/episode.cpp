@@ -100,11 +100,13 @@ const StepRecord& Episode::Step() {
   return steps_.back();
 }
 
-AdaptReport Episode::Adapt(const std::vector<TrainingSample>& replay) {
+AdaptReport Episode::Adapt(const std::vector<TrainingSample>& replay,
+                           std::vector<TrainingSample>* samples) {
   AdaptSettings adapt = settings_.adapt;
   adapt.enabled = true;
   adapt.seed = object_.seed;
-  return AdaptOnEpisode(detector_.network(), steps_, replay, adapt, hooks_.relabel, extra_views_);
+  return AdaptOnEpisode(detector_.network(), steps_, replay, adapt, hooks_.relabel, extra_views_,
+                        samples);
 }
 
 EpisodeResult Episode::Finish(const std::vector<TrainingSample>& replay) {
@@ -115,10 +117,7 @@ EpisodeResult Episode::Finish(const std::vector<TrainingSample>& replay) {
   // Test-time adaptation of GNet on the episode's pseudo-labels (docs/method.md §7).
   std::vector<TrainingSample> samples;
   if (settings_.adapt.enabled) {
-    AdaptSettings adapt = settings_.adapt;
-    adapt.seed = object_.seed;
-    result_.adapt = AdaptOnEpisode(detector_.network(), steps_, replay, adapt, hooks_.relabel,
-                                   extra_views_, &samples);
+    result_.adapt = Adapt(replay, &samples);
     result_.l_act = KeptLoss(result_.adapt);
     result_.timings.adapt_ms = result_.adapt.ms;
   } else {

@@ -91,8 +91,10 @@ class Episode {
   // One loop step; Error(kRuntime) when no object was begun or the episode is over.
   const StepRecord& Step();
   // Adapts GNet now on the pseudo-labels so far, whether or not settings.adapt.enabled (the
-  // GUI's "Adapt now"); Finish calls it when adaptation is enabled.
-  AdaptReport Adapt(const std::vector<TrainingSample>& replay = {});
+  // GUI's "Adapt now"); Finish calls it when adaptation is enabled. `samples`, when given,
+  // receives the training samples it built (the memory's buffer takes them).
+  AdaptReport Adapt(const std::vector<TrainingSample>& replay = {},
+                    std::vector<TrainingSample>* samples = nullptr);
   // Adaptation (when enabled) and the knowledge update; call once the loop is done.
   EpisodeResult Finish(const std::vector<TrainingSample>& replay = {});
 

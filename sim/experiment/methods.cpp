@@ -301,6 +301,19 @@ SourceSamples LoadSourceSamples(const BenchEnvironment& env, int channels) {
   return out;
 }
 
+SourceSamples LoadSourceSamples(const ObjectCatalogue& catalogue, MeshLibrary& meshes,
+                                const fs::path& folder, int channels, int replay, int split,
+                                bool progress) {
+  BenchEnvironment env;
+  env.catalogue = &catalogue;
+  env.meshes = &meshes;
+  env.out = env.cache = folder;
+  env.source_replay_samples = replay;
+  env.source_split_samples = split;
+  env.progress = progress;
+  return LoadSourceSamples(env, channels);
+}
+
 double SourceSplitAccuracy(GraspDetector& detector, const SourceSamples& samples) {
   return DatasetAccuracy(detector, samples.split);
 }
@@ -400,6 +413,7 @@ UnitResult EtaOutcomes(const BenchEnvironment& env, DomainSetting setting, uint6
       run.method == Method::kEtaSingle ? AdaptViews::kSingle : AdaptViews::kMulti;
   settings.adapt.seed = seed;
   settings.oracle = run.method == Method::kEtaOracle;
+  settings.keep_evaluations = run.measure_forgetting;
   settings.eval_views = env.eval_views;
   settings.truth = env.truth;
   settings.gripper_max_opening_m = run.loop.assess.embodied.gripper_max_opening_m;

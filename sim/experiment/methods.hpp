@@ -92,6 +92,13 @@ struct SourceSamples {
   std::vector<DatasetSample> split;  // depth, rgb and truth rectangles of each held-out view
 };
 SourceSamples LoadSourceSamples(const BenchEnvironment& env, int channels);
+// The same for hosts outside a benchmark run (eta run, bench adapt, the demo, the workbench):
+// `replay` + `split` samples generated once into `folder`.
+SourceSamples LoadSourceSamples(const ObjectCatalogue& catalogue, MeshLibrary& meshes,
+                                const std::filesystem::path& folder, int channels,
+                                int replay = BenchEnvironment{}.source_replay_samples,
+                                int split = BenchEnvironment{}.source_split_samples,
+                                bool progress = false);
 // Top-1 accuracy of `detector` on the held-out source split.
 double SourceSplitAccuracy(GraspDetector& detector, const SourceSamples& samples);
 

@@ -325,7 +325,7 @@ ObjectEpisode ContinualRunner::RunObject(const std::string& object_name) {
   if (after_object_) after_object_(scenario, result, episode.steps(), evaluation, truth);
   result.timings.total_ms = Ms(t_start, Clock::now());
   results_.push_back(result);
-  if (settings_.evaluate) {
+  if (settings_.evaluate && settings_.keep_evaluations) {
     if (evaluation.views.size() > 1) evaluation.views.resize(1);  // t1 is enough for forgetting
     evaluations_.push_back(std::move(evaluation));
   }

@@ -49,6 +49,8 @@ struct ContinualSettings {
   EvalViews eval_views = EvalViews::kFirst;
   ScenarioTruthSettings truth;
   bool oracle = false;  // adapt on each used view's ground-truth rectangles (diagnostic)
+  // Keep every object's t1 evaluation view for ScoreEarlierObjects (about 2 MB an object).
+  bool keep_evaluations = false;
   double position_jitter_m = 0.02;
   double gripper_max_opening_m = 0.085;
 };
@@ -120,8 +122,8 @@ class ContinualRunner {
   AdaptationMemory* memory() { return memory_.get(); }
   // Forgetting: the network the next object would start from (no pool match: the base in the pool
   // and consolidate modes, the source in episodic, the last in continual) on every earlier
-  // object's evaluation views (needs evaluate); per object, in run order. The detector keeps that
-  // network afterwards.
+  // object's t1 evaluation view (needs evaluate and keep_evaluations); per object, in run order.
+  // The detector keeps that network afterwards.
   std::vector<NetworkScore> ScoreEarlierObjects();
   // Called with each object's scenario after its episode, before the next object (the demo
   // renders its pictures there); the scenario is gone afterwards. `truth` is the object's ground

@@ -191,8 +191,8 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
   }
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("adapt GNet after every finished object");
   // Which network this object explores with and adapts from (docs/method.md §7).
-  if (!snapshot.start_network.empty()) {
-    ImGui::Text("GNet from: %s", snapshot.start_network.c_str());
+  if (snapshot.start_network) {
+    ImGui::Text("GNet from: %s", snapshot.start_network->Describe().c_str());
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip(
           "adaptation mode %s: the network this object explores with and adapts from\n"
@@ -236,8 +236,9 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
     // started from the top one's stored GNet (docs/method.md §3, §7).
     for (size_t i = 0; i < r.top.size(); ++i) {
       const RetrievalCandidate& c = r.top[i];
-      const bool loaded =
-          snapshot.start_network.rfind("pool entry " + std::to_string(c.entry) + " ", 0) == 0;
+      const bool loaded = snapshot.start_network &&
+                          snapshot.start_network->kind == NetworkStart::Kind::kPoolEntry &&
+                          snapshot.start_network->entry == c.entry;
       ImGui::TextDisabled("%zu. #%d %.14s (%.10s) %.3f %s o%d%s", i + 1, c.entry, c.object.c_str(),
                           c.category.c_str(), c.similarity, c.matched ? ">=" : "<",
                           c.best_group + 1, loaded ? " GNet loaded" : (c.has_gnet ? " +GNet" : ""));

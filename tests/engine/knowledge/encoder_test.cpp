@@ -144,3 +144,55 @@ TEST(ImageEncoder, RejectsBadInput) {
 
 }  // namespace
 }  // namespace eta
+
+#include "engine/knowledge/knowledge_module.hpp"
+
+namespace eta {
+namespace {
+
+// An earlier pool replaces the module's and trains OPNet; one of another embedding size or with
+// best groups this run does not have is refused, naming the sizes or the entry.
+TEST(KnowledgeModule, AdoptsAnEarlierPoolAndRefusesOneThatDoesNotFit) {
+  ImageEncoder encoder = ImageEncoder::Create(Tiny(), 6);
+  const int dim = encoder.embedding_dim();
+  KnowledgeModule module(std::move(encoder), 4, 0.95, OpNetSettings{}, 1);
+  KnowledgePool earlier(dim);
+  for (int k = 0; k < 3; ++k) {
+    KnowledgeEntry e;
+    e.embedding.assign(static_cast<size_t>(dim), 0.1f);
+    e.embedding[static_cast<size_t>(k)] = 1.0f;
+    e.best_group = k;
+    e.object = "object_" + std::to_string(k);
+    earlier.Add(e);
+  }
+  module.Adopt(earlier, "earlier.etapool");
+  ASSERT_EQ(module.pool().size(), 3u);
+  EXPECT_EQ(module.pool().object(2), "object_2");
+
+  try {
+    module.Adopt(KnowledgePool(dim + 1), "wide.etapool");
+    ADD_FAILURE() << "a pool of another embedding size was adopted";
+  } catch (const Error& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find(std::to_string(dim + 1) + "-value"), std::string::npos) << what;
+    EXPECT_NE(what.find("produces " + std::to_string(dim)), std::string::npos) << what;
+  }
+  KnowledgeEntry far;
+  far.embedding.assign(static_cast<size_t>(dim), 1.0f);
+  far.best_group = 5;
+  far.object = "mug";
+  KnowledgePool six_groups(dim);
+  six_groups.Add(far);
+  try {
+    module.Adopt(six_groups, "six.etapool");
+    ADD_FAILURE() << "a best group beyond the run's 4 observation groups was adopted";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("entry 0 ('mug') has best group o6"),
+              std::string::npos)
+        << error.what();
+  }
+  EXPECT_EQ(module.pool().size(), 3u);  // a refused pool leaves the adopted one in place
+}
+
+}  // namespace
+}  // namespace eta

@@ -170,14 +170,8 @@ TEST(AdaptationHeldOut, AdaptingOnSomeViewsHelpsOtherViews) {
   // The source samples the method replays in every step (generated into a temporary folder).
   const std::filesystem::path cache =
       std::filesystem::temp_directory_path() / ("eta_heldout_source_" + std::to_string(::getpid()));
-  sim::BenchEnvironment env;
-  env.catalogue = &catalogue;
-  env.meshes = &meshes;
-  env.out = env.cache = cache;
-  env.progress = false;
-  env.source_replay_samples = 16;
-  env.source_split_samples = 4;
-  const std::vector<TrainingSample> replay = sim::LoadSourceSamples(env, 1).replay;
+  const std::vector<TrainingSample> replay =
+      sim::LoadSourceSamples(catalogue, meshes, cache, 1, /*replay=*/16, /*split=*/4).replay;
   std::filesystem::remove_all(cache);
   GraspDetector detector = reference.Clone();
   int correct_before = 0, correct_after = 0;
