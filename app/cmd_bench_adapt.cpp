@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "app/commands.hpp"
@@ -62,15 +63,18 @@ int RunBenchAdapt(Args& args) {
   auto encoder = sim::LoadEncoderFor(s.use_knowledge, options.encoder);
   const int dim = encoder ? encoder->embedding_dim() : 512;
 
-  // Encoder: median of single encodings of a camera-sized image.
+  // Encoder: median of single encodings of a camera-sized image with an object mask (an object
+  // encoder's two crops and their warps included).
   std::vector<double> encode_ms;
   if (encoder) {
     cv::Mat image(480, 640, CV_8UC3);
     cv::randu(image, 0, 255);
-    encoder->Encode(image);  // warm-up
+    cv::Mat mask = cv::Mat::zeros(480, 640, CV_8UC1);
+    cv::ellipse(mask, {320, 240}, {70, 25}, 30, 0, 360, cv::Scalar(255), cv::FILLED);
+    encoder->Encode(image, mask);  // warm-up
     for (int i = 0; i < 30; ++i) {
       const auto t0 = Clock::now();
-      encoder->Encode(image);
+      encoder->Encode(image, mask);
       encode_ms.push_back(Ms(t0, Clock::now()));
     }
   }

@@ -1,113 +1,55 @@
-// eta train encoder: renders views of the SOURCE objects (both table looks: the Cornell-like plain
-// surface and the textured target-environment table, so the embedding learns to ignore the
-// table), trains the knowledge encoder with a supervised contrastive loss over shape categories,
-// and reports retrieval figures on the first views of the TARGET objects (never trained on).
-#include <algorithm>
+// eta train encoder: instance discrimination across placements (docs/method.md §3). Renders the
+// first view I_t1 of every SOURCE and VALIDATION object at many placements in the target
+// environment (yaw, position, light, table texture all drawn from the placement seed), takes the
+// object-centred crop of each, and trains the ResNet with a supervised contrastive loss whose
+// positives are the same object. The training curve is the loss and, every --eval-every steps,
+// recognition and false matches at the novelty threshold on the validation objects' revisit
+// sequences (run seeds 0-2, the placements `eta bench ablation --kind revisit --validation` uses,
+// none of them a training placement). Test objects are never rendered here.
 #include <chrono>
 #include <cstdio>
-#include <map>
+#include <filesystem>
 #include <nlohmann/json.hpp>
-#include <random>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "app/commands.hpp"
 #include "app/scene_options.hpp"
 #include "engine/core/error.hpp"
-#include "engine/explore/viewpoints.hpp"
+#include "engine/core/files.hpp"
+#include "engine/core/strings.hpp"
 #include "engine/knowledge/encoder.hpp"
 #include "engine/knowledge/encoder_training.hpp"
+#include "engine/knowledge/knowledge_pool.hpp"
+#include "engine/knowledge/recognition.hpp"
+#include "sim/experiment/methods.hpp"
 #include "sim/gl/context.hpp"
-#include "sim/scenario/scenario.hpp"
+#include "sim/scenario/continual_runner.hpp"
+#include "sim/scenario/first_view.hpp"
 
 namespace eta::app {
 namespace {
 
-struct View {
-  cv::Mat crop;
-  std::string object;
-  int category = 0;
-  uint64_t seed = 0;
-};
-
-// `count` views of `object` (t_1 first, the rest drawn from the trajectory), cropped for `encoder`.
-std::vector<View> RenderViews(const sim::ObjectCatalogue& catalogue, sim::MeshLibrary& meshes,
-                              const ImageEncoder& encoder, const std::string& object,
-                              sim::Domain domain, uint64_t seed, int count, int category) {
-  sim::ScenarioSettings settings;
-  settings.domain = domain;
-  settings.object = object;
-  settings.seed = seed;
-  sim::Scenario scenario(catalogue, meshes, settings);
-  const auto viewpoints = MakeViewpoints(ViewpointSettings{}, scenario.ObjectCentre());
-  std::vector<int> order(viewpoints.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::mt19937_64 rng(seed * 31 + 7);
-  std::shuffle(order.begin() + 1, order.end(), rng);
-  std::vector<View> out;
-  for (int index : order) {
-    if (static_cast<int>(out.size()) >= count) break;
-    if (!scenario.robot().MoveCameraTo(viewpoints[static_cast<size_t>(index)].pose).ok) continue;
-    out.push_back(
-        {encoder.CropForInput(scenario.robot().camera().Capture().rgb), object, category, seed});
-  }
-  return out;
+// Training placements: scene seeds far from every run's ObjectSeed(s, i) for s < 700.
+uint64_t TrainingPlacementSeed(int placement, size_t object) {
+  return 700000000ull + 1000ull * static_cast<uint64_t>(placement) + object;
 }
 
-struct RetrievalFigures {
-  double same_category_mean = 0, other_category_mean = 0;
-  double same_category_above = 0, other_category_above = 0;  // fraction of pairs >= 0.95
-  double revisit_mean = 0, revisit_above = 0;                // same object, another seed
-  double nearest_category_accuracy = 0;                      // leave-one-out on first views
-};
-
-RetrievalFigures Measure(ImageEncoder& encoder, const std::vector<View>& first,
-                         const std::vector<View>& second) {
-  std::vector<cv::Mat> crops;
-  for (const auto& v : first) crops.push_back(v.crop);
-  const auto f = EncodeCrops(encoder, crops);
-  crops.clear();
-  for (const auto& v : second) crops.push_back(v.crop);
-  const auto g = EncodeCrops(encoder, crops);
-  RetrievalFigures out;
-  int same = 0, other = 0, nn_correct = 0;
-  for (size_t i = 0; i < f.size(); ++i) {
-    double best = -2;
-    size_t best_j = i;
-    for (size_t j = 0; j < f.size(); ++j) {
-      if (i == j) continue;
-      const double s = CosineSimilarity(f[i], f[j]);
-      if (s > best) best = s, best_j = j;
-      if (j < i) continue;
-      if (first[i].category == first[j].category) {
-        out.same_category_mean += s, out.same_category_above += s >= 0.95, ++same;
-      } else {
-        out.other_category_mean += s, out.other_category_above += s >= 0.95, ++other;
-      }
-    }
-    nn_correct += first[best_j].category == first[i].category;
+// A grid of crops, `columns` wide, for looking at what the network is trained on.
+void WriteMosaic(const std::vector<cv::Mat>& crops, int columns, const std::filesystem::path& png) {
+  if (crops.empty()) return;
+  const int size = crops.front().rows;
+  const int rows = (static_cast<int>(crops.size()) + columns - 1) / columns;
+  cv::Mat mosaic(rows * size, columns * size, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (size_t i = 0; i < crops.size(); ++i) {
+    const int r = static_cast<int>(i) / columns, c = static_cast<int>(i) % columns;
+    crops[i].copyTo(mosaic(cv::Rect(c * size, r * size, size, size)));
   }
-  out.same_category_mean /= std::max(1, same);
-  out.same_category_above /= std::max(1, same);
-  out.other_category_mean /= std::max(1, other);
-  out.other_category_above /= std::max(1, other);
-  out.nearest_category_accuracy = static_cast<double>(nn_correct) / std::max<size_t>(1, f.size());
-  for (size_t i = 0; i < std::min(f.size(), g.size()); ++i) {
-    const double s = CosineSimilarity(f[i], g[i]);
-    out.revisit_mean += s;
-    out.revisit_above += s >= 0.95;
-  }
-  out.revisit_mean /= std::max<size_t>(1, std::min(f.size(), g.size()));
-  out.revisit_above /= std::max<size_t>(1, std::min(f.size(), g.size()));
-  return out;
-}
-
-nlohmann::json ToJson(const RetrievalFigures& r) {
-  return {{"same_category_mean", r.same_category_mean},
-          {"other_category_mean", r.other_category_mean},
-          {"same_category_above_0.95", r.same_category_above},
-          {"other_category_above_0.95", r.other_category_above},
-          {"revisit_mean", r.revisit_mean},
-          {"revisit_above_0.95", r.revisit_above},
-          {"nearest_category_accuracy", r.nearest_category_accuracy}};
+  cv::Mat bgr;
+  cv::cvtColor(mosaic, bgr, cv::COLOR_RGB2BGR);
+  std::vector<uchar> bytes;
+  cv::imencode(".png", bgr, bytes);
+  WriteFileAtomic(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace
@@ -115,103 +57,159 @@ nlohmann::json ToJson(const RetrievalFigures& r) {
 int RunTrainEncoder(Args& args) {
   const auto catalogue = LoadCatalogue(args);
   const std::string out = args.Require("--out");
-  const int seeds = args.Int("--seeds", 4);
-  const int views = args.Int("--views", 6);
+  const int placements = args.Int("--placements", 12);
+  const int eval_every = args.Int("--eval-every", 100);
   EncoderConfig config;
   config.base_width = args.Int("--width", 16);
-  config.input_size = args.Int("--input", 128);
+  config.input_size = args.Int("--input", 112);
   config.crop_fraction = args.Double("--crop", config.crop_fraction);
+  config.input = EncoderInput::kObject;
   EncoderTrainingSettings training;
   training.steps = args.Int("--steps", training.steps);
   training.learning_rate = args.Double("--lr", training.learning_rate);
   training.temperature = args.Double("--temperature", training.temperature);
+  training.labels_per_batch = args.Int("--objects-per-batch", 16);
+  training.views_per_label = args.Int("--views-per-object", 4);
+  const double threshold = args.Double("--novelty", kDefaultNoveltyThreshold);
   const int seed = args.Int("--seed", 0);
+  const std::string mosaic = args.ValueOr("--mosaic", "");
+  const std::string sets = args.ValueOr("--sets", "source,validation");
+  // Cross-fitting the threshold's calibration: leave out every validation object whose index in
+  // the validation set is congruent to the fold mod 2 (eta bench recognition --cross-fit).
+  const int hold_out_fold = args.Int("--hold-out-fold", -1);
   const bool json = args.Flag("--json");
   args.Finish();
-  if (seeds < 1 || views < 1 || seed < 0)
-    Fail(ErrorKind::kInvalid, args.command(), "--seeds, --views >= 1, --seed >= 0");
+  std::vector<sim::ObjectSet> train_sets;
+  for (const auto& set : SplitList(sets)) {
+    if (set == "source") {
+      train_sets.push_back(sim::ObjectSet::kSource);
+    } else if (set == "validation") {
+      train_sets.push_back(sim::ObjectSet::kValidation);
+    } else {
+      Fail(ErrorKind::kInvalid, "--sets",
+           "expected source and/or validation (test objects are never trained on); got '" + set +
+               "'");
+    }
+  }
+  if (train_sets.empty()) Fail(ErrorKind::kInvalid, "--sets", "no object set given");
+  if (hold_out_fold > 1) Fail(ErrorKind::kInvalid, "--hold-out-fold", "expected 0 or 1");
+  if (placements < 2 || seed < 0 || eval_every < 1 || training.views_per_label < 2) {
+    Fail(ErrorKind::kInvalid, args.command(),
+         "--placements >= 2, --views-per-object >= 2, --eval-every >= 1, --seed >= 0");
+  }
   training.seed = static_cast<uint64_t>(seed);
   config.Validate();
   ImageEncoder encoder = ImageEncoder::Create(config, static_cast<uint64_t>(seed));
 
-  const auto& categories = sim::ObjectCategories();
-  auto category_index = [&](const std::string& c) {
-    return static_cast<int>(std::find(categories.begin(), categories.end(), c) -
-                            categories.begin());
-  };
   auto context = sim::CreateHeadlessContext();
   sim::MeshLibrary meshes;
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<cv::Mat> crops;
   std::vector<int> labels;
-  const auto sources = catalogue.InSet(sim::ObjectSet::kSource);
-  for (const auto& entry : sources) {
-    for (int s = 0; s < seeds; ++s) {
-      for (sim::Domain domain : {sim::Domain::kSource, sim::Domain::kTarget}) {
-        const uint64_t scene_seed =
-            500000 + static_cast<uint64_t>(seed) * 1000 + static_cast<uint64_t>(s);
-        for (auto& v : RenderViews(catalogue, meshes, encoder, entry.name, domain, scene_seed,
-                                   views, category_index(entry.category))) {
-          crops.push_back(v.crop);
-          labels.push_back(v.category);
-        }
+  std::vector<std::string> names;
+  for (sim::ObjectSet set : train_sets) {
+    const auto entries = catalogue.InSet(set);
+    for (size_t i = 0; i < entries.size(); ++i) {
+      if (set == sim::ObjectSet::kValidation && hold_out_fold >= 0 &&
+          static_cast<int>(i % 2) == hold_out_fold)
+        continue;
+      names.push_back(entries[i].name);
+    }
+  }
+  for (size_t k = 0; k < names.size(); ++k) {
+    for (int p = 0; p < placements; ++p) {
+      const sim::FirstView view = sim::RenderFirstView(catalogue, meshes, names[k],
+                                                       sim::Domain::kTarget,
+                                                       TrainingPlacementSeed(p, k));
+      const std::vector<cv::Mat> inputs = encoder.InputsFor(view.rgb, view.mask);
+      if (inputs.size() < 2) {
+        Fail(ErrorKind::kRuntime, "train encoder",
+             names[k] + " is not visible in its first view at placement " + std::to_string(p));
       }
+      crops.push_back(inputs.front());
+      labels.push_back(static_cast<int>(k));
+    }
+  }
+  if (!mosaic.empty()) WriteMosaic(crops, placements, mosaic);
+  // The calibration pictures: each validation object twice, placed as run seeds 0-2 place them.
+  const auto sequence_names = sim::ValidationSequence(catalogue, 27);
+  std::vector<std::string> sequence = sequence_names;
+  sequence.insert(sequence.end(), sequence_names.begin(), sequence_names.end());
+  std::vector<std::vector<sim::FirstView>> validation(3);
+  for (int s = 0; s < 3; ++s) {
+    for (size_t i = 0; i < sequence.size(); ++i) {
+      validation[static_cast<size_t>(s)].push_back(
+          sim::RenderFirstView(catalogue, meshes, sequence[i], sim::Domain::kTarget,
+                               sim::ObjectSeed(static_cast<uint64_t>(s), static_cast<int>(i))));
     }
   }
   const double render_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!json)
-    std::printf("rendered %zu views of %zu source objects in %.1f s\n", crops.size(),
-                sources.size(), render_s);
-
-  // Held-out evaluation: the first view t_1 of every target object in the target domain, two seeds.
-  std::vector<View> first, second;
-  for (const auto& entry : catalogue.InSet(sim::ObjectSet::kTarget)) {
-    for (auto& v : RenderViews(catalogue, meshes, encoder, entry.name, sim::Domain::kTarget, 0, 1,
-                               category_index(entry.category)))
-      first.push_back(v);
-    for (auto& v : RenderViews(catalogue, meshes, encoder, entry.name, sim::Domain::kTarget, 1, 1,
-                               category_index(entry.category)))
-      second.push_back(v);
+  if (!json) {
+    std::printf("rendered %zu training views (%zu objects x %d placements) and %zu validation "
+                "views in %.1f s\n",
+                crops.size(), names.size(), placements, 3 * sequence.size(), render_s);
   }
-  const RetrievalFigures before = Measure(encoder, first, second);
 
+  auto measure = [&]() {
+    std::vector<std::vector<RecognitionVisit>> sequences;
+    for (const auto& views : validation) {
+      std::vector<std::vector<cv::Mat>> inputs;
+      for (const auto& v : views) inputs.push_back(encoder.InputsFor(v.rgb, v.mask));
+      const auto embeddings = EncodeViews(encoder, inputs);
+      std::vector<RecognitionVisit> visits;
+      for (size_t i = 0; i < views.size(); ++i)
+        visits.push_back({views[i].object, views[i].category, embeddings[i]});
+      sequences.push_back(std::move(visits));
+    }
+    return RecognitionCurve(sequences, {threshold}).front();
+  };
+  nlohmann::json curve = nlohmann::json::array();
+  auto record = [&](int step, double loss) {
+    const RecognitionPoint p = measure();
+    curve.push_back({{"step", step},
+                     {"loss", loss},
+                     {"recognised", p.recognised},
+                     {"false_match", p.false_match},
+                     {"same_category", p.same_category}});
+    if (!json) {
+      std::printf("  step %4d  loss %.4f  validation at %.2f: recognised %5.1f %%  false match "
+                  "%5.1f %% (same category %4.1f %%)\n",
+                  step, loss, threshold, 100 * p.recognised, 100 * p.false_match,
+                  100 * p.same_category);
+      std::fflush(stdout);
+    }
+  };
+  record(0, 0.0);
   const auto t1 = std::chrono::steady_clock::now();
   const auto losses = TrainEncoderContrastive(
       encoder, crops, labels, training, [&](const EncoderTrainingProgress& p) {
-        if (!json && (p.step % 50 == 0 || p.step == p.steps)) {
-          std::printf("  step %4d / %d  loss %.4f\n", p.step, p.steps, p.loss);
-          std::fflush(stdout);
-        }
+        if (p.step % eval_every == 0 || p.step == p.steps) record(p.step, p.loss);
       });
   const double train_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  const RetrievalFigures after = Measure(encoder, first, second);
   encoder.mutable_info().training =
-      "supervised contrastive by category on " + std::to_string(crops.size()) + " views of " +
-      std::to_string(sources.size()) + " source objects (source + target table looks), " +
+      "instance discrimination (supervised contrastive, positives = the same object) on " +
+      std::to_string(crops.size()) + " object-centred first views of " +
+      std::to_string(names.size()) + " objects (" + sets +
+      (hold_out_fold >= 0 ? ", validation fold " + std::to_string(hold_out_fold) + " held out"
+                          : std::string()) +
+      ") x " +
+      std::to_string(placements) + " target-environment placements, " +
       std::to_string(training.steps) + " steps, seed " + std::to_string(seed);
   encoder.mutable_info().seed = static_cast<uint64_t>(seed);
   encoder.Save(out);
   const nlohmann::json result = {{"out", out},
                                  {"views", crops.size()},
+                                 {"objects", names.size()},
                                  {"render_s", render_s},
                                  {"train_s", train_s},
                                  {"parameters", encoder.ParameterCount()},
                                  {"embedding_dim", encoder.embedding_dim()},
                                  {"first_loss", losses.front()},
                                  {"last_loss", losses.back()},
-                                 {"target_before", ToJson(before)},
-                                 {"target_after", ToJson(after)}};
-  if (!json) {
-    std::printf(
-        "trained in %.1f s; target first views: same-category cos %.3f -> %.3f, other %.3f -> "
-        "%.3f, "
-        "NN category accuracy %.3f -> %.3f, revisit >= 0.95 %.2f -> %.2f\n",
-        train_s, before.same_category_mean, after.same_category_mean, before.other_category_mean,
-        after.other_category_mean, before.nearest_category_accuracy,
-        after.nearest_category_accuracy, before.revisit_above, after.revisit_above);
-  }
+                                 {"curve", curve}};
+  if (!json) std::printf("trained in %.1f s, saved %s\n", train_s, out.c_str());
   std::printf("%s\n", result.dump().c_str());
   return 0;
 }

@@ -39,6 +39,7 @@ int RunBenchAblation(Args& args);
 int RunSweep(Args& args);
 int RunRun(Args& args);
 int RunBenchAdapt(Args& args);
+int RunBenchRecognition(Args& args);
 int RunTrainEncoder(Args& args);
 
 }  // namespace eta::app

@@ -115,13 +115,86 @@ cv::Mat DrawBarChart(const BarChart& chart) {
   return image;
 }
 
-void WriteBarChart(const BarChart& chart, const std::filesystem::path& png) {
-  const cv::Mat image = DrawBarChart(chart);
+namespace {
+
+void WritePng(const cv::Mat& image, const std::filesystem::path& png) {
   std::vector<uchar> bytes;
   if (!cv::imencode(".png", image, bytes)) {
     Fail(ErrorKind::kIo, png.string(), "could not encode the chart as PNG");
   }
   WriteFileAtomic(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+}  // namespace
+
+void WriteBarChart(const BarChart& chart, const std::filesystem::path& png) {
+  WritePng(DrawBarChart(chart), png);
+}
+
+cv::Mat DrawLineChart(const LineChart& chart) {
+  if (chart.x.size() < 2 || chart.values.size() != chart.series.size() || !(chart.y_max > 0)) {
+    Fail(ErrorKind::kInvalid, chart.title, "line chart: needs >= 2 x values, one row per series");
+  }
+  for (const auto& row : chart.values) {
+    if (row.size() != chart.x.size())
+      Fail(ErrorKind::kInvalid, chart.title, "line chart: one value per x expected");
+  }
+  cv::Mat image(chart.size, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int left = 95, right = 30, top = 50, bottom = 100;
+  const int width = chart.size.width - left - right;
+  const int height = chart.size.height - top - bottom;
+  const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
+  const double x0 = chart.x.front(), x1 = chart.x.back();
+  auto px = [&](double x) { return left + static_cast<int>(std::lround(width * (x - x0) / (x1 - x0))); };
+  auto py = [&](double y) {
+    return top + height -
+           static_cast<int>(std::lround(height * std::clamp(y, 0.0, chart.y_max) / chart.y_max));
+  };
+  Text(image, chart.title, {chart.size.width / 2, 30}, 0.7, black, true, 2);
+  for (int i = 0; i <= 5; ++i) {
+    const int y = py(chart.y_max * i / 5.0);
+    cv::line(image, {left, y}, {left + width, y}, i == 0 ? black : grey, 1);
+    Text(image, Label(chart.y_max * i / 5.0, chart.percent), {left - 58, y + 5}, 0.45, black);
+  }
+  for (int i = 0; i <= 5; ++i) {
+    const double x = x0 + (x1 - x0) * i / 5.0;
+    cv::line(image, {px(x), top + height}, {px(x), top + height + 5}, black, 1);
+    Text(image, Label(x, false), {px(x), top + height + 22}, 0.45, black, true);
+  }
+  Text(image, chart.x_label, {left + width / 2, top + height + 45}, 0.5, black, true);
+  cv::line(image, {left, top}, {left, top + height}, black, 1);
+  if (!chart.y_label.empty()) {
+    cv::Mat strip(24, height, CV_8UC3, cv::Scalar(255, 255, 255));
+    Text(strip, chart.y_label, {height / 2, 17}, 0.5, black, true);
+    cv::Mat rotated;
+    cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+    rotated.copyTo(image(cv::Rect(2, top, rotated.cols, rotated.rows)));
+  }
+  if (std::isfinite(chart.marker_x)) {
+    const int x = px(chart.marker_x);
+    for (int y = top; y < top + height; y += 10) cv::line(image, {x, y}, {x, y + 5}, black, 1);
+    Text(image, chart.marker_label, {x, top - 4}, 0.45, black, true);
+  }
+  for (size_t s = 0; s < chart.series.size(); ++s) {
+    const cv::Scalar colour = kPalette[s % kPalette.size()];
+    for (size_t i = 1; i < chart.x.size(); ++i) {
+      cv::line(image, {px(chart.x[i - 1]), py(chart.values[s][i - 1])},
+               {px(chart.x[i]), py(chart.values[s][i])}, colour, 2, cv::LINE_AA);
+    }
+  }
+  int x = left;
+  for (size_t s = 0; s < chart.series.size(); ++s) {
+    const int y = chart.size.height - 25;
+    cv::line(image, {x, y - 5}, {x + 20, y - 5}, kPalette[s % kPalette.size()], 3);
+    Text(image, chart.series[s], {x + 26, y}, 0.5, black);
+    int baseline = 0;
+    x += 50 + cv::getTextSize(chart.series[s], cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, &baseline).width;
+  }
+  return image;
+}
+
+void WriteLineChart(const LineChart& chart, const std::filesystem::path& png) {
+  WritePng(DrawLineChart(chart), png);
 }
 
 }  // namespace eta

@@ -9,6 +9,7 @@
 #include "engine/core/error.hpp"
 #include "engine/gnet/network.hpp"
 #include "engine/knowledge/encoder_torch.hpp"
+#include "engine/knowledge/object_crop.hpp"
 
 namespace eta {
 namespace knowledge_torch {
@@ -69,6 +70,14 @@ torch::Tensor ResNetImpl::forward(const torch::Tensor& x) {
   return y.mean({2, 3});
 }
 
+torch::Tensor EmbedView(ResNet& net, const std::vector<cv::Mat>& inputs) {
+  c10::InferenceMode inference;
+  net->eval();
+  torch::Tensor f = net->forward(CropsToTensor(inputs));
+  if (inputs.size() > 1) f = torch::nn::functional::normalize(f).mean(0, /*keepdim=*/true);
+  return f.contiguous();
+}
+
 torch::Tensor CropsToTensor(const std::vector<cv::Mat>& crops) {
   if (crops.empty()) Fail(ErrorKind::kInvalid, "encoder input", "no images");
   const int size = crops.front().rows;
@@ -127,12 +136,23 @@ nlohmann::json ConfigJson(const EncoderInfo& info) {
           {"base_width", info.config.base_width},
           {"input_size", info.config.input_size},
           {"crop_fraction", info.config.crop_fraction},
+          {"input", ToString(info.config.input)},
           {"embedding_dim", info.config.embedding_dim()},
           {"training", info.training},
           {"seed", info.seed}};
 }
 
 }  // namespace
+
+const char* ToString(EncoderInput input) {
+  return input == EncoderInput::kObject ? "object" : "central";
+}
+
+EncoderInput ParseEncoderInput(const std::string& text, const std::string& where) {
+  if (text == "object") return EncoderInput::kObject;
+  if (text == "central") return EncoderInput::kCentral;
+  Fail(ErrorKind::kInvalid, where, "expected 'object' or 'central'; got '" + text + "'");
+}
 
 void EncoderConfig::Validate() const {
   if (depth != 18 && depth != 34) Fail(ErrorKind::kInvalid, "encoder.depth", "must be 18 or 34");
@@ -196,6 +216,8 @@ ImageEncoder ImageEncoder::Load(const std::filesystem::path& path, const Encoder
       config.base_width = meta.at("base_width").get<int>();
       config.input_size = meta.at("input_size").get<int>();
       config.crop_fraction = meta.at("crop_fraction").get<double>();
+      config.input = ParseEncoderInput(meta.value("input", std::string("central")),
+                                       path.string() + ": " + kEncoderRecord + " input");
       training = meta.value("training", "");
       seed = meta.value("seed", uint64_t{0});
     } catch (const nlohmann::json::exception& e) {
@@ -279,11 +301,23 @@ cv::Mat ImageEncoder::CropForInput(const cv::Mat& rgb) const {
   return crop;
 }
 
-std::vector<float> ImageEncoder::Encode(const cv::Mat& rgb) {
-  const cv::Mat crop = CropForInput(rgb);
-  c10::InferenceMode inference;
-  impl_->net->eval();
-  const torch::Tensor f = impl_->net->forward(knowledge_torch::CropsToTensor({crop})).contiguous();
+std::vector<cv::Mat> ImageEncoder::InputsFor(const cv::Mat& rgb, const cv::Mat& mask) const {
+  const cv::Mat central = CropForInput(rgb);  // validates rgb
+  const EncoderConfig& c = impl_->info.config;
+  if (c.input != EncoderInput::kObject || mask.empty()) return {central};
+  if (mask.type() != CV_8UC1 || mask.size() != rgb.size()) {
+    Fail(ErrorKind::kInvalid, "ImageEncoder::Encode",
+         "expected the object mask as CV_8UC1 of the image's size");
+  }
+  const int side =
+      std::max(1, static_cast<int>(std::lround(c.crop_fraction * std::min(rgb.rows, rgb.cols))));
+  cv::Mat crop = ObjectCentredCrop(rgb, mask, side, c.input_size, false);
+  if (crop.empty()) return {central};  // too few object pixels to place a crop
+  return {crop, ObjectCentredCrop(rgb, mask, side, c.input_size, true)};
+}
+
+std::vector<float> ImageEncoder::Encode(const cv::Mat& rgb, const cv::Mat& mask) {
+  const torch::Tensor f = knowledge_torch::EmbedView(impl_->net, InputsFor(rgb, mask));
   return std::vector<float>(f.data_ptr<float>(), f.data_ptr<float>() + f.numel());
 }
 

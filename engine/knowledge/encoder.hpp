@@ -8,9 +8,11 @@
 // Width and input size are configurable because the shipped weights use a reduced-width ResNet-18
 // (assets/models/README.md "## encoder" gives the reasons and the figures).
 //
-// Preprocessing: the central square of side crop_fraction * min(height, width) (the viewpoints
-// look at the object centre, so the object sits there), resized to input_size (area), scaled to
-// [0, 1] and normalised with ImageNet's mean and std, as torchvision's transforms do.
+// Preprocessing: a square of side crop_fraction * min(height, width), resized to input_size
+// (area), scaled to [0, 1] and normalised with ImageNet's mean and std, as torchvision's transforms
+// do. Which square: `EncoderInput::kCentral` the image centre (the viewpoints look at the object
+// centre); `kObject` the object-centred, axis-aligned, table-free crop of object_crop.hpp when a
+// mask is given, and f_I the mean of the L2-normalised embeddings of that crop and its half turn.
 //
 // Torch-free header. One instance per thread.
 #include <cstdint>
@@ -24,11 +26,16 @@
 
 namespace eta {
 
+enum class EncoderInput { kCentral, kObject };
+const char* ToString(EncoderInput input);
+EncoderInput ParseEncoderInput(const std::string& text, const std::string& where);
+
 struct EncoderConfig {
   int depth = 18;              // 18 or 34 (basic blocks [2,2,2,2] / [3,4,6,3])
   int base_width = 64;         // channels of conv1 / layer1; torchvision: 64, D = 8 * base_width
   int input_size = 224;        // square network input, pixels
-  double crop_fraction = 0.6;  // central square of the image fed to the network
+  double crop_fraction = 0.6;  // side of the square fed to the network, of min(height, width)
+  EncoderInput input = EncoderInput::kCentral;  // checkpoints without the field are central
 
   int embedding_dim() const { return 8 * base_width; }
   void Validate() const;  // Error(kInvalid) naming the field
@@ -57,9 +64,13 @@ class ImageEncoder {
   ImageEncoder& operator=(ImageEncoder&&) noexcept;
   ~ImageEncoder();
 
-  // f_I for one RGB image (CV_8UC3, RGB order, any size >= 16x16). Eval mode (BN running stats).
-  std::vector<float> Encode(const cv::Mat& rgb);
-  // The central crop resized to input_size x input_size (CV_8UC3), the network's view of `rgb`.
+  // f_I for one RGB image (CV_8UC3, RGB order, any size >= 16x16) and the object's mask (CV_8UC1
+  // of the image's size, or empty). Eval mode (BN running stats).
+  std::vector<float> Encode(const cv::Mat& rgb, const cv::Mat& mask = {});
+  // The network's inputs for one view (CV_8UC3, input_size square): the object-centred crop and
+  // its half turn when the config asks for them and the mask has an object, else the central crop.
+  std::vector<cv::Mat> InputsFor(const cv::Mat& rgb, const cv::Mat& mask = {}) const;
+  // The central crop resized to input_size x input_size (CV_8UC3).
   cv::Mat CropForInput(const cv::Mat& rgb) const;
 
   int embedding_dim() const;

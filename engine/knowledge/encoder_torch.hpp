@@ -31,6 +31,9 @@ TORCH_MODULE(ResNet);
 
 // [N, 3, S, S] normalised input from crops already at input_size (CV_8UC3 RGB).
 torch::Tensor CropsToTensor(const std::vector<cv::Mat>& crops);
+// f_I of one view from its network inputs (ImageEncoder::InputsFor): the output for one input,
+// the mean of the L2-normalised outputs for the object crop and its half turn. Eval mode.
+torch::Tensor EmbedView(ResNet& net, const std::vector<cv::Mat>& inputs);
 
 }  // namespace eta::knowledge_torch
 

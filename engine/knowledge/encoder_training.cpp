@@ -7,23 +7,35 @@
 
 #include "engine/core/error.hpp"
 #include "engine/knowledge/encoder_torch.hpp"
+#include "engine/knowledge/object_crop.hpp"
 
 namespace eta {
 namespace {
 
+// A new placement, approximately: the crop turned by a random half turn plus up to 15 deg
+// (object_crop.hpp aligns the axis only up to its sign and to the mask's noise), shifted by up to
+// 4 % of the side, and the object's pixels (not the normalisation-grey background) under another
+// light: gain 0.75-1.25, each channel a further 0.9-1.1, offset +-15.
 cv::Mat Augment(const cv::Mat& crop, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const cv::Scalar grey = NormalisationMeanRgb();
+  cv::Mat background;
+  cv::inRange(crop, grey - cv::Scalar(1, 1, 1), grey + cv::Scalar(1, 1, 1), background);
+  cv::Mat lit;
+  crop.convertTo(lit, CV_32FC3);
+  const double gain = 0.75 + 0.5 * unit(rng), offset = (unit(rng) - 0.5) * 30.0;
+  lit = lit.mul(cv::Scalar(gain * (0.9 + 0.2 * unit(rng)), gain * (0.9 + 0.2 * unit(rng)),
+                           gain * (0.9 + 0.2 * unit(rng))));
+  lit += cv::Scalar(offset, offset, offset);
   cv::Mat out;
-  // Shift by up to 6 % of the side, edges replicated (the object stays near the centre).
-  const int max_shift = std::max(1, crop.cols * 6 / 100);
-  const int dx = static_cast<int>(std::floor((2 * unit(rng) - 1) * max_shift));
-  const int dy = static_cast<int>(std::floor((2 * unit(rng) - 1) * max_shift));
-  cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, dy);
-  cv::warpAffine(crop, out, shift, crop.size(), cv::INTER_NEAREST, cv::BORDER_REPLICATE);
-  if (unit(rng) < 0.5) cv::flip(out, out, 1);
-  const double contrast = 0.75 + 0.5 * unit(rng);
-  const double brightness = (unit(rng) - 0.5) * 50.0;
-  out.convertTo(out, CV_8UC3, contrast, brightness + 128.0 * (1.0 - contrast));
+  lit.convertTo(out, CV_8UC3);
+  out.setTo(grey, background);
+  const double angle = (unit(rng) < 0.5 ? 180.0 : 0.0) + (2 * unit(rng) - 1) * 15.0;
+  const double max_shift = crop.cols * 0.04;
+  cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(crop.cols / 2.0f, crop.rows / 2.0f), angle, 1.0);
+  m.at<double>(0, 2) += (2 * unit(rng) - 1) * max_shift;
+  m.at<double>(1, 2) += (2 * unit(rng) - 1) * max_shift;
+  cv::warpAffine(out, out, m, crop.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, grey);
   return out;
 }
 
@@ -87,10 +99,23 @@ std::vector<double> TrainEncoderContrastive(
     loss.backward();
     optimiser.step();
     losses.push_back(loss.item<double>());
-    if (on_step) on_step({step + 1, settings.steps, losses.back()});
+    if (on_step) {
+      on_step({step + 1, settings.steps, losses.back()});
+      net->train();  // the callback may have measured the encoder in eval mode
+    }
   }
   net->eval();
   return losses;
+}
+
+std::vector<std::vector<float>> EncodeViews(ImageEncoder& encoder,
+                                            const std::vector<std::vector<cv::Mat>>& views) {
+  std::vector<std::vector<float>> out;
+  for (const auto& inputs : views) {
+    const torch::Tensor f = knowledge_torch::EmbedView(encoder.impl().net, inputs);
+    out.emplace_back(f.data_ptr<float>(), f.data_ptr<float>() + f.numel());
+  }
+  return out;
 }
 
 std::vector<std::vector<float>> EncodeCrops(ImageEncoder& encoder,

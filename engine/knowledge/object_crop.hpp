@@ -1,0 +1,36 @@
+#pragma once
+// The encoder's object-centred view of I_t1 (docs/method.md §3, "Encoder input"): what must not
+// change the embedding when an object is placed anew is removed before the network sees it.
+//
+//   position     the crop is centred on the mask's centroid, not on the image centre;
+//   yaw          the crop is turned so that the mask's principal axis is horizontal (t_1 looks
+//                down at 75 deg elevation, so a yaw is close to an in-plane turn); the axis has
+//                two directions, so the encoder averages the crop and its half turn;
+//   table        every pixel outside the mask (dilated by 2 px) becomes the normalisation mean,
+//                i.e. zero after normalisation: table texture and its light do not reach it.
+//
+// Scale is kept (the side is a fixed fraction of the image, and t_1 is always 0.40 m away), so
+// object size stays a cue. Torch-free.
+#include <opencv2/core.hpp>
+
+namespace eta {
+
+// The grey that normalises to zero: ImageNet's mean, RGB, 0-255.
+cv::Scalar NormalisationMeanRgb();
+
+struct ObjectCropGeometry {
+  cv::Point2d centroid;      // mask centroid, image pixels
+  double axis_degrees = 0;   // principal axis angle (OpenCV image coordinates)
+  int pixels = 0;            // mask area
+};
+
+// Mask moments; nullopt-like `pixels == 0` when the mask is empty or not CV_8UC1 of rgb's size.
+ObjectCropGeometry MaskGeometry(const cv::Mat& mask);
+
+// The object-centred crop, side `side_px` in image pixels, resized to `output` x `output`
+// (CV_8UC3). `half_turn` adds 180 deg, `extra_degrees` a further turn (training augmentation).
+// Returns an empty Mat when the mask holds fewer than `min_pixels` object pixels.
+cv::Mat ObjectCentredCrop(const cv::Mat& rgb, const cv::Mat& mask, int side_px, int output,
+                          bool half_turn, double extra_degrees = 0.0, int min_pixels = 30);
+
+}  // namespace eta
