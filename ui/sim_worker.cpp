@@ -442,7 +442,10 @@ void SimWorker::Apply(const WorkerCommand& command, WorkbenchSnapshot& state) {
 void SimWorker::LoadKnowledge(WorkbenchSnapshot& state) {
   if (knowledge_tried_) {
     state.knowledge_available = knowledge_ != nullptr;
-    if (knowledge_) state.pool_entries = knowledge_->pool().size();
+    if (knowledge_) {
+      state.pool_entries = knowledge_->pool().size();
+      state.novelty_threshold = knowledge_->pool().novelty_threshold();
+    }
     return;
   }
   knowledge_tried_ = true;
@@ -698,7 +701,10 @@ void SimWorker::FinishEpisode(WorkbenchSnapshot& state) {
     result.predicted_group = state.retrieval.predicted_group;
   }
   if (finished.pool_added) result.l_know = finished.l_know;
-  if (knowledge_) state.pool_entries = knowledge_->pool().size();
+  if (knowledge_) {
+    state.pool_entries = knowledge_->pool().size();
+    state.novelty_threshold = knowledge_->pool().novelty_threshold();
+  }
   state.objects.push_back(result);
   if (session_) {
     session_objects_.push_back(ToJson(state.summary));

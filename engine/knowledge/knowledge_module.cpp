@@ -1,5 +1,7 @@
 #include "engine/knowledge/knowledge_module.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <chrono>
 
@@ -28,10 +30,11 @@ KnowledgeModule::KnowledgeModule(ImageEncoder encoder, int observation_groups,
       opnet_(std::make_unique<OpNet>(encoder_.embedding_dim(),
                                      WithShape(opnet, observation_groups, seed))) {}
 
-RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, std::vector<float>& embedding) {
+RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, const cv::Mat& first_mask,
+                                          std::vector<float>& embedding) {
   RetrievalResult result;
   const auto t0 = std::chrono::steady_clock::now();
-  embedding = encoder_.Encode(first_rgb);
+  embedding = encoder_.Encode(first_rgb, first_mask);
   result.encode_ms = MsSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
   result.queried = true;
@@ -50,6 +53,12 @@ RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, std::vector<
     result.probabilities = prediction.probabilities;
   }
   result.retrieve_ms = MsSince(t1);
+  {
+    // What the encoder saw, small: the pool entry's and the panel's picture.
+    const cv::Mat input = encoder_.InputsFor(first_rgb, first_mask).front();
+    cv::resize(input, result.thumbnail, cv::Size(kThumbnailSide, kThumbnailSide), 0, 0,
+               cv::INTER_AREA);
+  }
   // For display, outside the timed retrieval: the three most similar entries.
   for (const Retrieval& r : pool_.QueryTop(embedding, 3)) {
     RetrievalCandidate c;
@@ -60,6 +69,8 @@ RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, std::vector<
     c.matched = r.matched;
     c.best_group = pool_.best_group(static_cast<size_t>(r.index));
     c.has_gnet = static_cast<bool>(pool_.gnet(static_cast<size_t>(r.index)));
+    c.decided = pool_.decided(static_cast<size_t>(r.index));
+    c.thumbnail = pool_.thumbnail(static_cast<size_t>(r.index));
     result.top.push_back(std::move(c));
   }
   return result;
@@ -98,9 +109,12 @@ double KnowledgeModule::TrainOpNet() {
   std::vector<std::vector<float>> x;
   std::vector<int> y;
   for (size_t k = 0; k < pool_.size(); ++k) {
+    // An undecided entry's best group never reached epsilon: no evidence of where to start.
+    if (!pool_.decided(k)) continue;
     x.emplace_back(pool_.embedding(k), pool_.embedding(k) + pool_.dim());
     y.push_back(pool_.best_group(k));
   }
+  if (x.empty()) return 0.0;
   return opnet_->Train(x, y);
 }
 

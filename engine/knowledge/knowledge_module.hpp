@@ -24,7 +24,11 @@ struct RetrievalCandidate {
   bool matched = false;  // >= the novelty threshold
   int best_group = 0;
   bool has_gnet = false;  // the entry stores an adapted GNet (the pool mode may start from it)
+  bool decided = true;    // its object's grasp was decided
+  cv::Mat thumbnail;      // the entry's t1 as the encoder saw it (empty for older pools)
 };
+
+inline constexpr int kThumbnailSide = 64;
 
 struct RetrievalResult {
   bool queried = false;  // knowledge enabled and a first view was captured
@@ -35,6 +39,7 @@ struct RetrievalResult {
   int predicted_group = 0;              // the start group handed to the loop (0 = new object)
   std::vector<double> probabilities;    // OPNet's softmax when matched
   std::vector<RetrievalCandidate> top;  // the 3 most similar entries, best first
+  cv::Mat thumbnail;  // the encoder's input, kThumbnailSide square (CV_8UC3 RGB)
   double encode_ms = 0.0, retrieve_ms = 0.0;
 };
 
@@ -43,9 +48,12 @@ class KnowledgeModule {
   KnowledgeModule(ImageEncoder encoder, int observation_groups, double novelty_threshold,
                   OpNetSettings opnet, uint64_t seed);
 
-  // f_I = encoder(first_rgb) into `embedding`, then the top-1 entry and OPNet's start group.
-  RetrievalResult Retrieve(const cv::Mat& first_rgb, std::vector<float>& embedding);
-  // Appends the entry and trains OPNet on the whole pool; returns L_know after the update.
+  // f_I = encoder(first_rgb, first_mask) into `embedding`, then the top-1 entry and OPNet's start
+  // group. `first_mask` is the segmenter's object mask of I_t1 (may be empty: central crop).
+  RetrievalResult Retrieve(const cv::Mat& first_rgb, const cv::Mat& first_mask,
+                           std::vector<float>& embedding);
+  // Appends the entry and trains OPNet on the pool's decided entries; returns L_know after the
+  // update (0 while none is decided).
   double Learn(KnowledgeEntry entry);
   // Starts from an earlier pool (e.g. a session's knowledge/pool.etapool): its entries replace
   // this pool's (under this module's novelty threshold) and OPNet is trained on them. A pool of

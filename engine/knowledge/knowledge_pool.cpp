@@ -133,6 +133,8 @@ void KnowledgePool::Reserve(size_t count) {
   categories_.reserve(count);
   provenance_.reserve(count);
   gnets_.reserve(count);
+  decided_.reserve(count);
+  thumbnails_.reserve(count);
 }
 
 void KnowledgePool::Add(KnowledgeEntry entry) {
@@ -150,6 +152,12 @@ void KnowledgePool::Add(KnowledgeEntry entry) {
   }
   if (sq <= 0) Fail(ErrorKind::kInvalid, where, "embedding is the zero vector (no direction)");
   if (entry.best_group < 0) Fail(ErrorKind::kInvalid, where, "best_group must be >= 0");
+  if (!entry.thumbnail.empty() &&
+      (entry.thumbnail.type() != CV_8UC3 || entry.thumbnail.cols > kMaxThumbnailSide ||
+       entry.thumbnail.rows > kMaxThumbnailSide)) {
+    Fail(ErrorKind::kInvalid, where,
+         "thumbnail must be CV_8UC3 with sides <= " + std::to_string(kMaxThumbnailSide));
+  }
   matrix_.insert(matrix_.end(), entry.embedding.begin(), entry.embedding.end());
   norms_.push_back(std::sqrt(sq));
   inv_norms_.push_back(static_cast<float>(1.0 / std::sqrt(sq)));
@@ -158,6 +166,8 @@ void KnowledgePool::Add(KnowledgeEntry entry) {
   categories_.push_back(std::move(entry.category));
   provenance_.push_back(std::move(entry.provenance));
   gnets_.push_back(std::move(entry.gnet));
+  decided_.push_back(entry.decided ? 1 : 0);
+  thumbnails_.push_back(entry.thumbnail.clone());  // owned: the caller may reuse its buffer
 }
 
 size_t KnowledgePool::entries_with_gnet() const {
@@ -199,6 +209,8 @@ KnowledgeEntry KnowledgePool::entry(size_t index) const {
   e.category = categories_[index];
   e.provenance = provenance_[index];
   e.gnet = gnets_[index];
+  e.decided = decided_[index] != 0;
+  e.thumbnail = thumbnails_[index];
   return e;
 }
 
@@ -298,13 +310,19 @@ std::string KnowledgePool::Serialize() const {
     out.append(reinterpret_cast<const char*>(embedding(k)), sizeof(float) * dim_);
     const StateDict* gnet = gnets_[k].get();
     Put<uint32_t>(out, gnet ? static_cast<uint32_t>(gnet->tensors.size()) : 0u);
-    if (!gnet) continue;
-    for (const NamedTensor& t : gnet->tensors) {
-      PutString(out, t.name);
-      Put<uint32_t>(out, static_cast<uint32_t>(t.shape.size()));
-      for (int64_t d : t.shape) Put<int64_t>(out, d);
-      out.append(reinterpret_cast<const char*>(t.values.data()), sizeof(float) * t.values.size());
+    if (gnet) {
+      for (const NamedTensor& t : gnet->tensors) {
+        PutString(out, t.name);
+        Put<uint32_t>(out, static_cast<uint32_t>(t.shape.size()));
+        for (int64_t d : t.shape) Put<int64_t>(out, d);
+        out.append(reinterpret_cast<const char*>(t.values.data()), sizeof(float) * t.values.size());
+      }
     }
+    Put<uint8_t>(out, decided_[k]);
+    const cv::Mat& thumb = thumbnails_[k];
+    Put<uint16_t>(out, static_cast<uint16_t>(thumb.cols));
+    Put<uint16_t>(out, static_cast<uint16_t>(thumb.rows));
+    if (!thumb.empty()) out.append(reinterpret_cast<const char*>(thumb.data), thumb.total() * 3);
   }
   Put<uint64_t>(out, Fnv1a(out));
   return out;
@@ -356,6 +374,22 @@ KnowledgePool KnowledgePool::Deserialize(std::string_view bytes, std::string_vie
     entry.embedding.resize(dim);
     r.Floats(entry.embedding.data(), dim, e + " embedding");
     if (version >= 2) entry.gnet = ReadGnet(r, e);
+    if (version >= 3) {
+      entry.decided = r.Get<uint8_t>(e + " decided") != 0;
+      const int width = r.Get<uint16_t>(e + " thumbnail width");
+      const int height = r.Get<uint16_t>(e + " thumbnail height");
+      if (width > kMaxThumbnailSide || height > kMaxThumbnailSide || (width == 0) != (height == 0)) {
+        Fail(ErrorKind::kParse, where,
+             e + ": thumbnail " + std::to_string(width) + "x" + std::to_string(height) +
+                 " is not within " + std::to_string(kMaxThumbnailSide) + " px (corrupt file)");
+      }
+      if (width > 0) {
+        const size_t n = static_cast<size_t>(width) * height * 3;
+        r.Need(n, e + " thumbnail");
+        entry.thumbnail = cv::Mat(height, width, CV_8UC3);
+        for (size_t i = 0; i < n; ++i) entry.thumbnail.data[i] = r.Get<uint8_t>(e + " thumbnail");
+      }
+    }
     try {
       pool.Add(std::move(entry));
     } catch (const Error& error) {
@@ -375,6 +409,10 @@ KnowledgePool KnowledgePool::Deserialize(std::string_view bytes, std::string_vie
     pool.load_note_ = where + ": knowledge pool version " + std::to_string(version) +
                       " stores no adapted GNet; its " + std::to_string(count) +
                       " entries start their objects from the base network";
+  } else if (version < 3 && count > 0) {
+    pool.load_note_ = where + ": knowledge pool version " + std::to_string(version) +
+                      " stores no thumbnails; its " + std::to_string(count) +
+                      " entries count as decided";
   }
   return pool;
 }

@@ -1,10 +1,11 @@
 #pragma once
-// The knowledge pool (docs/method.md §3): one entry per grasped object — its first-view embedding
-// ResNet(I_t1), the observation group whose best score won, the object's name and category, and
-// where the entry came from. Retrieval is the exact brute-force cosine top-1:
+// The knowledge pool (docs/method.md §3): one entry per explored object — its first-view embedding
+// ResNet(I_t1), the observation group whose best score won, whether a grasp was decided, the
+// object's name and category, where the entry came from, and a thumbnail of the encoder's view. Retrieval is the exact brute-force cosine top-1:
 //
 //   delta_k = f_I . v_k / (|f_I| |v_k|);  k* = argmax delta_k (ties: the lower index);
-//   new object  <=>  every delta_k < novelty_threshold (0.95), i.e. matched iff delta_k* >= 0.95.
+//   new object  <=>  every delta_k < novelty_threshold, i.e. matched iff delta_k* >= it
+//   (0.96 by default, calibrated on the validation objects: docs/method.md §3).
 //
 // Speed: the embeddings are one contiguous row-major float matrix; a query is one Eigen
 // matrix-vector product scaled by the stored inverse row norms, after which every row whose float
@@ -19,9 +20,10 @@
 //   "ETAKPOOL" | u32 version (2) | u32 dim | u64 count | f64 novelty_threshold
 //   count x { i32 best_group | str object | str category | str provenance | dim x f32 |
 //             u32 tensors (0 = no GNet) | tensors x { str name | u32 rank | rank x i64 |
-//             numel x f32 } }
+//             numel x f32 } | u8 decided | u16 width | u16 height | width x height x 3 u8 RGB }
 //   u64 FNV-1a 64 of every preceding byte        (str = u32 length + UTF-8 bytes, <= 4096)
-// Version 1 (no tensors field) still loads: its entries carry no GNet, and load_note() says so.
+// Older versions still load: version 2 (no decided flag or thumbnail: decided, no picture) and
+// version 1 (no GNet either); load_note() says what is missing.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -29,12 +31,18 @@
 #include <string_view>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "engine/gnet/state_dict.hpp"
 
 namespace eta {
 
-inline constexpr int kKnowledgePoolVersion = 2;
-inline constexpr double kDefaultNoveltyThreshold = 0.95;
+inline constexpr int kKnowledgePoolVersion = 3;
+inline constexpr int kMaxThumbnailSide = 256;
+// docs/method.md §3, "Novelty threshold": the paper's 0.95 lets 11.1 % of the validation objects'
+// first visits match another object (cross-fitted), 0.96 keeps it under 10 %.
+inline constexpr double kDefaultNoveltyThreshold = 0.96;
+inline constexpr double kPaperNoveltyThreshold = 0.95;
 
 struct KnowledgeEntry {
   std::vector<float> embedding;  // D values, as the encoder produced them (not normalised)
@@ -44,6 +52,8 @@ struct KnowledgeEntry {
   std::string provenance;  // e.g. "run seed 3, object 5 (target domain)"
   // The GNet adapted on this object (null: none stored). Shared: entries are copied cheaply.
   std::shared_ptr<const StateDict> gnet;
+  bool decided = true;  // a view reached epsilon (OPNet learns from decided entries only)
+  cv::Mat thumbnail;    // CV_8UC3 RGB, sides <= kMaxThumbnailSide, or empty
 };
 
 struct Retrieval {
@@ -56,7 +66,8 @@ class KnowledgePool {
  public:
   explicit KnowledgePool(int dim, double novelty_threshold = kDefaultNoveltyThreshold);
 
-  // Error(kInvalid) for a wrong dimension, non-finite values, a zero vector or a negative group.
+  // Error(kInvalid) for a wrong dimension, non-finite values, a zero vector, a negative group or a
+  // thumbnail that is not CV_8UC3 within kMaxThumbnailSide.
   void Add(KnowledgeEntry entry);
   void Reserve(size_t count);
   Retrieval Query(const std::vector<float>& embedding) const;
@@ -78,6 +89,8 @@ class KnowledgePool {
   const std::string& object(size_t index) const { return objects_[index]; }
   const std::string& category(size_t index) const { return categories_[index]; }
   const std::shared_ptr<const StateDict>& gnet(size_t index) const { return gnets_[index]; }
+  bool decided(size_t index) const { return decided_[index] != 0; }
+  const cv::Mat& thumbnail(size_t index) const { return thumbnails_[index]; }
   size_t entries_with_gnet() const;
   // Error(kInvalid) naming the first entry whose stored GNet does not have exactly the parameters
   // (names and shapes) of `network` (another architecture or input channels); `what` names it.
@@ -101,6 +114,8 @@ class KnowledgePool {
   std::vector<int> groups_;
   std::vector<std::string> objects_, categories_, provenance_;
   std::vector<std::shared_ptr<const StateDict>> gnets_;
+  std::vector<uint8_t> decided_;
+  std::vector<cv::Mat> thumbnails_;
   std::string load_note_;
 };
 

@@ -1,5 +1,6 @@
 #include "engine/loop/episode.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "engine/core/error.hpp"
@@ -67,17 +68,17 @@ void Episode::Begin(const EpisodeObject& object) {
     const auto t0 = Clock::now();
     auto first = CaptureFirstFrame(robot_, MakeViewpoints(loop.viewpoints, object.target));
     result_.timings.first_view_ms = MsSince(t0);
+    // The object's mask on I_t1: the encoder's object-centred crop and the labels' projection.
+    if (first && !first->frame.depth.empty()) first->mask = segmenter_.Segment(first->frame);
     if (first && knowledge_ && !first->frame.rgb.empty()) {
       // f_I -> top entry -> OPNet's start group (docs/method.md §3); the strategy decides whether
       // the start group steers the visiting order, the retrieval itself always runs.
-      result_.retrieval = knowledge_->Retrieve(first->frame.rgb, embedding_);
+      result_.retrieval = knowledge_->Retrieve(first->frame.rgb, first->mask, embedding_);
       result_.timings.encode_ms = result_.retrieval.encode_ms;
       result_.timings.retrieve_ms = result_.retrieval.retrieve_ms;
     }
-    if (first && explored_labels && !first->frame.depth.empty()) {
-      first->mask = segmenter_.Segment(first->frame);
+    if (first && explored_labels && !first->frame.depth.empty())
       extra_views_.push_back(std::move(*first));
-    }
     robot_.Home();
     if (knowledge_) start_group = result_.retrieval.predicted_group;
   }
@@ -125,13 +126,17 @@ EpisodeResult Episode::Finish(const std::vector<TrainingSample>& replay) {
     result_.adapt.note = "adaptation disabled";
   }
 
-  // Knowledge update: (f_I, best group) into the pool, OPNet trained on the whole pool.
+  // Knowledge update: (f_I, best group) into the pool for every explored object, decided or not
+  // (docs/method.md §3: recognising a revisit needs an entry for it); OPNet learns from decided
+  // entries only.
   const EpisodeSummary& summary = result_.summary;
-  if (knowledge_ && !embedding_.empty() && summary.decided_grasp && summary.best_group >= 0) {
+  if (knowledge_ && !embedding_.empty() && summary.views_visited > 0) {
     const auto t0 = Clock::now();
     KnowledgeEntry entry;
     entry.embedding = embedding_;
-    entry.best_group = summary.best_group;
+    entry.best_group = std::max(0, summary.best_group);  // -1: no view had a candidate
+    entry.decided = summary.decided_grasp;
+    entry.thumbnail = result_.retrieval.thumbnail;
     entry.object = object_.name;
     entry.category = object_.category;
     entry.provenance = object_.provenance;

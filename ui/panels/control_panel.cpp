@@ -233,20 +233,39 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("knowledge pool: the first view's top entry and OPNet's start group");
     // The three most similar entries against the novelty threshold, and whether this object
-    // started from the top one's stored GNet (docs/method.md §3, §7).
-    for (size_t i = 0; i < r.top.size(); ++i) {
+    // started from the top one's stored GNet (docs/method.md §3, §7), each beside its t1 as the
+    // encoder saw it; the query's own picture first.
+    const float side = ImGui::GetTextLineHeight() * 2.4f;
+    const auto picture = [&](size_t slot, const cv::Mat& rgb) {
+      if (rgb.empty()) {
+        ImGui::Dummy(ImVec2(side, side));
+      } else {
+        thumbnails_[slot].Upload(rgb);
+        OpaqueImage(thumbnails_[slot].id(), ImVec2(side, side));
+      }
+      ImGui::SameLine();
+    };
+    if (r.queried && !r.thumbnail.empty()) {
+      picture(0, r.thumbnail);
+      ImGui::TextDisabled("this object's t1\n(as the encoder sees it)");
+    }
+    for (size_t i = 0; i < r.top.size() && i < 3; ++i) {
       const RetrievalCandidate& c = r.top[i];
       const bool loaded = snapshot.start_network &&
                           snapshot.start_network->kind == NetworkStart::Kind::kPoolEntry &&
                           snapshot.start_network->entry == c.entry;
-      ImGui::TextDisabled("%zu. #%d %.14s (%.10s) %.3f %s o%d%s", i + 1, c.entry, c.object.c_str(),
-                          c.category.c_str(), c.similarity, c.matched ? ">=" : "<",
-                          c.best_group + 1, loaded ? " GNet loaded" : (c.has_gnet ? " +GNet" : ""));
+      picture(i + 1, c.thumbnail);
+      ImGui::TextDisabled("%zu. #%d %.14s (%.10s)\n%.3f %s %.2f, o%d%s%s", i + 1, c.entry,
+                          c.object.c_str(), c.category.c_str(), c.similarity,
+                          c.matched ? ">=" : "<", snapshot.novelty_threshold, c.best_group + 1,
+                          c.decided ? "" : " (undecided)",
+                          loaded ? ", GNet loaded" : (c.has_gnet ? ", +GNet" : ""));
       if (ImGui::IsItemHovered())
         ImGui::SetTooltip(
-            "pool entry %d: %s (%s), cosine %.4f %s the novelty threshold, best group o%d;\n%s",
+            "pool entry %d: %s (%s), cosine %.4f %s the novelty threshold, best group o%d%s;\n%s",
             c.entry, c.object.c_str(), c.category.c_str(), c.similarity,
             c.matched ? "at or above" : "below", c.best_group + 1,
+            c.decided ? "" : " (its grasp was never decided)",
             loaded ? "this object started from its stored GNet"
                    : (c.has_gnet ? "it stores an adapted GNet" : "it stores no GNet"));
     }

@@ -5,6 +5,9 @@
 // view, peak spacing and threshold; applied at the next step) and
 // the robot's (gripper, camera working range, grasp execution). Keyboard: Right step, Space
 // run/pause, R reset, N next object.
+#include <array>
+
+#include "ui/gl_texture.hpp"
 #include "ui/sim_worker.hpp"
 
 namespace eta::ui {
@@ -22,6 +25,8 @@ class ControlPanel {
   int gripper_ = 0;  // 0: Robotiq 2F-85, 1: 2F-140
   bool settings_initialised_ = false;
   LoopSettings settings_;
+  // The retrieval's pictures: this object's t1 as the encoder saw it, then the top 3 entries'.
+  std::array<GlTexture, 4> thumbnails_;
 };
 
 }  // namespace eta::ui

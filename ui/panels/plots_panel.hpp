@@ -3,7 +3,7 @@
 // has no ImPlot): best S per view step of the current episode against epsilon, EE per object,
 // cumulative accuracy (rectangle metric) and grasp success over the sequence, L_act per step of
 // the last adaptation (L_act / L_know per object on hover), and each object's retrieval
-// similarity against the 0.95 novelty threshold; and a table of what each object's adaptation
+// similarity against the novelty threshold; and a table of what each object's adaptation
 // did: the network's top-1 on the object's t1 view before and after (right or wrong against the
 // ground truth, moved or not) and the top-1 accuracy on the source split before and after
 // (forgetting).

@@ -26,7 +26,7 @@ KnowledgeEntry Entry(std::vector<float> v, int group, const std::string& name) {
 }
 
 TEST(KnowledgePool, SimilarityExactlyAtThresholdIsAMatch) {
-  KnowledgePool pool(5);
+  KnowledgePool pool(5, 0.95);  // an edge a float query can hit exactly
   pool.Add(Entry({1, 0, 0, 0, 0}, 2, "a"));
   pool.Add(Entry({0, 1, 0, 0, 0}, 1, "b"));
   // |(19, 5, 3, 2, 1)| = 20 exactly, so the cosine with e_1 is 19 / 20 = 0.95 to the last bit.
@@ -206,8 +206,10 @@ std::shared_ptr<const StateDict> TinyGnet(float value, int64_t channels = 1) {
   return state;
 }
 
-// A version-1 file as the earlier build wrote it: no tensor count after the embedding.
-std::string VersionOneBytes(const std::vector<KnowledgeEntry>& entries, uint32_t dim) {
+// An older file as the earlier builds wrote it: version 1 has no tensor count after the
+// embedding, version 2 a tensor count (0 here) but no decided flag or thumbnail.
+std::string OldVersionBytes(const std::vector<KnowledgeEntry>& entries, uint32_t dim,
+                            uint32_t version = 1) {
   std::string out = "ETAKPOOL";
   const auto put = [&](auto value) {
     out.append(reinterpret_cast<const char*>(&value), sizeof(value));
@@ -216,7 +218,7 @@ std::string VersionOneBytes(const std::vector<KnowledgeEntry>& entries, uint32_t
     put(static_cast<uint32_t>(s.size()));
     out += s;
   };
-  put(uint32_t{1});
+  put(version);
   put(dim);
   put(static_cast<uint64_t>(entries.size()));
   put(0.95);
@@ -226,6 +228,7 @@ std::string VersionOneBytes(const std::vector<KnowledgeEntry>& entries, uint32_t
     put_string(e.category);
     put_string(e.provenance);
     out.append(reinterpret_cast<const char*>(e.embedding.data()), sizeof(float) * dim);
+    if (version >= 2) put(uint32_t{0});
   }
   uint64_t h = 1469598103934665603ull;
   for (unsigned char c : out) {
@@ -240,28 +243,56 @@ TEST(KnowledgePool, StoresEachEntrysAdaptedGnetAndRoundTripsIt) {
   KnowledgePool pool(3);
   KnowledgeEntry with = Entry({1, 0, 0}, 1, "comb");
   with.gnet = TinyGnet(0.25f);
-  pool.Add(with);
-  pool.Add(Entry({0, 1, 0}, 2, "knife"));  // no stored GNet
+  KnowledgeEntry without = Entry({0, 1, 0}, 2, "knife");  // no stored GNet
+  pool.Add(without);
+  pool.Add(with);  // the GNet entry last: the cut below falls inside its tensors
   EXPECT_EQ(pool.entries_with_gnet(), 1u);
   const KnowledgePool loaded = KnowledgePool::Deserialize(pool.Serialize(), "pool.etapool");
-  ASSERT_TRUE(loaded.gnet(0));
-  EXPECT_FALSE(loaded.gnet(1));
-  EXPECT_EQ(loaded.gnet(0)->tensors.size(), 2u);
-  EXPECT_EQ(loaded.gnet(0)->tensors[0].shape, (std::vector<int64_t>{2, 1, 3, 3}));
-  EXPECT_EQ(loaded.gnet(0)->tensors[0].values, with.gnet->tensors[0].values);
-  EXPECT_EQ(loaded.gnet(0)->tensors[1].values, (std::vector<float>{0.25f, -0.25f}));
+  ASSERT_TRUE(loaded.gnet(1));
+  EXPECT_FALSE(loaded.gnet(0));
+  EXPECT_EQ(loaded.gnet(1)->tensors.size(), 2u);
+  EXPECT_EQ(loaded.gnet(1)->tensors[0].shape, (std::vector<int64_t>{2, 1, 3, 3}));
+  EXPECT_EQ(loaded.gnet(1)->tensors[0].values, with.gnet->tensors[0].values);
+  EXPECT_EQ(loaded.gnet(1)->tensors[1].values, (std::vector<float>{0.25f, -0.25f}));
   EXPECT_TRUE(loaded.load_note().empty());
   EXPECT_EQ(loaded.Serialize(), pool.Serialize());
-  // Cut inside the stored GNet: refused, naming what was cut.
+  // Cut inside the stored GNet (checksum 8, decided + empty thumbnail 5, then 40 bytes of the
+  // tensors): refused, naming what was cut.
   const std::string bytes = pool.Serialize();
-  ExpectError(bytes.substr(0, bytes.size() - 8 - 4 - 40), ErrorKind::kParse, "truncated");
+  ExpectError(bytes.substr(0, bytes.size() - 8 - 5 - 40), ErrorKind::kParse, "truncated");
+}
+
+TEST(KnowledgePool, KeepsWhetherAnEntryDecidedAndItsThumbnail) {
+  KnowledgePool pool(3);
+  KnowledgeEntry seen = Entry({1, 0, 0}, 1, "apple");
+  seen.decided = false;
+  seen.thumbnail = cv::Mat(8, 6, CV_8UC3);
+  for (int i = 0; i < 8 * 6 * 3; ++i) seen.thumbnail.data[i] = static_cast<uchar>(i);
+  pool.Add(seen);
+  pool.Add(Entry({0, 1, 0}, 2, "knife"));
+  const KnowledgePool loaded = KnowledgePool::Deserialize(pool.Serialize(), "pool.etapool");
+  EXPECT_FALSE(loaded.decided(0));
+  EXPECT_TRUE(loaded.decided(1));
+  ASSERT_EQ(loaded.thumbnail(0).size(), cv::Size(6, 8));
+  EXPECT_EQ(cv::norm(loaded.thumbnail(0), seen.thumbnail, cv::NORM_INF), 0.0);
+  EXPECT_TRUE(loaded.thumbnail(1).empty());
+  // A thumbnail that is not an RGB picture within bounds is refused.
+  KnowledgeEntry grey = Entry({0, 0, 1}, 0, "comb");
+  grey.thumbnail = cv::Mat(4, 4, CV_8UC1, cv::Scalar(0));
+  EXPECT_THROW(pool.Add(grey), Error);
+  // A version-2 file (no flag, no picture) loads as decided, with a note.
+  const KnowledgePool old =
+      KnowledgePool::Deserialize(OldVersionBytes({Entry({1, 0, 0}, 1, "comb")}, 3, 2), "v2");
+  EXPECT_TRUE(old.decided(0));
+  EXPECT_TRUE(old.thumbnail(0).empty());
+  EXPECT_NE(old.load_note().find("version 2"), std::string::npos) << old.load_note();
 }
 
 TEST(KnowledgePool, AVersionOneFileLoadsWithANoteAndNoGnets) {
   const std::vector<KnowledgeEntry> entries = {Entry({1, 0, 0}, 1, "comb"),
                                                Entry({0, 0, 1}, 0, "apple")};
   const KnowledgePool loaded =
-      KnowledgePool::Deserialize(VersionOneBytes(entries, 3), "old.etapool");
+      KnowledgePool::Deserialize(OldVersionBytes(entries, 3), "old.etapool");
   ASSERT_EQ(loaded.size(), 2u);
   EXPECT_EQ(loaded.object(1), "apple");
   EXPECT_EQ(loaded.entries_with_gnet(), 0u);

@@ -68,13 +68,19 @@ TEST(ContinualRunner, CarriesKnowledgeAndAdaptationAcrossObjects) {
     } else {
       EXPECT_EQ(r.retrieval.predicted_group, 0);
     }
-    EXPECT_EQ(r.pool_added, r.summary.decided_grasp);
+    // Every explored object gets an entry, decided or not (docs/method.md §3).
+    EXPECT_TRUE(r.pool_added);
     added += r.pool_added;
     EXPECT_TRUE(std::isfinite(r.l_know));
     EXPECT_DOUBLE_EQ(r.loss_total(), r.l_act + r.l_know);
     changed = changed || (r.adapt.attempted && !r.adapt.rolled_back);
   }
   EXPECT_EQ(runner.pool().size(), added);
+  for (size_t k = 0; k < runner.pool().size(); ++k) {
+    EXPECT_EQ(runner.pool().decided(k), results[k].summary.decided_grasp);
+    EXPECT_EQ(runner.pool().thumbnail(k).type(), CV_8UC3);  // the encoder's view, for the panel
+    EXPECT_EQ(runner.pool().thumbnail(k).cols, kThumbnailSide);
+  }
   EXPECT_EQ(results[0].retrieval.entry, -1);  // empty pool: new object
   const StateDict final_state = runner.detector().network().ExportStateDict();
   EXPECT_EQ(
