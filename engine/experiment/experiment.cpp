@@ -173,6 +173,7 @@ nlohmann::json ToJson(const ObjectOutcome& o) {
           {"retrieved_object", o.retrieved_object},
           {"retrieved_category", o.retrieved_category},
           {"predicted_group", o.predicted_group},
+          {"grasp_group", o.grasp_group},
           {"adapted", o.adapted},
           {"adapt_loss_before", o.adapt_loss_before},
           {"adapt_loss_after", o.adapt_loss_after},
@@ -204,6 +205,7 @@ ObjectOutcome ObjectOutcomeFromJson(const nlohmann::json& json, const std::strin
   o.retrieval = FieldOr<std::string>(json, "retrieval", "", context);
   o.similarity = FieldOr<double>(json, "similarity", 0.0, context);
   o.predicted_group = FieldOr<int>(json, "predicted_group", -1, context);
+  o.grasp_group = FieldOr<int>(json, "grasp_group", -1, context);
   o.adapted = FieldOr<bool>(json, "adapted", false, context);
   o.adapt_loss_before = FieldOr<double>(json, "adapt_loss_before", 0.0, context);
   o.adapt_loss_after = FieldOr<double>(json, "adapt_loss_after", 0.0, context);
@@ -294,6 +296,42 @@ double UnitResult::same_category_match() const {
                ? 1.0
                : 0.0;
   });
+}
+
+namespace {
+
+// Among the outcomes `counted` selects, the share whose `start` group is the deciding group.
+template <typename Counted, typename Start>
+double GroupHit(const std::vector<ObjectOutcome>& objects, Counted counted, Start start) {
+  int n = 0, hits = 0;
+  for (const auto& o : objects) {
+    if (!o.decided || o.grasp_group < 0 || !counted(o)) continue;
+    ++n;
+    hits += start(o) == o.grasp_group ? 1 : 0;
+  }
+  return n == 0 ? -1.0 : static_cast<double>(hits) / n;
+}
+
+bool RecognisedSecond(const ObjectOutcome& o) {
+  return o.visit == 2 && o.retrieval == "matched" && o.retrieved_object == o.object;
+}
+
+}  // namespace
+
+double UnitResult::opnet_second_hit() const {
+  return GroupHit(objects, RecognisedSecond, [](const ObjectOutcome& o) { return o.predicted_group; });
+}
+double UnitResult::opnet_category_hit() const {
+  return GroupHit(
+      objects,
+      [](const ObjectOutcome& o) {
+        return o.visit == 1 && o.retrieval == "matched" && o.retrieved_object != o.object &&
+               o.retrieved_category == o.category;
+      },
+      [](const ObjectOutcome& o) { return o.predicted_group; });
+}
+double UnitResult::first_group_second_hit() const {
+  return GroupHit(objects, RecognisedSecond, [](const ObjectOutcome&) { return 0; });
 }
 
 double UnitResult::end_accuracy() const {
@@ -517,6 +555,18 @@ std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
     row.recognised = mean_of([](const UnitResult& u) { return u.recognised(); });
     row.false_match = mean_of([](const UnitResult& u) { return u.false_match(); });
     row.same_category = mean_of([](const UnitResult& u) { return u.same_category_match(); });
+    // Shares over seeds that have such visits (-1 when none has).
+    const auto mean_defined = [&](auto figure) {
+      std::vector<double> values;
+      for (const UnitResult* m : members)
+        if (figure(*m) >= 0) values.push_back(figure(*m));
+      return values.empty() ? -1.0 : Mean(values);
+    };
+    row.opnet_second_hit = mean_defined([](const UnitResult& u) { return u.opnet_second_hit(); });
+    row.opnet_category_hit =
+        mean_defined([](const UnitResult& u) { return u.opnet_category_hit(); });
+    row.first_group_second_hit =
+        mean_defined([](const UnitResult& u) { return u.first_group_second_hit(); });
     {
       std::vector<double> end;
       for (const UnitResult* m : members)
@@ -525,15 +575,19 @@ std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
     }
     if (!source_before.empty()) row.source_before_mean = Mean(source_before);
     if (!source_after.empty()) row.source_after_mean = Mean(source_after);
-    std::map<std::string, std::vector<double>> object_correct, object_ee;
+    std::map<std::string, std::vector<double>> object_correct, object_ee, second_correct,
+        second_ee;
     for (const UnitResult* m : members) {
       for (const auto& o : m->objects) {
-        if (o.visit != 1) continue;
-        object_correct[o.object].push_back(
-            o.eval_views > 0 ? static_cast<double>(o.correct) / o.eval_views : 0.0);
-        object_ee[o.object].push_back(o.ee);
+        const double correct =
+            o.eval_views > 0 ? static_cast<double>(o.correct) / o.eval_views : 0.0;
+        (o.visit == 1 ? object_correct : second_correct)[o.object].push_back(correct);
+        (o.visit == 1 ? object_ee : second_ee)[o.object].push_back(o.ee);
       }
     }
+    for (const auto& [object, values] : second_correct)
+      row.object_accuracy_second[object] = Mean(values);
+    for (const auto& [object, values] : second_ee) row.object_ee_second[object] = Mean(values);
     for (const UnitResult* m : members) {
       for (const auto& o : m->objects) {
         if (o.grasp_result == GraspResult::kNotExecuted) continue;
@@ -759,28 +813,37 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
           Percent(r.changed_mean) + " | " + Percent(r.adapted_mean) + " | " + source + " | " +
           Fixed(r.adapt_ms_mean, 0) + " |\n";
   }
-  // Strategy ablation: all objects, and the paper's four (accuracy / EE), when in the run.
+  // Strategy ablation, every object met twice: per visit accuracy and EE, and the paper's four
+  // objects (accuracy / EE, first visit → second visit), when in the run.
   header = false;
   const std::vector<std::string> named = {"adhesive_tape", "fuji_apple", "comb", "knife"};
+  const auto per_object = [](const std::map<std::string, double>& values, const std::string& n,
+                             bool percent) {
+    const auto it = values.find(n);
+    if (it == values.end()) return std::string("—");
+    return percent ? Percent(it->second) : Fixed(it->second, 3);
+  };
   for (const auto& r : rows) {
     if (r.kind != ExperimentKind::kStrategies) continue;
     if (!header) {
       md.append(md.empty() ? "" : "\n")
-          .append("| setting | strategy | accuracy | EE | grasp success |");
-      for (const auto& n : named) md.append(" ").append(n).append(" acc / EE |");
-      md += "\n|---|---|---|---|---|---|---|---|---|\n";
+          .append("| setting | strategy | accuracy | EE | grasp success | first visit: accuracy / EE "
+                  "| second visit: accuracy / EE |");
+      for (const auto& n : named) md.append(" ").append(n).append(" acc / EE (1st → 2nd) |");
+      md += "\n|---|---|---|---|---|---|---|---|---|---|---|\n";
       header = true;
     }
     md += std::string("| ") + ToString(r.setting) + " | " + r.value + " | " +
           MeanStd(r.accuracy_mean, r.accuracy_std, r.seeds, true) + " | " +
           MeanStd(r.ee_mean, r.ee_std, r.seeds, false) + " | " +
-          MeanStd(r.success_mean, r.success_std, r.seeds, true) + " |";
+          MeanStd(r.success_mean, r.success_std, r.seeds, true) + " | " +
+          Percent(r.first_visit_accuracy) + " / " + Fixed(r.first_ee, 3) + " | " +
+          Percent(r.second_visit_accuracy) + " / " + Fixed(r.second_ee, 3) + " |";
     for (const auto& n : named) {
-      const auto acc = r.object_accuracy.find(n);
-      const auto ee = r.object_ee.find(n);
-      md += acc == r.object_accuracy.end()
-                ? std::string(" — |")
-                : std::string(" ") + Percent(acc->second) + " / " + Fixed(ee->second, 3) + " |";
+      md += " " + per_object(r.object_accuracy, n, true) + " / " +
+            per_object(r.object_ee, n, false) + " → " +
+            per_object(r.object_accuracy_second, n, true) + " / " +
+            per_object(r.object_ee_second, n, false) + " |";
     }
     md += "\n";
   }
@@ -810,17 +873,20 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
     if (!header) {
       md += std::string(md.empty() ? "" : "\n") +
             "| setting | method | first visit: before → after | EE | success | second visit: "
-            "before → after | EE | success | recognised | false match (same category) |\n"
-            "|---|---|---|---|---|---|---|---|---|---|\n";
+            "before → after | EE | success | recognised | false match (same category) | OPNet "
+            "start = deciding group: second visits (o1's) / same category |\n"
+            "|---|---|---|---|---|---|---|---|---|---|---|\n";
       header = true;
     }
+    const auto share = [](double v) { return v < 0 ? std::string("—") : Percent(v); };
     md += std::string("| ") + ToString(r.setting) + " | " + Label(r.method) + " | " +
           Percent(r.first_visit_before) + " → " + Percent(r.first_visit_accuracy) + " | " +
           Fixed(r.first_ee, 3) + " | " + Percent(r.first_success) + " | " +
           Percent(r.second_visit_before) + " → " + Percent(r.second_visit_accuracy) + " | " +
           Fixed(r.second_ee, 3) + " | " + Percent(r.second_success) + " | " +
           Percent(r.recognised) + " | " + Percent(r.false_match) + " (" + Percent(r.same_category) +
-          ") |\n";
+          ") | " + share(r.opnet_second_hit) + " (" + share(r.first_group_second_hit) + ") / " +
+          share(r.opnet_category_hit) + " |\n";
   }
   return md;
 }

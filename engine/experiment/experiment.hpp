@@ -74,7 +74,8 @@ struct ObjectOutcome {
   std::string retrieval;  // "new", "matched", or "" when the method has no knowledge module
   double similarity = 0.0;
   std::string retrieved_object, retrieved_category;  // the top pool entry's (empty: none)
-  int predicted_group = -1;
+  int predicted_group = -1;  // OPNet's start group when matched (-1: no match)
+  int grasp_group = -1;      // the observation group whose view decided (-1: undecided)
   bool adapted = false;  // an update was made and kept
   double adapt_loss_before = 0.0, adapt_loss_after = 0.0;
   bool adapt_rolled_back = false;
@@ -123,6 +124,13 @@ struct UnitResult {
   double recognised() const;
   double false_match() const;
   double same_category_match() const;
+  // OPNet (docs/method.md §3): among decided second visits that recognised their object, and among
+  // decided first visits matched to another object of the same category, the share whose start
+  // group is the group that decided; -1 when there is no such visit. The same share for group o1
+  // (where a new object starts) is the reference.
+  double opnet_second_hit() const;
+  double opnet_category_hit() const;
+  double first_group_second_hit() const;
 };
 
 nlohmann::json ToJson(const UnitResult& result);
@@ -156,6 +164,7 @@ struct SummaryRow {
   double first_visit_before = 0;
   double first_ee = 0, second_ee = 0, first_success = 0, second_success = 0;
   double recognised = 0, false_match = 0, same_category = 0;
+  double opnet_second_hit = -1, opnet_category_hit = -1, first_group_second_hit = -1;
   double end_mean = -1;  // end-of-run network on the first visits' t1 views
   // Executed grasps over every seed, by how they ended (docs/method.md §1, "Why grasps fail"), and
   // the share of those with a correct rectangle that lifted the object (-1: none had one).
@@ -168,6 +177,7 @@ struct SummaryRow {
   }
   // Per object (first visits), means over seeds: the strategy ablation reports the paper's four.
   std::map<std::string, double> object_accuracy, object_ee;
+  std::map<std::string, double> object_accuracy_second, object_ee_second;  // second visits
 };
 
 // Rows in a fixed order: kind, setting, then method/value in the order first seen in `units`.

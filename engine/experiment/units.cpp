@@ -268,6 +268,51 @@ void PlotAblation(const std::vector<SummaryRow>& rows, ExperimentKind kind,
   WriteBarChart(chart, png);
 }
 
+// Strategies: EE per strategy on first and second visits, and, when the run holds at most six
+// objects (the paper's figure: tape, apple, comb, knife), EE per object and strategy per visit.
+void PlotStrategies(const std::vector<SummaryRow>& rows, const fs::path& out) {
+  std::vector<const SummaryRow*> strategies;
+  for (const auto& r : rows)
+    if (r.kind == ExperimentKind::kStrategies) strategies.push_back(&r);
+  if (strategies.empty()) return;
+  BarChart visits;
+  visits.title = "Execution efficiency per start strategy, first and second visit";
+  visits.y_label = "execution efficiency (1/SG)";
+  visits.percent = false;
+  visits.series = {"first visit", "second visit"};
+  visits.values.resize(2);
+  for (const SummaryRow* r : strategies) {
+    visits.groups.push_back(std::string(ToString(r->setting)) + " " + r->value);
+    visits.values[0].push_back(r->first_ee);
+    visits.values[1].push_back(r->second_ee);
+  }
+  WriteBarChart(visits, out / "strategies_visits_ee.png");
+  const auto& objects = strategies.front()->object_ee;
+  if (objects.empty() || objects.size() > 6) return;
+  for (int visit = 1; visit <= 2; ++visit) {
+    BarChart chart;
+    chart.title = std::string("EE per object and start strategy, ") +
+                  (visit == 1 ? "first" : "second") + " visit";
+    chart.y_label = "execution efficiency (1/SG)";
+    chart.percent = false;
+    std::vector<std::string> order;  // the sequence order, as the first row's objects met it
+    for (const auto& name : {"adhesive_tape", "fuji_apple", "comb", "knife"})
+      if (objects.count(name)) order.push_back(name);
+    for (const auto& [name, ee] : objects)
+      if (std::find(order.begin(), order.end(), name) == order.end()) order.push_back(name);
+    chart.groups = order;
+    for (const SummaryRow* r : strategies) {
+      chart.series.push_back(r->value);
+      const auto& ee = visit == 1 ? r->object_ee : r->object_ee_second;
+      std::vector<double> values;
+      for (const auto& name : order) values.push_back(ee.count(name) ? ee.at(name) : NAN);
+      chart.values.push_back(values);
+    }
+    WriteBarChart(chart, out / (visit == 1 ? "strategies_objects_first.png"
+                                           : "strategies_objects_second.png"));
+  }
+}
+
 void PlotRevisit(const std::vector<SummaryRow>& rows, const fs::path& png) {
   BarChart chart;
   chart.title = "First vs second time the same object is seen";
@@ -304,6 +349,7 @@ std::string WriteOutputs(const std::vector<UnitResult>& results, const fs::path&
                out / "strategies_ee.png");
   PlotAblation(rows, ExperimentKind::kEpsilon, "Accuracy per threshold epsilon", false,
                out / "epsilon.png");
+  PlotStrategies(rows, out);
   PlotRevisit(rows, out / "revisit.png");
   return md;
 }
@@ -325,8 +371,11 @@ std::string JsonSummaryLine(const std::vector<UnitResult>& results) {
     const double when_correct = r.success_when_correct();
     json[key][Label(r)]["success_when_correct"] =
         when_correct < 0 ? nlohmann::json(nullptr) : nlohmann::json(round4(when_correct));
-    if (r.kind == ExperimentKind::kRevisit) {
+    if (r.kind == ExperimentKind::kRevisit || r.kind == ExperimentKind::kStrategies) {
       auto& line = json[key][Label(r)];
+      const auto share = [&](double v) {
+        return v < 0 ? nlohmann::json(nullptr) : nlohmann::json(round4(v));
+      };
       line["first_accuracy"] = round4(r.first_visit_accuracy);
       line["second_accuracy"] = round4(r.second_visit_accuracy);
       line["first_accuracy_before"] = round4(r.first_visit_before);
@@ -337,6 +386,9 @@ std::string JsonSummaryLine(const std::vector<UnitResult>& results) {
       line["false_match"] = round4(r.false_match);
       line["same_category"] = round4(r.same_category);
       line["second_success"] = round4(r.second_success);
+      line["opnet_second_hit"] = share(r.opnet_second_hit);
+      line["opnet_category_hit"] = share(r.opnet_category_hit);
+      line["first_group_second_hit"] = share(r.first_group_second_hit);
     }
   }
   return json.dump();

@@ -450,6 +450,7 @@ UnitResult EtaOutcomes(const BenchEnvironment& env, DomainSetting setting, uint6
     o.grasp_result = r.summary.grasp_result;
     o.decided = r.summary.decided_grasp;
     o.steps = r.summary.views_visited;
+    o.grasp_group = r.summary.decided_grasp ? r.summary.grasp_group : -1;
     o.ee = r.summary.ee();
     if (r.retrieval.queried) {
       o.retrieval = r.retrieval.matched ? "matched" : "new";
@@ -504,7 +505,9 @@ UnitResult RunUnit(const BenchEnvironment& env, const BenchUnit& unit, int numbe
     case Method::kEtaMulti:
     case Method::kEtaOracle: {
       std::vector<std::string> sequence = objects;
-      if (unit.kind == ExperimentKind::kRevisit || unit.kind == ExperimentKind::kAdaptation) {
+      // Each object met twice: the revisit and strategy ablations report the second visit too.
+      if (unit.kind == ExperimentKind::kRevisit || unit.kind == ExperimentKind::kAdaptation ||
+          unit.kind == ExperimentKind::kStrategies) {
         sequence.insert(sequence.end(), objects.begin(), objects.end());
       }
       EtaRun run;
