@@ -25,7 +25,7 @@ void WaitIdle(const SimWorker& worker, double seconds) {
 WorkerOptions MethodOptions() {
   WorkerOptions options;
   options.weights = testing::TestGgcnnWeights();
-  options.encoder = DefaultModelPath("encoder_resnet18_w16.pt");
+  options.encoder = DefaultModelPath("encoder_instance_w16.pt");
   options.loop_settings.strategy = StartStrategy::kKnowledge;
   options.evaluate = false;  // physics-checked ground truth is covered elsewhere; keep this fast
   return options;
