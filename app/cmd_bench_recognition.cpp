@@ -88,7 +88,10 @@ int RunBenchRecognition(Args& args) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto curve = RecognitionCurve(sequences, ThresholdRange(first, last, step));
-  const double chosen = ChooseNoveltyThreshold(curve, preferred, 0.90, 0.10);
+  // Validation objects choose; on the test objects the mistakes and the marker are the default's.
+  const double chosen = which == "validation"
+                            ? ChooseNoveltyThreshold(curve, preferred, 0.90, 0.10)
+                            : kDefaultNoveltyThreshold;
 
   nlohmann::json points = nlohmann::json::array();
   if (!json) {
@@ -107,10 +110,14 @@ int RunBenchRecognition(Args& args) {
                   100 * p.false_match, 100 * p.same_category);
     }
   }
-  if (!json) {
+  if (!json && which == "validation") {
     std::printf("\nthreshold the curve supports (recognised >= 90 %%, false match <= 10 %%; %.2f "
                 "when it qualifies): %.3f\n",
                 preferred, chosen);
+  } else if (!json) {
+    std::printf("\nthe default threshold %.3f (chosen on the validation objects; the test objects "
+                "only report)\n",
+                chosen);
   }
   // Where the chosen threshold goes wrong: each missed revisit and each false match, by seed.
   nlohmann::json mistakes = nlohmann::json::array();
@@ -154,7 +161,7 @@ int RunBenchRecognition(Args& args) {
     chart.marker_x = chosen;
     char label[32];
     std::snprintf(label, sizeof(label), "%.3f", chosen);
-    chart.marker_label = label;
+    chart.marker_label = std::string(which == "validation" ? "chosen " : "default ") + label;
     WriteLineChart(chart, png);
   }
   const nlohmann::json result = {{"objects", which},
