@@ -20,6 +20,7 @@
 #include "engine/experiment/units.hpp"
 #include "engine/knowledge/encoder_training.hpp"
 #include "engine/knowledge/knowledge_pool.hpp"
+#include "engine/knowledge/object_crop.hpp"
 #include "engine/knowledge/recognition.hpp"
 #include "sim/gl/context.hpp"
 #include "sim/scenario/first_view.hpp"
@@ -37,6 +38,7 @@ int RunBenchRecognition(Args& args) {
   const double preferred = args.Double("--novelty", kPaperNoveltyThreshold);  // kept if it qualifies
   const std::string png = args.ValueOr("--png", "");
   const std::string cross_fit = args.ValueOr("--cross-fit", "");
+  const std::string crops_png = args.ValueOr("--crops", "");
   const bool json = args.Flag("--json");
   args.Finish();
   if (which != "validation" && which != "test")
@@ -66,6 +68,7 @@ int RunBenchRecognition(Args& args) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::vector<RecognitionVisit>> sequences;
   std::vector<uint64_t> sequence_seeds;
+  std::vector<cv::Mat> mosaic;  // per object: its two visits' crops under each seed
   for (const uint64_t seed : seeds) {
     std::vector<sim::FirstView> views;
     for (size_t i = 0; i < sequence.size(); ++i) {
@@ -75,6 +78,9 @@ int RunBenchRecognition(Args& args) {
     for (size_t k = 0; k < encoders.size(); ++k) {
       std::vector<std::vector<cv::Mat>> inputs;
       for (const auto& v : views) inputs.push_back(encoders[k].InputsFor(v.rgb, v.mask));
+      if (k == 0) {
+        for (const auto& in : inputs) mosaic.push_back(in.front());
+      }
       const auto embeddings = EncodeViews(encoders[k], inputs);
       std::vector<RecognitionVisit> visits;
       for (size_t i = 0; i < views.size(); ++i) {
@@ -84,6 +90,18 @@ int RunBenchRecognition(Args& args) {
       sequences.push_back(std::move(visits));
       sequence_seeds.push_back(seed);
     }
+  }
+  if (!crops_png.empty()) {
+    // Rows: objects; columns: first and second visit of seed 0, then of seed 1, ...
+    const size_t n = names.size();
+    std::vector<cv::Mat> grid;
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t s = 0; s < seeds.size(); ++s) {
+        grid.push_back(mosaic[s * 2 * n + i]);
+        grid.push_back(mosaic[s * 2 * n + n + i]);
+      }
+    }
+    WriteCropMosaic(grid, static_cast<int>(2 * seeds.size()), crops_png);
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -264,6 +264,7 @@ int RunSweep(Args& args) {
                            "--adapt-mode",
                            "--adapt-label-views",
                            "--adapt-confirm",
+                           "--pool-remember",
                            "--consolidate-steps",
                            "--consolidate-batch",
                            "--consolidate-buffer",

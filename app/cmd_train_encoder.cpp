@@ -21,6 +21,7 @@
 #include "engine/knowledge/encoder.hpp"
 #include "engine/knowledge/encoder_training.hpp"
 #include "engine/knowledge/knowledge_pool.hpp"
+#include "engine/knowledge/object_crop.hpp"
 #include "engine/knowledge/recognition.hpp"
 #include "sim/experiment/methods.hpp"
 #include "sim/gl/context.hpp"
@@ -35,23 +36,6 @@ uint64_t TrainingPlacementSeed(int placement, size_t object) {
   return 700000000ull + 1000ull * static_cast<uint64_t>(placement) + object;
 }
 
-// A grid of crops, `columns` wide, for looking at what the network is trained on.
-void WriteMosaic(const std::vector<cv::Mat>& crops, int columns, const std::filesystem::path& png) {
-  if (crops.empty()) return;
-  const int size = crops.front().rows;
-  const int rows = (static_cast<int>(crops.size()) + columns - 1) / columns;
-  cv::Mat mosaic(rows * size, columns * size, CV_8UC3, cv::Scalar(255, 255, 255));
-  for (size_t i = 0; i < crops.size(); ++i) {
-    const int r = static_cast<int>(i) / columns, c = static_cast<int>(i) % columns;
-    crops[i].copyTo(mosaic(cv::Rect(c * size, r * size, size, size)));
-  }
-  cv::Mat bgr;
-  cv::cvtColor(mosaic, bgr, cv::COLOR_RGB2BGR);
-  std::vector<uchar> bytes;
-  cv::imencode(".png", bgr, bytes);
-  WriteFileAtomic(png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-}
-
 }  // namespace
 
 int RunTrainEncoder(Args& args) {
@@ -64,6 +48,7 @@ int RunTrainEncoder(Args& args) {
   config.input_size = args.Int("--input", 112);
   config.crop_fraction = args.Double("--crop", config.crop_fraction);
   config.input = EncoderInput::kObject;
+  config.object_aspect = args.Double("--aspect", 1.0);
   EncoderTrainingSettings training;
   training.steps = args.Int("--steps", training.steps);
   training.learning_rate = args.Double("--lr", training.learning_rate);
@@ -130,7 +115,7 @@ int RunTrainEncoder(Args& args) {
       labels.push_back(static_cast<int>(k));
     }
   }
-  if (!mosaic.empty()) WriteMosaic(crops, placements, mosaic);
+  if (!mosaic.empty()) WriteCropMosaic(crops, placements, mosaic);
   // The calibration pictures: each validation object twice, placed as run seeds 0-2 place them.
   const auto sequence_names = sim::ValidationSequence(catalogue, 27);
   std::vector<std::string> sequence = sequence_names;

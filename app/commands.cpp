@@ -114,7 +114,7 @@ const std::vector<Command>& AllCommands() {
       {"run",
        "--objects a,b,c [--seed S] [--session DIR] [--pool FILE] [--source-cache DIR|none] [--json] "
        "[--domain source|target] "
-       "[--no-knowledge] [--strategy SE|RV|RO|SO] [--novelty 0.96] [--no-eval] "
+       "[--no-knowledge] [--strategy SE|RV|RO|SO] [--novelty 0.95] [--no-eval] "
        "[--eval-views t1|all] [--truth geometric|checked] [--oracle] [--weights W] [--encoder E] "
        "[--width-rule "
        "ggcnn|opening|gripper] [--approach vertical|camera] [--approach-margin 0.02] "
@@ -124,6 +124,7 @@ const std::vector<Command>& AllCommands() {
        "[--adapt-labels 10] [--adapt-guard -1] [--adapt-negatives off-object|everywhere] "
        "[--no-rollback] [--adapt-mode pool|consolidate|continual|episodic] "
        "[--adapt-label-views decided|explored] [--adapt-confirm none|lift] "
+       "[--pool-remember lifted|always] "
        "[--consolidate-steps 0] [--consolidate-batch 4] [--consolidate-buffer 64] "
        "[--consolidate-lr 0 (= --adapt-lr)]",
        "a sequence of objects continually: retrieval, exploration, grasp, adaptation, knowledge "
@@ -138,14 +139,15 @@ const std::vector<Command>& AllCommands() {
       {"bench recognition",
        "[--objects validation|test] [--seed 0-2] [--encoder E | --cross-fit FOLD0.pt,FOLD1.pt] "
        "[--from 0.80] [--to 0.995] "
-       "[--step 0.005] [--novelty 0.95] [--png FILE] [--json]",
+       "[--step 0.005] [--novelty 0.95] [--png FILE] [--crops FILE.png] [--json]",
        "the novelty threshold's calibration: recognised second visits and false matches of first "
        "visits against the threshold, on the revisit sequences' first views",
        RunBenchRecognition},
       {"train encoder",
        "--out FILE [--placements 12] [--steps 600] [--objects-per-batch 16] [--views-per-object 4] "
-       "[--lr 1e-3] [--temperature 0.1] [--width 16] [--input 112] [--seed S] [--eval-every 100] "
-       "[--novelty 0.96] [--sets source,validation] [--hold-out-fold 0|1] [--mosaic FILE.png] "
+       "[--lr 1e-3] [--temperature 0.1] [--width 16] [--input 112] [--crop 0.6] [--aspect 1] "
+       "[--seed S] [--eval-every 100] "
+       "[--novelty 0.95] [--sets source,validation] [--hold-out-fold 0|1] [--mosaic FILE.png] "
        "[--json]",
        "train the knowledge encoder by instance discrimination across placements on the source and "
        "validation objects' first views; the curve: loss and validation recognition",

@@ -46,6 +46,8 @@ void ReadAdaptOptions(Args& args, AdaptSettings& settings) {
     settings.label_views = ParseLabelViews(*views);
   if (const auto confirm = args.Value("--adapt-confirm"))
     settings.confirm = ParseAdaptConfirm(*confirm);
+  if (const auto remember = args.Value("--pool-remember"))
+    settings.remember = ParsePoolRemember(*remember);
   settings.consolidate_steps = args.Int("--consolidate-steps", settings.consolidate_steps);
   settings.consolidate_batch = args.Int("--consolidate-batch", settings.consolidate_batch);
   settings.buffer_views = args.Int("--consolidate-buffer", settings.buffer_views);

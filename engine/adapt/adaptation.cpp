@@ -73,6 +73,16 @@ const char* ToString(AdaptConfirm confirm) {
   return confirm == AdaptConfirm::kNone ? "none" : "lift";
 }
 
+const char* ToString(PoolRemember remember) {
+  return remember == PoolRemember::kLifted ? "lifted" : "always";
+}
+
+PoolRemember ParsePoolRemember(const std::string& text) {
+  if (text == "lifted") return PoolRemember::kLifted;
+  if (text == "always") return PoolRemember::kAlways;
+  Fail(ErrorKind::kInvalid, "pool remember", "expected lifted or always, got '" + text + "'");
+}
+
 AdaptConfirm ParseAdaptConfirm(const std::string& text) {
   if (text == "none") return AdaptConfirm::kNone;
   if (text == "lift") return AdaptConfirm::kLift;
@@ -93,6 +103,7 @@ nlohmann::json ToJson(const AdaptSettings& s) {
           {"mode", ToString(s.mode)},
           {"label_views", ToString(s.label_views)},
           {"confirm", ToString(s.confirm)},
+          {"remember", ToString(s.remember)},
           {"consolidate_steps", s.consolidate_steps},
           {"consolidate_batch", s.consolidate_batch},
           {"buffer_views", s.buffer_views},

@@ -49,12 +49,17 @@ enum class AdaptMode { kPool, kConsolidate, kContinual, kEpisodic };
 enum class LabelViews { kDecided, kExplored };
 // kLift: the labels of an executed grasp that did not lift are dropped.
 enum class AdaptConfirm { kNone, kLift };
+// Which adapted GNets the pool mode stores in the object's pool entry (docs/method.md §7, "What the
+// pool remembers"): kLifted only when the executed grasp lifted the object, kAlways every one.
+enum class PoolRemember { kLifted, kAlways };
 const char* ToString(AdaptMode mode);  // "pool" | "consolidate" | "continual" | "episodic"
 AdaptMode ParseAdaptMode(const std::string& text);
 const char* ToString(LabelViews views);  // "decided" | "explored"
 LabelViews ParseLabelViews(const std::string& text);
 const char* ToString(AdaptConfirm confirm);  // "none" | "lift"
 AdaptConfirm ParseAdaptConfirm(const std::string& text);
+const char* ToString(PoolRemember remember);  // "lifted" | "always"
+PoolRemember ParsePoolRemember(const std::string& text);
 const char* ToString(PseudoNegatives negatives);  // "everywhere" | "off-object"
 PseudoNegatives ParsePseudoNegatives(const std::string& text);
 const char* ToString(AdaptViews views);               // "single" | "multi"
@@ -76,6 +81,7 @@ struct AdaptSettings {
   AdaptMode mode = AdaptMode::kPool;
   LabelViews label_views = LabelViews::kDecided;
   AdaptConfirm confirm = AdaptConfirm::kNone;
+  PoolRemember remember = PoolRemember::kLifted;
   // Consolidation of the base (kPool, kConsolidate): after each object, `consolidate_steps` Adam
   // steps from the base on `consolidate_batch` views drawn from the last `buffer_views`
   // pseudo-labelled views (+ replay_samples source samples), at consolidate_learning_rate (0: the

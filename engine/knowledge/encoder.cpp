@@ -80,24 +80,24 @@ torch::Tensor EmbedView(ResNet& net, const std::vector<cv::Mat>& inputs) {
 
 torch::Tensor CropsToTensor(const std::vector<cv::Mat>& crops) {
   if (crops.empty()) Fail(ErrorKind::kInvalid, "encoder input", "no images");
-  const int size = crops.front().rows;
-  torch::Tensor out = torch::empty({static_cast<int64_t>(crops.size()), 3, size, size});
+  const int rows = crops.front().rows, cols = crops.front().cols;
+  torch::Tensor out = torch::empty({static_cast<int64_t>(crops.size()), 3, rows, cols});
   float* data = out.data_ptr<float>();
   constexpr float kMean[3] = {0.485f, 0.456f, 0.406f};
   constexpr float kStd[3] = {0.229f, 0.224f, 0.225f};
-  const size_t plane = static_cast<size_t>(size) * size;
+  const size_t plane = static_cast<size_t>(rows) * cols;
   for (size_t n = 0; n < crops.size(); ++n) {
     const cv::Mat& crop = crops[n];
-    if (crop.rows != size || crop.cols != size || crop.type() != CV_8UC3) {
+    if (crop.rows != rows || crop.cols != cols || crop.type() != CV_8UC3) {
       Fail(ErrorKind::kInvalid, "encoder input " + std::to_string(n),
-           "expected " + std::to_string(size) + "x" + std::to_string(size) + " CV_8UC3");
+           "expected " + std::to_string(cols) + "x" + std::to_string(rows) + " CV_8UC3");
     }
     float* base = data + n * 3 * plane;
-    for (int r = 0; r < size; ++r) {
+    for (int r = 0; r < rows; ++r) {
       const uint8_t* row = crop.ptr<uint8_t>(r);
-      for (int c = 0; c < size; ++c) {
+      for (int c = 0; c < cols; ++c) {
         for (int ch = 0; ch < 3; ++ch) {
-          base[ch * plane + static_cast<size_t>(r) * size + c] =
+          base[ch * plane + static_cast<size_t>(r) * cols + c] =
               (row[3 * c + ch] / 255.0f - kMean[ch]) / kStd[ch];
         }
       }
@@ -137,6 +137,7 @@ nlohmann::json ConfigJson(const EncoderInfo& info) {
           {"input_size", info.config.input_size},
           {"crop_fraction", info.config.crop_fraction},
           {"input", ToString(info.config.input)},
+          {"object_aspect", info.config.object_aspect},
           {"embedding_dim", info.config.embedding_dim()},
           {"training", info.training},
           {"seed", info.seed}};
@@ -163,6 +164,12 @@ void EncoderConfig::Validate() const {
   if (!(crop_fraction > 0.05 && crop_fraction <= 1.0)) {
     Fail(ErrorKind::kInvalid, "encoder.crop_fraction", "must be in (0.05, 1]");
   }
+  if (!(object_aspect >= 1.0 && object_aspect <= 4.0))
+    Fail(ErrorKind::kInvalid, "encoder.object_aspect", "must be in [1, 4]");
+}
+
+int EncoderConfig::object_input_width() const {
+  return static_cast<int>(std::lround(input_size * object_aspect));
 }
 
 ImageEncoder::ImageEncoder(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -216,6 +223,7 @@ ImageEncoder ImageEncoder::Load(const std::filesystem::path& path, const Encoder
       config.base_width = meta.at("base_width").get<int>();
       config.input_size = meta.at("input_size").get<int>();
       config.crop_fraction = meta.at("crop_fraction").get<double>();
+      config.object_aspect = meta.value("object_aspect", 1.0);
       config.input = ParseEncoderInput(meta.value("input", std::string("central")),
                                        path.string() + ": " + kEncoderRecord + " input");
       training = meta.value("training", "");
@@ -311,9 +319,11 @@ std::vector<cv::Mat> ImageEncoder::InputsFor(const cv::Mat& rgb, const cv::Mat& 
   }
   const int side =
       std::max(1, static_cast<int>(std::lround(c.crop_fraction * std::min(rgb.rows, rgb.cols))));
-  cv::Mat crop = ObjectCentredCrop(rgb, mask, side, c.input_size, false);
+  const cv::Size region(static_cast<int>(std::lround(side * c.object_aspect)), side);
+  const cv::Size input(c.object_input_width(), c.input_size);
+  cv::Mat crop = ObjectCentredCrop(rgb, mask, region, input, false);
   if (crop.empty()) return {central};  // too few object pixels to place a crop
-  return {crop, ObjectCentredCrop(rgb, mask, side, c.input_size, true)};
+  return {crop, ObjectCentredCrop(rgb, mask, region, input, true)};
 }
 
 std::vector<float> ImageEncoder::Encode(const cv::Mat& rgb, const cv::Mat& mask) {

@@ -36,6 +36,12 @@ struct EncoderConfig {
   int input_size = 224;        // square network input, pixels
   double crop_fraction = 0.6;  // side of the square fed to the network, of min(height, width)
   EncoderInput input = EncoderInput::kCentral;  // checkpoints without the field are central
+  // Object input only: the crop (and the network input) is this many times wider than tall, so a
+  // long object, laid along the horizontal axis, fits without shrinking the picture.
+  double object_aspect = 1.0;
+
+  // The object crop's network input: input_size tall, object_aspect times as wide.
+  int object_input_width() const;
 
   int embedding_dim() const { return 8 * base_width; }
   void Validate() const;  // Error(kInvalid) naming the field
@@ -67,7 +73,7 @@ class ImageEncoder {
   // f_I for one RGB image (CV_8UC3, RGB order, any size >= 16x16) and the object's mask (CV_8UC1
   // of the image's size, or empty). Eval mode (BN running stats).
   std::vector<float> Encode(const cv::Mat& rgb, const cv::Mat& mask = {});
-  // The network's inputs for one view (CV_8UC3, input_size square): the object-centred crop and
+  // The network's inputs for one view (CV_8UC3): the object-centred crop and
   // its half turn when the config asks for them and the mask has an object, else the central crop.
   std::vector<cv::Mat> InputsFor(const cv::Mat& rgb, const cv::Mat& mask = {}) const;
   // The central crop resized to input_size x input_size (CV_8UC3).

@@ -29,7 +29,7 @@ struct ResNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(ResNet);
 
-// [N, 3, S, S] normalised input from crops already at input_size (CV_8UC3 RGB).
+// [N, 3, H, W] normalised input from equal-sized crops (CV_8UC3 RGB).
 torch::Tensor CropsToTensor(const std::vector<cv::Mat>& crops);
 // f_I of one view from its network inputs (ImageEncoder::InputsFor): the output for one input,
 // the mean of the L2-normalised outputs for the object crop and its half turn. Eval mode.

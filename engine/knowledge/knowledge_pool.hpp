@@ -5,7 +5,8 @@
 //
 //   delta_k = f_I . v_k / (|f_I| |v_k|);  k* = argmax delta_k (ties: the lower index);
 //   new object  <=>  every delta_k < novelty_threshold, i.e. matched iff delta_k* >= it
-//   (0.96 by default, calibrated on the validation objects: docs/method.md §3).
+//   (0.95 by default, the paper's, kept by the calibration on the validation objects:
+//   docs/method.md §3).
 //
 // Speed: the embeddings are one contiguous row-major float matrix; a query is one Eigen
 // matrix-vector product scaled by the stored inverse row norms, after which every row whose float
@@ -39,9 +40,9 @@ namespace eta {
 
 inline constexpr int kKnowledgePoolVersion = 3;
 inline constexpr int kMaxThumbnailSide = 256;
-// docs/method.md §3, "Novelty threshold": the paper's 0.95 lets 11.1 % of the validation objects'
-// first visits match another object (cross-fitted), 0.96 keeps it under 10 %.
-inline constexpr double kDefaultNoveltyThreshold = 0.96;
+// docs/method.md §3, "Novelty threshold": on the validation objects (cross-fitted) the paper's 0.95
+// recognises 92.6 % of the revisits with 3.7 % false matches, so it stays.
+inline constexpr double kDefaultNoveltyThreshold = 0.95;
 inline constexpr double kPaperNoveltyThreshold = 0.95;
 
 struct KnowledgeEntry {

@@ -11,7 +11,9 @@
 //
 // Scale is kept (the side is a fixed fraction of the image, and t_1 is always 0.40 m away), so
 // object size stays a cue. Torch-free.
+#include <filesystem>
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace eta {
 
@@ -27,10 +29,17 @@ struct ObjectCropGeometry {
 // Mask moments; nullopt-like `pixels == 0` when the mask is empty or not CV_8UC1 of rgb's size.
 ObjectCropGeometry MaskGeometry(const cv::Mat& mask);
 
-// The object-centred crop, side `side_px` in image pixels, resized to `output` x `output`
-// (CV_8UC3). `half_turn` adds 180 deg, `extra_degrees` a further turn (training augmentation).
-// Returns an empty Mat when the mask holds fewer than `min_pixels` object pixels.
-cv::Mat ObjectCentredCrop(const cv::Mat& rgb, const cv::Mat& mask, int side_px, int output,
-                          bool half_turn, double extra_degrees = 0.0, int min_pixels = 30);
+// The object-centred crop, `region` in image pixels (wider than tall suits the horizontal axis),
+// resized to `output` (CV_8UC3). `half_turn` adds 180 deg, `extra_degrees` a further turn
+// (training augmentation). Returns an empty Mat when the mask holds fewer than `min_pixels`
+// object pixels.
+cv::Mat ObjectCentredCrop(const cv::Mat& rgb, const cv::Mat& mask, cv::Size region,
+                          cv::Size output, bool half_turn, double extra_degrees = 0.0,
+                          int min_pixels = 30);
+
+// Equal-sized RGB crops as a grid `columns` wide, written as a PNG (what the encoder sees, for
+// looking at it); Error(kIo) naming the file.
+void WriteCropMosaic(const std::vector<cv::Mat>& crops, int columns,
+                     const std::filesystem::path& png);
 
 }  // namespace eta

@@ -362,6 +362,8 @@ AdaptSettings ParseAdaptConfiguration(const std::string& text, const AdaptSettin
         adapt.label_views = ParseLabelViews(value);
       else if (key == "confirm")
         adapt.confirm = ParseAdaptConfirm(value);
+      else if (key == "remember")
+        adapt.remember = ParsePoolRemember(value);
       else if (key == "csteps")
         adapt.consolidate_steps = static_cast<int>(ParseNumber(value, key, text));
       else if (key == "cbatch")
@@ -374,7 +376,7 @@ AdaptSettings ParseAdaptConfiguration(const std::string& text, const AdaptSettin
         Fail(ErrorKind::kInvalid, "adaptation configuration '" + text + "'",
              "unknown key '" + key +
                  "' (mode, trainable, lr, steps, replay, labels, guard, negatives, label-views, "
-                 "confirm, csteps, cbatch, buffer, clr)");
+                 "confirm, remember, csteps, cbatch, buffer, clr)");
     }
   } else if (fields.size() == 7) {
     adapt.trainable = ParseTrainableSet(fields[0]);

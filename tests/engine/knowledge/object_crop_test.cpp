@@ -51,7 +51,7 @@ TEST(ObjectCrop, CentresAndAlignsTheObjectAndDropsTheTable) {
   EXPECT_NEAR(g.centroid.x, 400, 1.0);
   EXPECT_NEAR(g.centroid.y, 180, 1.0);
   EXPECT_NEAR(g.axis_degrees, 35, 1.0);
-  const cv::Mat crop = ObjectCentredCrop(v.rgb, v.mask, 288, 112, false);
+  const cv::Mat crop = ObjectCentredCrop(v.rgb, v.mask, {288, 288}, {112, 112}, false);
   ASSERT_EQ(crop.size(), cv::Size(112, 112));
   // The object now lies along the crop's horizontal centre line; every corner is the grey.
   const cv::Vec3b grey(124, 116, 104);
@@ -70,10 +70,10 @@ TEST(ObjectCrop, TheSameObjectPlacedAnewGivesTheSameCropUpToAHalfTurn) {
   const View a = Bar({320, 240}, 10, 1);
   const View b = Bar({280, 260}, 75, 2);    // moved, turned, another table
   const View c = Bar({300, 230}, 190, 3);   // the other way round
-  const cv::Mat ca = ObjectCentredCrop(a.rgb, a.mask, 288, 112, false);
-  const cv::Mat cb = ObjectCentredCrop(b.rgb, b.mask, 288, 112, false);
-  const cv::Mat cc = ObjectCentredCrop(c.rgb, c.mask, 288, 112, false);
-  const cv::Mat cc_turned = ObjectCentredCrop(c.rgb, c.mask, 288, 112, true);
+  const cv::Mat ca = ObjectCentredCrop(a.rgb, a.mask, {288, 288}, {112, 112}, false);
+  const cv::Mat cb = ObjectCentredCrop(b.rgb, b.mask, {288, 288}, {112, 112}, false);
+  const cv::Mat cc = ObjectCentredCrop(c.rgb, c.mask, {288, 288}, {112, 112}, false);
+  const cv::Mat cc_turned = ObjectCentredCrop(c.rgb, c.mask, {288, 288}, {112, 112}, true);
   EXPECT_LT(MeanDifference(ca, cb), 6.0);
   // A half turn apart: the crop or its half turn matches (the encoder averages both).
   const double near = std::min(MeanDifference(ca, cc), MeanDifference(ca, cc_turned));
@@ -84,7 +84,7 @@ TEST(ObjectCrop, TheSameObjectPlacedAnewGivesTheSameCropUpToAHalfTurn) {
 
 TEST(ObjectCrop, AnEmptyMaskGivesNoCropAndTheEncoderFallsBackToTheCentre) {
   const View v = Bar({320, 240}, 0, 1);
-  EXPECT_TRUE(ObjectCentredCrop(v.rgb, cv::Mat::zeros(480, 640, CV_8UC1), 288, 112, false).empty());
+  EXPECT_TRUE(ObjectCentredCrop(v.rgb, cv::Mat::zeros(480, 640, CV_8UC1), {288, 288}, {112, 112}, false).empty());
   EncoderConfig config;
   config.base_width = 4;
   config.input_size = 32;
