@@ -14,6 +14,7 @@
 #include "app/workbench_options.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/paths.hpp"
+#include "engine/core/strings.hpp"
 #include "sim/gl/context.hpp"
 #include "ui/workbench.hpp"
 
@@ -79,6 +80,7 @@ ui::WorkbenchOptions ReadWorkbenchOptions(Args& args, const sim::ObjectCatalogue
          "this build has no ROS 1 backend (ETA_WITH_ROS=OFF or the ROS packages were missing)");
   }
   options.screenshot_steps = args.Int("--steps", 0);
+  if (const auto then = args.Value("--then")) options.screenshot_then = SplitList(*then);
   options.show_help = args.Flag("--help-overlay");
   if (const auto dir = args.Value("--session")) options.session = *dir;
   options.session_step = args.Int("--step", -1);

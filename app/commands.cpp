@@ -8,7 +8,7 @@ const std::vector<Command>& AllCommands() {
        "[--weights W] [--encoder E | --no-knowledge] [--no-adapt] [--ros-config FILE] "
        "[--record DIR | --no-record] "
        "[--session DIR [--step N]] [--layout FILE] "
-       "[--measure SECONDS] [--max-fps-running 30] [--screenshot FILE.png [--steps N] "
+       "[--measure SECONDS] [--max-fps-running 30] [--screenshot FILE.png [--steps N] [--then OBJ,OBJ] "
        "[--help-overlay] "
        "[--camera-tab views|annotate] [--annotator A] [--tab plots|log|sessions]] [--size WxH] "
        "[--object NAME] [--domain source|target] [--truth] [--source-cache DIR|none] plus the "

@@ -541,6 +541,24 @@ void RenderWorkbenchScreenshot(const sim::ObjectCatalogue& catalogue,
   cv::Mat rgb;
   {
     SimWorker worker(catalogue, options.scenario, MakeWorkerOptions(options));
+    const auto settle = [&worker] {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+      while (worker.Busy() && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    };
+    for (size_t i = 0; i < options.screenshot_then.size(); ++i) {
+      worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kRun));
+      settle();
+      // Each object placed anew (the next seed), as a revisit would be.
+      WorkerCommand load = WorkerCommand::Of(WorkerCommand::Kind::kLoadScenario);
+      load.scenario = options.scenario;
+      load.scenario.object = options.screenshot_then[i];
+      load.scenario.seed = options.scenario.seed + i + 1;
+      worker.Post(load);
+      worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kMoveToView));
+      settle();
+    }
     for (int i = 0; i < options.screenshot_steps; ++i) {
       worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kStep));
     }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "engine/adapt/adaptation.hpp"
 #include "engine/loop/exploration_loop.hpp"
@@ -28,6 +29,10 @@ struct WorkbenchOptions {
   bool show_help = false;
   bool show_truth = false;   // the camera view's ground-truth toggle at start (key T)
   int screenshot_steps = 0;  // loop steps to take before a screenshot
+  // Objects met before those steps: the first object runs to its end, then each of these is
+  // loaded in turn at the next seed (all but the last run to their end too), so the pool holds
+  // earlier objects.
+  std::vector<std::string> screenshot_then;
   int width = 1280;
   int height = 720;
   // Where the live run's steps are recorded (empty: not recorded; then live views cannot be

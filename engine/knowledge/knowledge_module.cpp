@@ -56,8 +56,8 @@ RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, const cv::Ma
   {
     // What the encoder saw, small: the pool entry's and the panel's picture.
     const cv::Mat input = encoder_.InputsFor(first_rgb, first_mask).front();
-    cv::resize(input, result.thumbnail, cv::Size(kThumbnailSide, kThumbnailSide), 0, 0,
-               cv::INTER_AREA);
+    const int width = std::max(1, kThumbnailHeight * input.cols / std::max(1, input.rows));
+    cv::resize(input, result.thumbnail, cv::Size(width, kThumbnailHeight), 0, 0, cv::INTER_AREA);
   }
   // For display, outside the timed retrieval: the three most similar entries.
   for (const Retrieval& r : pool_.QueryTop(embedding, 3)) {

@@ -238,10 +238,11 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
     const float side = ImGui::GetTextLineHeight() * 2.4f;
     const auto picture = [&](size_t slot, const cv::Mat& rgb) {
       if (rgb.empty()) {
-        ImGui::Dummy(ImVec2(side, side));
+        ImGui::Dummy(ImVec2(2 * side, side));
       } else {
         thumbnails_[slot].Upload(rgb);
-        OpaqueImage(thumbnails_[slot].id(), ImVec2(side, side));
+        OpaqueImage(thumbnails_[slot].id(),
+                    ImVec2(side * static_cast<float>(rgb.cols) / static_cast<float>(rgb.rows), side));
       }
       ImGui::SameLine();
     };

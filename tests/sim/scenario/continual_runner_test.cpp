@@ -79,7 +79,7 @@ TEST(ContinualRunner, CarriesKnowledgeAndAdaptationAcrossObjects) {
   for (size_t k = 0; k < runner.pool().size(); ++k) {
     EXPECT_EQ(runner.pool().decided(k), results[k].summary.decided_grasp);
     EXPECT_EQ(runner.pool().thumbnail(k).type(), CV_8UC3);  // the encoder's view, for the panel
-    EXPECT_EQ(runner.pool().thumbnail(k).cols, kThumbnailSide);
+    EXPECT_EQ(runner.pool().thumbnail(k).rows, kThumbnailHeight);
   }
   EXPECT_EQ(results[0].retrieval.entry, -1);  // empty pool: new object
   const StateDict final_state = runner.detector().network().ExportStateDict();
