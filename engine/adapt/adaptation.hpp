@@ -78,7 +78,10 @@ struct AdaptSettings {
   int max_labels_per_view = 10;  // accepted candidates used per view, best S first
   PseudoNegatives negatives = PseudoNegatives::kOffObject;
   double source_guard_tolerance = -1.0;  // < 0: no forgetting guard
-  AdaptMode mode = AdaptMode::kPool;
+  // episodic: chosen on the validation objects' revisits once retrieval recognised them
+  // (docs/results.md, "What a revisit starts from"): starting a recognised object from its own
+  // adapted GNet decided fewer of its second visits than starting it from the source.
+  AdaptMode mode = AdaptMode::kEpisodic;
   LabelViews label_views = LabelViews::kDecided;
   AdaptConfirm confirm = AdaptConfirm::kNone;
   PoolRemember remember = PoolRemember::kLifted;
