@@ -122,7 +122,7 @@ const std::vector<Command>& AllCommands() {
        "[--epsilon 4] [--no-adapt] [--views single|multi] [--adapt-trainable "
        "decoder|heads|all|biases] [--adapt-lr 0.001] [--adapt-steps 30] [--adapt-replay 2] "
        "[--adapt-labels 10] [--adapt-guard -1] [--adapt-negatives off-object|everywhere] "
-       "[--no-rollback] [--adapt-mode pool|consolidate|continual|episodic] "
+       "[--no-rollback] [--adapt-mode episodic|pool|consolidate|continual] "
        "[--adapt-label-views decided|explored] [--adapt-confirm none|lift] "
        "[--pool-remember lifted|always] "
        "[--consolidate-steps 0] [--consolidate-batch 4] [--consolidate-buffer 64] "
