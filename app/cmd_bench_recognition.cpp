@@ -35,7 +35,8 @@ int RunBenchRecognition(Args& args) {
   const auto seeds = ParseSeeds(args.ValueOr("--seed", "0-2"), "--seed");
   const double first = args.Double("--from", 0.80), last = args.Double("--to", 0.995);
   const double step = args.Double("--step", 0.005);
-  const double preferred = args.Double("--novelty", kPaperNoveltyThreshold);  // kept if it qualifies
+  const double preferred =
+      args.Double("--novelty", kPaperNoveltyThreshold);  // kept if it qualifies
   const std::string png = args.ValueOr("--png", "");
   const std::string cross_fit = args.ValueOr("--cross-fit", "");
   const std::string crops_png = args.ValueOr("--crops", "");
@@ -84,7 +85,8 @@ int RunBenchRecognition(Args& args) {
       const auto embeddings = EncodeViews(encoders[k], inputs);
       std::vector<RecognitionVisit> visits;
       for (size_t i = 0; i < views.size(); ++i) {
-        const bool counted = encoders.size() == 1 || fold_of.at(views[i].object) == static_cast<int>(k);
+        const bool counted =
+            encoders.size() == 1 || fold_of.at(views[i].object) == static_cast<int>(k);
         visits.push_back({views[i].object, views[i].category, embeddings[i], counted});
       }
       sequences.push_back(std::move(visits));
@@ -107,9 +109,8 @@ int RunBenchRecognition(Args& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto curve = RecognitionCurve(sequences, ThresholdRange(first, last, step));
   // Validation objects choose; on the test objects the mistakes and the marker are the default's.
-  const double chosen = which == "validation"
-                            ? ChooseNoveltyThreshold(curve, preferred, 0.90, 0.10)
-                            : kDefaultNoveltyThreshold;
+  const double chosen = which == "validation" ? ChooseNoveltyThreshold(curve, preferred, 0.90, 0.10)
+                                              : kDefaultNoveltyThreshold;
 
   nlohmann::json points = nlohmann::json::array();
   if (!json) {
@@ -129,13 +130,15 @@ int RunBenchRecognition(Args& args) {
     }
   }
   if (!json && which == "validation") {
-    std::printf("\nthreshold the curve supports (recognised >= 90 %%, false match <= 10 %%; %.2f "
-                "when it qualifies): %.3f\n",
-                preferred, chosen);
+    std::printf(
+        "\nthreshold the curve supports (recognised >= 90 %%, false match <= 10 %%; %.2f "
+        "when it qualifies): %.3f\n",
+        preferred, chosen);
   } else if (!json) {
-    std::printf("\nthe default threshold %.3f (chosen on the validation objects; the test objects "
-                "only report)\n",
-                chosen);
+    std::printf(
+        "\nthe default threshold %.3f (chosen on the validation objects; the test objects "
+        "only report)\n",
+        chosen);
   }
   // Where the chosen threshold goes wrong: each missed revisit and each false match, by seed.
   nlohmann::json mistakes = nlohmann::json::array();
@@ -185,8 +188,10 @@ int RunBenchRecognition(Args& args) {
   const nlohmann::json result = {{"objects", which},
                                  {"encoder", cross_fit.empty() ? encoder_path : cross_fit},
                                  {"cross_fitted", !cross_fit.empty()},
-                                 {"seeds", seeds.size()}, {"chosen_threshold", chosen},
-                                 {"render_encode_s", seconds}, {"curve", points},
+                                 {"seeds", seeds.size()},
+                                 {"chosen_threshold", chosen},
+                                 {"render_encode_s", seconds},
+                                 {"curve", points},
                                  {"mistakes_at_chosen", mistakes}};
   std::printf("%s\n", result.dump().c_str());
   return 0;

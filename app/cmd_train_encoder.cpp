@@ -103,9 +103,8 @@ int RunTrainEncoder(Args& args) {
   }
   for (size_t k = 0; k < names.size(); ++k) {
     for (int p = 0; p < placements; ++p) {
-      const sim::FirstView view = sim::RenderFirstView(catalogue, meshes, names[k],
-                                                       sim::Domain::kTarget,
-                                                       TrainingPlacementSeed(p, k));
+      const sim::FirstView view = sim::RenderFirstView(
+          catalogue, meshes, names[k], sim::Domain::kTarget, TrainingPlacementSeed(p, k));
       const std::vector<cv::Mat> inputs = encoder.InputsFor(view.rgb, view.mask);
       if (inputs.size() < 2) {
         Fail(ErrorKind::kRuntime, "train encoder",
@@ -131,9 +130,10 @@ int RunTrainEncoder(Args& args) {
   const double render_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!json) {
-    std::printf("rendered %zu training views (%zu objects x %d placements) and %zu validation "
-                "views in %.1f s\n",
-                crops.size(), names.size(), placements, 3 * sequence.size(), render_s);
+    std::printf(
+        "rendered %zu training views (%zu objects x %d placements) and %zu validation "
+        "views in %.1f s\n",
+        crops.size(), names.size(), placements, 3 * sequence.size(), render_s);
   }
 
   auto measure = [&]() {
@@ -158,19 +158,20 @@ int RunTrainEncoder(Args& args) {
                      {"false_match", p.false_match},
                      {"same_category", p.same_category}});
     if (!json) {
-      std::printf("  step %4d  loss %.4f  validation at %.2f: recognised %5.1f %%  false match "
-                  "%5.1f %% (same category %4.1f %%)\n",
-                  step, loss, threshold, 100 * p.recognised, 100 * p.false_match,
-                  100 * p.same_category);
+      std::printf(
+          "  step %4d  loss %.4f  validation at %.2f: recognised %5.1f %%  false match "
+          "%5.1f %% (same category %4.1f %%)\n",
+          step, loss, threshold, 100 * p.recognised, 100 * p.false_match, 100 * p.same_category);
       std::fflush(stdout);
     }
   };
   record(0, 0.0);
   const auto t1 = std::chrono::steady_clock::now();
-  const auto losses = TrainEncoderContrastive(
-      encoder, crops, labels, training, [&](const EncoderTrainingProgress& p) {
-        if (p.step % eval_every == 0 || p.step == p.steps) record(p.step, p.loss);
-      });
+  const auto losses = TrainEncoderContrastive(encoder, crops, labels, training,
+                                              [&](const EncoderTrainingProgress& p) {
+                                                if (p.step % eval_every == 0 || p.step == p.steps)
+                                                  record(p.step, p.loss);
+                                              });
   const double train_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   encoder.mutable_info().training =
@@ -179,8 +180,7 @@ int RunTrainEncoder(Args& args) {
       std::to_string(names.size()) + " objects (" + sets +
       (hold_out_fold >= 0 ? ", validation fold " + std::to_string(hold_out_fold) + " held out"
                           : std::string()) +
-      ") x " +
-      std::to_string(placements) + " target-environment placements, " +
+      ") x " + std::to_string(placements) + " target-environment placements, " +
       std::to_string(training.steps) + " steps, seed " + std::to_string(seed);
   encoder.mutable_info().seed = static_cast<uint64_t>(seed);
   encoder.Save(out);

@@ -8,7 +8,8 @@ const std::vector<Command>& AllCommands() {
        "[--weights W] [--encoder E | --no-knowledge] [--no-adapt] [--ros-config FILE] "
        "[--record DIR | --no-record] "
        "[--session DIR [--step N]] [--layout FILE] "
-       "[--measure SECONDS] [--max-fps-running 30] [--screenshot FILE.png [--steps N] [--then OBJ,OBJ] "
+       "[--measure SECONDS] [--max-fps-running 30] [--screenshot FILE.png [--steps N] [--then "
+       "OBJ,OBJ] "
        "[--help-overlay] "
        "[--camera-tab views|annotate] [--annotator A] [--tab plots|log|sessions]] [--size WxH] "
        "[--object NAME] [--domain source|target] [--truth] [--source-cache DIR|none] plus the "
@@ -112,7 +113,8 @@ const std::vector<Command>& AllCommands() {
        "finished units are skipped",
        RunSweep},
       {"run",
-       "--objects a,b,c [--seed S] [--session DIR] [--pool FILE] [--source-cache DIR|none] [--json] "
+       "--objects a,b,c [--seed S] [--session DIR] [--pool FILE] [--source-cache DIR|none] "
+       "[--json] "
        "[--domain source|target] "
        "[--no-knowledge] [--strategy SE|RV|RO|SO] [--novelty 0.95] [--no-eval] "
        "[--eval-views t1|all] [--truth geometric|checked] [--oracle] [--weights W] [--encoder E] "

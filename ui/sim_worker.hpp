@@ -151,7 +151,7 @@ struct WorkbenchSnapshot {
   RetrievalResult retrieval;  // of the current object
   size_t pool_entries = 0;
   double novelty_threshold = 0.0;  // the pool's: a similarity at or above it is a match
-  bool auto_adapt = true;  // adapt GNet after every finished episode (the method)
+  bool auto_adapt = true;          // adapt GNet after every finished episode (the method)
   std::optional<AdaptReport> last_adaptation;
   int adaptations_total = 0;
   // The network the current object explores with and adapts from (docs/method.md §7; empty until

@@ -145,7 +145,9 @@ cv::Mat DrawLineChart(const LineChart& chart) {
   const int height = chart.size.height - top - bottom;
   const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
   const double x0 = chart.x.front(), x1 = chart.x.back();
-  auto px = [&](double x) { return left + static_cast<int>(std::lround(width * (x - x0) / (x1 - x0))); };
+  auto px = [&](double x) {
+    return left + static_cast<int>(std::lround(width * (x - x0) / (x1 - x0)));
+  };
   auto py = [&](double y) {
     return top + height -
            static_cast<int>(std::lround(height * std::clamp(y, 0.0, chart.y_max) / chart.y_max));

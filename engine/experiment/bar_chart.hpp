@@ -1,6 +1,6 @@
 #pragma once
-// Grouped bar charts and line charts drawn with OpenCV, for the benchmark's PNG plots (no plotting library exists
-// in Debian's C++ packages that the project uses, and the figures are simple).
+// Grouped bar charts and line charts drawn with OpenCV, for the benchmark's PNG plots (no plotting
+// library exists in Debian's C++ packages that the project uses, and the figures are simple).
 #include <filesystem>
 #include <limits>
 #include <opencv2/core.hpp>
@@ -28,9 +28,9 @@ cv::Mat DrawBarChart(const BarChart& chart);
 // Lines over a shared x axis (e.g. rates against a threshold), with an optional vertical marker.
 struct LineChart {
   std::string title, x_label, y_label;
-  std::vector<double> x;                   // increasing
-  std::vector<std::string> series;         // legend entries
-  std::vector<std::vector<double>> values; // values[s][i] at x[i]; in [0, y_max]
+  std::vector<double> x;                    // increasing
+  std::vector<std::string> series;          // legend entries
+  std::vector<std::vector<double>> values;  // values[s][i] at x[i]; in [0, y_max]
   double y_max = 1.0;
   bool percent = true;
   double marker_x = std::numeric_limits<double>::quiet_NaN();  // drawn dashed when finite

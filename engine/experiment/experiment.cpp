@@ -319,7 +319,8 @@ bool RecognisedSecond(const ObjectOutcome& o) {
 }  // namespace
 
 double UnitResult::opnet_second_hit() const {
-  return GroupHit(objects, RecognisedSecond, [](const ObjectOutcome& o) { return o.predicted_group; });
+  return GroupHit(objects, RecognisedSecond,
+                  [](const ObjectOutcome& o) { return o.predicted_group; });
 }
 double UnitResult::opnet_category_hit() const {
   return GroupHit(
@@ -575,8 +576,7 @@ std::vector<SummaryRow> Summarise(const std::vector<UnitResult>& results) {
     }
     if (!source_before.empty()) row.source_before_mean = Mean(source_before);
     if (!source_after.empty()) row.source_after_mean = Mean(source_after);
-    std::map<std::string, std::vector<double>> object_correct, object_ee, second_correct,
-        second_ee;
+    std::map<std::string, std::vector<double>> object_correct, object_ee, second_correct, second_ee;
     for (const UnitResult* m : members) {
       for (const auto& o : m->objects) {
         const double correct =
@@ -827,8 +827,9 @@ std::string MarkdownTables(const std::vector<SummaryRow>& rows) {
     if (r.kind != ExperimentKind::kStrategies) continue;
     if (!header) {
       md.append(md.empty() ? "" : "\n")
-          .append("| setting | strategy | accuracy | EE | grasp success | first visit: accuracy / EE "
-                  "| second visit: accuracy / EE |");
+          .append(
+              "| setting | strategy | accuracy | EE | grasp success | first visit: accuracy / EE "
+              "| second visit: accuracy / EE |");
       for (const auto& n : named) md.append(" ").append(n).append(" acc / EE (1st → 2nd) |");
       md += "\n|---|---|---|---|---|---|---|---|---|---|---|\n";
       header = true;

@@ -76,7 +76,7 @@ struct ObjectOutcome {
   std::string retrieved_object, retrieved_category;  // the top pool entry's (empty: none)
   int predicted_group = -1;  // OPNet's start group when matched (-1: no match)
   int grasp_group = -1;      // the observation group whose view decided (-1: undecided)
-  bool adapted = false;  // an update was made and kept
+  bool adapted = false;      // an update was made and kept
   double adapt_loss_before = 0.0, adapt_loss_after = 0.0;
   bool adapt_rolled_back = false;
   int pseudo_labels = 0, pseudo_labels_correct = 0;

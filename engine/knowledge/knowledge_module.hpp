@@ -39,7 +39,7 @@ struct RetrievalResult {
   int predicted_group = 0;              // the start group handed to the loop (0 = new object)
   std::vector<double> probabilities;    // OPNet's softmax when matched
   std::vector<RetrievalCandidate> top;  // the 3 most similar entries, best first
-  cv::Mat thumbnail;  // the encoder's input, kThumbnailHeight tall (CV_8UC3 RGB)
+  cv::Mat thumbnail;                    // the encoder's input, kThumbnailHeight tall (CV_8UC3 RGB)
   double encode_ms = 0.0, retrieve_ms = 0.0;
 };
 

@@ -378,7 +378,8 @@ KnowledgePool KnowledgePool::Deserialize(std::string_view bytes, std::string_vie
       entry.decided = r.Get<uint8_t>(e + " decided") != 0;
       const int width = r.Get<uint16_t>(e + " thumbnail width");
       const int height = r.Get<uint16_t>(e + " thumbnail height");
-      if (width > kMaxThumbnailSide || height > kMaxThumbnailSide || (width == 0) != (height == 0)) {
+      if (width > kMaxThumbnailSide || height > kMaxThumbnailSide ||
+          (width == 0) != (height == 0)) {
         Fail(ErrorKind::kParse, where,
              e + ": thumbnail " + std::to_string(width) + "x" + std::to_string(height) +
                  " is not within " + std::to_string(kMaxThumbnailSide) + " px (corrupt file)");

@@ -1,7 +1,8 @@
 #pragma once
 // The knowledge pool (docs/method.md §3): one entry per explored object — its first-view embedding
 // ResNet(I_t1), the observation group whose best score won, whether a grasp was decided, the
-// object's name and category, where the entry came from, and a thumbnail of the encoder's view. Retrieval is the exact brute-force cosine top-1:
+// object's name and category, where the entry came from, and a thumbnail of the encoder's view.
+// Retrieval is the exact brute-force cosine top-1:
 //
 //   delta_k = f_I . v_k / (|f_I| |v_k|);  k* = argmax delta_k (ties: the lower index);
 //   new object  <=>  every delta_k < novelty_threshold, i.e. matched iff delta_k* >= it

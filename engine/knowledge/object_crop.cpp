@@ -22,8 +22,8 @@ ObjectCropGeometry MaskGeometry(const cv::Mat& mask) {
   return g;
 }
 
-cv::Mat ObjectCentredCrop(const cv::Mat& rgb, const cv::Mat& mask, cv::Size region,
-                          cv::Size output, bool half_turn, double extra_degrees, int min_pixels) {
+cv::Mat ObjectCentredCrop(const cv::Mat& rgb, const cv::Mat& mask, cv::Size region, cv::Size output,
+                          bool half_turn, double extra_degrees, int min_pixels) {
   if (rgb.empty() || mask.size() != rgb.size()) return {};
   const ObjectCropGeometry g = MaskGeometry(mask);
   if (g.pixels < min_pixels) return {};

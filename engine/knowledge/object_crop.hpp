@@ -21,9 +21,9 @@ namespace eta {
 cv::Scalar NormalisationMeanRgb();
 
 struct ObjectCropGeometry {
-  cv::Point2d centroid;      // mask centroid, image pixels
-  double axis_degrees = 0;   // principal axis angle (OpenCV image coordinates)
-  int pixels = 0;            // mask area
+  cv::Point2d centroid;     // mask centroid, image pixels
+  double axis_degrees = 0;  // principal axis angle (OpenCV image coordinates)
+  int pixels = 0;           // mask area
 };
 
 // Mask moments; nullopt-like `pixels == 0` when the mask is empty or not CV_8UC1 of rgb's size.
@@ -33,9 +33,8 @@ ObjectCropGeometry MaskGeometry(const cv::Mat& mask);
 // resized to `output` (CV_8UC3). `half_turn` adds 180 deg, `extra_degrees` a further turn
 // (training augmentation). Returns an empty Mat when the mask holds fewer than `min_pixels`
 // object pixels.
-cv::Mat ObjectCentredCrop(const cv::Mat& rgb, const cv::Mat& mask, cv::Size region,
-                          cv::Size output, bool half_turn, double extra_degrees = 0.0,
-                          int min_pixels = 30);
+cv::Mat ObjectCentredCrop(const cv::Mat& rgb, const cv::Mat& mask, cv::Size region, cv::Size output,
+                          bool half_turn, double extra_degrees = 0.0, int min_pixels = 30);
 
 // Equal-sized RGB crops as a grid `columns` wide, written as a PNG (what the encoder sees, for
 // looking at it); Error(kIo) naming the file.

@@ -142,7 +142,8 @@ EpisodeResult Episode::Finish(const std::vector<TrainingSample>& replay) {
     entry.provenance = object_.provenance;
     // A grasp that did not lift says its labels were wrong: the network adapted on them is not
     // handed to the object's next visit (docs/method.md §7, "What the pool remembers").
-    const bool remember = settings_.adapt.remember == PoolRemember::kAlways || summary.grasp_success;
+    const bool remember =
+        settings_.adapt.remember == PoolRemember::kAlways || summary.grasp_success;
     if (memory_ && settings_.adapt.mode == AdaptMode::kPool && remember)
       entry.gnet = std::make_shared<const StateDict>(detector_.network().ExportStateDict());
     result_.l_know = knowledge_->Learn(std::move(entry));

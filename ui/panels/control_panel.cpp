@@ -241,8 +241,9 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
         ImGui::Dummy(ImVec2(2 * side, side));
       } else {
         thumbnails_[slot].Upload(rgb);
-        OpaqueImage(thumbnails_[slot].id(),
-                    ImVec2(side * static_cast<float>(rgb.cols) / static_cast<float>(rgb.rows), side));
+        OpaqueImage(
+            thumbnails_[slot].id(),
+            ImVec2(side * static_cast<float>(rgb.cols) / static_cast<float>(rgb.rows), side));
       }
       ImGui::SameLine();
     };

@@ -33,7 +33,8 @@ View Bar(cv::Point2f centre, float degrees, int table_seed) {
       const cv::Point2f p = centre + s * along + t * across;
       corners.emplace_back(cvRound(p.x), cvRound(p.y));
     }
-    cv::fillConvexPoly(v.rgb, corners, half == 0 ? cv::Scalar(220, 30, 30) : cv::Scalar(30, 30, 220));
+    cv::fillConvexPoly(v.rgb, corners,
+                       half == 0 ? cv::Scalar(220, 30, 30) : cv::Scalar(30, 30, 220));
     cv::fillConvexPoly(v.mask, corners, cv::Scalar(255));
   }
   return v;
@@ -68,8 +69,8 @@ TEST(ObjectCrop, CentresAndAlignsTheObjectAndDropsTheTable) {
 
 TEST(ObjectCrop, TheSameObjectPlacedAnewGivesTheSameCropUpToAHalfTurn) {
   const View a = Bar({320, 240}, 10, 1);
-  const View b = Bar({280, 260}, 75, 2);    // moved, turned, another table
-  const View c = Bar({300, 230}, 190, 3);   // the other way round
+  const View b = Bar({280, 260}, 75, 2);   // moved, turned, another table
+  const View c = Bar({300, 230}, 190, 3);  // the other way round
   const cv::Mat ca = ObjectCentredCrop(a.rgb, a.mask, {288, 288}, {112, 112}, false);
   const cv::Mat cb = ObjectCentredCrop(b.rgb, b.mask, {288, 288}, {112, 112}, false);
   const cv::Mat cc = ObjectCentredCrop(c.rgb, c.mask, {288, 288}, {112, 112}, false);
@@ -84,7 +85,9 @@ TEST(ObjectCrop, TheSameObjectPlacedAnewGivesTheSameCropUpToAHalfTurn) {
 
 TEST(ObjectCrop, AnEmptyMaskGivesNoCropAndTheEncoderFallsBackToTheCentre) {
   const View v = Bar({320, 240}, 0, 1);
-  EXPECT_TRUE(ObjectCentredCrop(v.rgb, cv::Mat::zeros(480, 640, CV_8UC1), {288, 288}, {112, 112}, false).empty());
+  EXPECT_TRUE(
+      ObjectCentredCrop(v.rgb, cv::Mat::zeros(480, 640, CV_8UC1), {288, 288}, {112, 112}, false)
+          .empty());
   EncoderConfig config;
   config.base_width = 4;
   config.input_size = 32;
@@ -127,7 +130,8 @@ TEST(Recognition, CountsRevisitsAndFalseMatchesAgainstTheThreshold) {
       {"b", "handle", {}}};
   // b' at 0.90 from b, further from a: angle(b) + acos(0.90).
   const double angle = std::acos(0.96) + std::acos(0.90);
-  sequence[3].embedding = Unit(static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle)));
+  sequence[3].embedding =
+      Unit(static_cast<float>(std::cos(angle)), static_cast<float>(std::sin(angle)));
   const auto curve = RecognitionCurve({sequence}, {0.85, 0.95, 0.99});
   ASSERT_EQ(curve.size(), 3u);
   // 0.85: a' recognised, b' recognised (0.90); b matched to a (false, same category).
@@ -141,9 +145,9 @@ TEST(Recognition, CountsRevisitsAndFalseMatchesAgainstTheThreshold) {
   EXPECT_DOUBLE_EQ(curve[2].recognised, 0.5);
   EXPECT_DOUBLE_EQ(curve[2].false_match, 0.0);
   EXPECT_DOUBLE_EQ(ChooseNoveltyThreshold(curve, 0.95, 0.9, 0.1), 0.99);
-  EXPECT_DOUBLE_EQ(ChooseNoveltyThreshold({{0.95, 0.92, 0.05, 0}, {0.9, 1.0, 0.08, 0}}, 0.95, 0.9,
-                                          0.1),
-                   0.95);  // the preferred threshold is kept when it meets both targets
+  EXPECT_DOUBLE_EQ(
+      ChooseNoveltyThreshold({{0.95, 0.92, 0.05, 0}, {0.9, 1.0, 0.08, 0}}, 0.95, 0.9, 0.1),
+      0.95);  // the preferred threshold is kept when it meets both targets
   EXPECT_THROW(RecognitionCurve({{sequence[0], sequence[1]}}, {0.9}), Error);  // no revisit
   EXPECT_EQ(ThresholdRange(0.9, 0.95, 0.01).size(), 6u);
 }
