@@ -46,8 +46,6 @@ int RunBenchRecognition(Args& args) {
     Fail(ErrorKind::kInvalid, "--objects", "expected validation or test; got '" + which + "'");
   const auto names = which == "validation" ? sim::ValidationSequence(catalogue, 27)
                                            : sim::TargetSequence(catalogue, 27);
-  std::vector<std::string> sequence = names;
-  sequence.insert(sequence.end(), names.begin(), names.end());
   // Cross-fitted (validation only): encoder k was trained without the validation objects whose
   // index is k mod 2 (eta train encoder --hold-out-fold k) and judges only those, against a pool
   // of every earlier visit encoded by it.
@@ -71,11 +69,8 @@ int RunBenchRecognition(Args& args) {
   std::vector<uint64_t> sequence_seeds;
   std::vector<cv::Mat> mosaic;  // per object: its two visits' crops under each seed
   for (const uint64_t seed : seeds) {
-    std::vector<sim::FirstView> views;
-    for (size_t i = 0; i < sequence.size(); ++i) {
-      views.push_back(sim::RenderFirstView(catalogue, meshes, sequence[i], sim::Domain::kTarget,
-                                           sim::ObjectSeed(seed, static_cast<int>(i))));
-    }
+    const std::vector<sim::FirstView> views =
+        sim::RenderRevisitFirstViews(catalogue, meshes, names, seed);
     for (size_t k = 0; k < encoders.size(); ++k) {
       std::vector<std::vector<cv::Mat>> inputs;
       for (const auto& v : views) inputs.push_back(encoders[k].InputsFor(v.rgb, v.mask));

@@ -25,7 +25,6 @@
 #include "engine/knowledge/recognition.hpp"
 #include "sim/experiment/methods.hpp"
 #include "sim/gl/context.hpp"
-#include "sim/scenario/continual_runner.hpp"
 #include "sim/scenario/first_view.hpp"
 
 namespace eta::app {
@@ -117,23 +116,16 @@ int RunTrainEncoder(Args& args) {
   if (!mosaic.empty()) WriteCropMosaic(crops, placements, mosaic);
   // The calibration pictures: each validation object twice, placed as run seeds 0-2 place them.
   const auto sequence_names = sim::ValidationSequence(catalogue, 27);
-  std::vector<std::string> sequence = sequence_names;
-  sequence.insert(sequence.end(), sequence_names.begin(), sequence_names.end());
-  std::vector<std::vector<sim::FirstView>> validation(3);
-  for (int s = 0; s < 3; ++s) {
-    for (size_t i = 0; i < sequence.size(); ++i) {
-      validation[static_cast<size_t>(s)].push_back(
-          sim::RenderFirstView(catalogue, meshes, sequence[i], sim::Domain::kTarget,
-                               sim::ObjectSeed(static_cast<uint64_t>(s), static_cast<int>(i))));
-    }
-  }
+  std::vector<std::vector<sim::FirstView>> validation;
+  for (uint64_t s = 0; s < 3; ++s)
+    validation.push_back(sim::RenderRevisitFirstViews(catalogue, meshes, sequence_names, s));
   const double render_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!json) {
     std::printf(
         "rendered %zu training views (%zu objects x %d placements) and %zu validation "
         "views in %.1f s\n",
-        crops.size(), names.size(), placements, 3 * sequence.size(), render_s);
+        crops.size(), names.size(), placements, 3 * 2 * sequence_names.size(), render_s);
   }
 
   auto measure = [&]() {

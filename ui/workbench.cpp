@@ -541,6 +541,7 @@ void RenderWorkbenchScreenshot(const sim::ObjectCatalogue& catalogue,
   cv::Mat rgb;
   {
     SimWorker worker(catalogue, options.scenario, MakeWorkerOptions(options));
+    // Waits until the queued commands (and a run) are done, at most 300 s.
     const auto settle = [&worker] {
       const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
       while (worker.Busy() && std::chrono::steady_clock::now() < deadline) {
@@ -563,10 +564,7 @@ void RenderWorkbenchScreenshot(const sim::ObjectCatalogue& catalogue,
       worker.Post(WorkerCommand::Of(WorkerCommand::Kind::kStep));
     }
     // The start-up commands (load, move to t1) and the steps finish before the picture.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-    while (worker.Busy() && std::chrono::steady_clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+    settle();
     WorkbenchUi ui(options);
     // A few frames so ImGui settles window sizes; fixed delta time keeps frames identical.
     for (int frame = 0; frame < 4; ++frame) {

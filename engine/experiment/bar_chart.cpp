@@ -36,6 +36,27 @@ std::string Label(double value, bool percent) {
   return buffer;
 }
 
+// Title, horizontal grid lines every fifth of [0, y_max] with their labels, the y axis and its
+// label (rotated: drawn horizontally into a strip, then turned) around the plot area `plot`.
+void DrawFrame(cv::Mat& image, const std::string& title, const std::string& y_label, double y_max,
+               bool percent, const cv::Rect& plot) {
+  const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
+  Text(image, title, {image.cols / 2, 30}, 0.7, black, true, 2);
+  for (int i = 0; i <= 5; ++i) {
+    const int y = plot.y + plot.height - static_cast<int>(std::lround(plot.height * i / 5.0));
+    cv::line(image, {plot.x, y}, {plot.x + plot.width, y}, i == 0 ? black : grey, 1);
+    Text(image, Label(y_max * i / 5.0, percent), {plot.x - 58, y + 5}, 0.45, black);
+  }
+  cv::line(image, {plot.x, plot.y}, {plot.x, plot.y + plot.height}, black, 1);
+  if (!y_label.empty()) {
+    cv::Mat strip(24, plot.height, CV_8UC3, cv::Scalar(255, 255, 255));
+    Text(strip, y_label, {plot.height / 2, 17}, 0.5, black, true);
+    cv::Mat rotated;
+    cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+    rotated.copyTo(image(cv::Rect(2, plot.y, rotated.cols, rotated.rows)));
+  }
+}
+
 }  // namespace
 
 cv::Mat DrawBarChart(const BarChart& chart) {
@@ -57,24 +78,9 @@ cv::Mat DrawBarChart(const BarChart& chart) {
   const int left = 95, right = 20, top = 50, bottom = 90;  // left: y label + tick labels
   const int width = chart.size.width - left - right;
   const int height = chart.size.height - top - bottom;
-  const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
-  Text(image, chart.title, {chart.size.width / 2, 30}, 0.7, black, true, 2);
-  // Axis, grid lines every fifth of the range.
-  for (int i = 0; i <= 5; ++i) {
-    const double v = chart.y_max * i / 5.0;
-    const int y = top + height - static_cast<int>(std::lround(height * i / 5.0));
-    cv::line(image, {left, y}, {left + width, y}, i == 0 ? black : grey, 1);
-    Text(image, Label(v, chart.percent), {left - 58, y + 5}, 0.45, black);
-  }
-  cv::line(image, {left, top}, {left, top + height}, black, 1);
-  // The y label, rotated: draw horizontally into a strip and rotate it.
-  if (!chart.y_label.empty()) {
-    cv::Mat strip(24, height, CV_8UC3, cv::Scalar(255, 255, 255));
-    Text(strip, chart.y_label, {height / 2, 17}, 0.5, black, true);
-    cv::Mat rotated;
-    cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-    rotated.copyTo(image(cv::Rect(2, top, rotated.cols, rotated.rows)));
-  }
+  const cv::Scalar black(0, 0, 0);
+  DrawFrame(image, chart.title, chart.y_label, chart.y_max, chart.percent,
+            cv::Rect(left, top, width, height));
   const int groups = static_cast<int>(chart.groups.size());
   const int series = static_cast<int>(chart.series.size());
   const double group_width = static_cast<double>(width) / groups;
@@ -143,7 +149,7 @@ cv::Mat DrawLineChart(const LineChart& chart) {
   const int left = 95, right = 30, top = 50, bottom = 100;
   const int width = chart.size.width - left - right;
   const int height = chart.size.height - top - bottom;
-  const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
+  const cv::Scalar black(0, 0, 0);
   const double x0 = chart.x.front(), x1 = chart.x.back();
   auto px = [&](double x) {
     return left + static_cast<int>(std::lround(width * (x - x0) / (x1 - x0)));
@@ -152,26 +158,14 @@ cv::Mat DrawLineChart(const LineChart& chart) {
     return top + height -
            static_cast<int>(std::lround(height * std::clamp(y, 0.0, chart.y_max) / chart.y_max));
   };
-  Text(image, chart.title, {chart.size.width / 2, 30}, 0.7, black, true, 2);
-  for (int i = 0; i <= 5; ++i) {
-    const int y = py(chart.y_max * i / 5.0);
-    cv::line(image, {left, y}, {left + width, y}, i == 0 ? black : grey, 1);
-    Text(image, Label(chart.y_max * i / 5.0, chart.percent), {left - 58, y + 5}, 0.45, black);
-  }
+  DrawFrame(image, chart.title, chart.y_label, chart.y_max, chart.percent,
+            cv::Rect(left, top, width, height));
   for (int i = 0; i <= 5; ++i) {
     const double x = x0 + (x1 - x0) * i / 5.0;
     cv::line(image, {px(x), top + height}, {px(x), top + height + 5}, black, 1);
     Text(image, Label(x, false), {px(x), top + height + 22}, 0.45, black, true);
   }
   Text(image, chart.x_label, {left + width / 2, top + height + 45}, 0.5, black, true);
-  cv::line(image, {left, top}, {left, top + height}, black, 1);
-  if (!chart.y_label.empty()) {
-    cv::Mat strip(24, height, CV_8UC3, cv::Scalar(255, 255, 255));
-    Text(strip, chart.y_label, {height / 2, 17}, 0.5, black, true);
-    cv::Mat rotated;
-    cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-    rotated.copyTo(image(cv::Rect(2, top, rotated.cols, rotated.rows)));
-  }
   if (std::isfinite(chart.marker_x)) {
     const int x = px(chart.marker_x);
     for (int y = top; y < top + height; y += 10) cv::line(image, {x, y}, {x, y + 5}, black, 1);

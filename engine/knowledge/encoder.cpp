@@ -294,11 +294,19 @@ void ImageEncoder::ImportStateDict(const StateDict& state, std::string_view sour
   }
 }
 
-cv::Mat ImageEncoder::CropForInput(const cv::Mat& rgb) const {
+namespace {
+
+void CheckEncoderImage(const cv::Mat& rgb) {
   if (rgb.empty() || rgb.type() != CV_8UC3 || rgb.rows < 16 || rgb.cols < 16) {
     Fail(ErrorKind::kInvalid, "ImageEncoder::Encode",
          "expected a CV_8UC3 RGB image of at least 16x16");
   }
+}
+
+}  // namespace
+
+cv::Mat ImageEncoder::CropForInput(const cv::Mat& rgb) const {
+  CheckEncoderImage(rgb);
   const EncoderConfig& c = impl_->info.config;
   const int side =
       std::max(1, static_cast<int>(std::lround(c.crop_fraction * std::min(rgb.rows, rgb.cols))));
@@ -310,9 +318,9 @@ cv::Mat ImageEncoder::CropForInput(const cv::Mat& rgb) const {
 }
 
 std::vector<cv::Mat> ImageEncoder::InputsFor(const cv::Mat& rgb, const cv::Mat& mask) const {
-  const cv::Mat central = CropForInput(rgb);  // validates rgb
   const EncoderConfig& c = impl_->info.config;
-  if (c.input != EncoderInput::kObject || mask.empty()) return {central};
+  if (c.input != EncoderInput::kObject || mask.empty()) return {CropForInput(rgb)};
+  CheckEncoderImage(rgb);
   if (mask.type() != CV_8UC1 || mask.size() != rgb.size()) {
     Fail(ErrorKind::kInvalid, "ImageEncoder::Encode",
          "expected the object mask as CV_8UC1 of the image's size");
@@ -322,12 +330,16 @@ std::vector<cv::Mat> ImageEncoder::InputsFor(const cv::Mat& rgb, const cv::Mat& 
   const cv::Size region(static_cast<int>(std::lround(side * c.object_aspect)), side);
   const cv::Size input(c.object_input_width(), c.input_size);
   cv::Mat crop = ObjectCentredCrop(rgb, mask, region, input, false);
-  if (crop.empty()) return {central};  // too few object pixels to place a crop
+  if (crop.empty()) return {CropForInput(rgb)};  // too few object pixels to place a crop
   return {crop, ObjectCentredCrop(rgb, mask, region, input, true)};
 }
 
 std::vector<float> ImageEncoder::Encode(const cv::Mat& rgb, const cv::Mat& mask) {
-  const torch::Tensor f = knowledge_torch::EmbedView(impl_->net, InputsFor(rgb, mask));
+  return EncodeInputs(InputsFor(rgb, mask));
+}
+
+std::vector<float> ImageEncoder::EncodeInputs(const std::vector<cv::Mat>& inputs) {
+  const torch::Tensor f = knowledge_torch::EmbedView(impl_->net, inputs);
   return std::vector<float>(f.data_ptr<float>(), f.data_ptr<float>() + f.numel());
 }
 

@@ -73,6 +73,8 @@ class ImageEncoder {
   // f_I for one RGB image (CV_8UC3, RGB order, any size >= 16x16) and the object's mask (CV_8UC1
   // of the image's size, or empty). Eval mode (BN running stats).
   std::vector<float> Encode(const cv::Mat& rgb, const cv::Mat& mask = {});
+  // f_I from the inputs InputsFor made (for callers that also keep the crop).
+  std::vector<float> EncodeInputs(const std::vector<cv::Mat>& inputs);
   // The network's inputs for one view (CV_8UC3): the object-centred crop and
   // its half turn when the config asks for them and the mask has an object, else the central crop.
   std::vector<cv::Mat> InputsFor(const cv::Mat& rgb, const cv::Mat& mask = {}) const;

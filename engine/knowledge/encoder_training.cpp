@@ -111,10 +111,7 @@ std::vector<double> TrainEncoderContrastive(
 std::vector<std::vector<float>> EncodeViews(ImageEncoder& encoder,
                                             const std::vector<std::vector<cv::Mat>>& views) {
   std::vector<std::vector<float>> out;
-  for (const auto& inputs : views) {
-    const torch::Tensor f = knowledge_torch::EmbedView(encoder.impl().net, inputs);
-    out.emplace_back(f.data_ptr<float>(), f.data_ptr<float>() + f.numel());
-  }
+  for (const auto& inputs : views) out.push_back(encoder.EncodeInputs(inputs));
   return out;
 }
 

@@ -34,7 +34,8 @@ RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, const cv::Ma
                                           std::vector<float>& embedding) {
   RetrievalResult result;
   const auto t0 = std::chrono::steady_clock::now();
-  embedding = encoder_.Encode(first_rgb, first_mask);
+  const std::vector<cv::Mat> inputs = encoder_.InputsFor(first_rgb, first_mask);
+  embedding = encoder_.EncodeInputs(inputs);
   result.encode_ms = MsSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
   result.queried = true;
@@ -55,7 +56,7 @@ RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, const cv::Ma
   result.retrieve_ms = MsSince(t1);
   {
     // What the encoder saw, small: the pool entry's and the panel's picture.
-    const cv::Mat input = encoder_.InputsFor(first_rgb, first_mask).front();
+    const cv::Mat& input = inputs.front();
     const int width = std::max(1, kThumbnailHeight * input.cols / std::max(1, input.rows));
     cv::resize(input, result.thumbnail, cv::Size(width, kThumbnailHeight), 0, 0, cv::INTER_AREA);
   }

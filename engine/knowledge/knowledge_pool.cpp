@@ -59,10 +59,13 @@ class Reader {
     pos_ += n;
     return s;
   }
+  void Bytes(void* out, size_t n, const std::string& what) {
+    Need(n, what);
+    std::memcpy(out, bytes_.data() + pos_, n);
+    pos_ += n;
+  }
   void Floats(float* out, size_t n, const std::string& what) {
-    Need(n * sizeof(float), what);
-    std::memcpy(out, bytes_.data() + pos_, n * sizeof(float));
-    pos_ += n * sizeof(float);
+    Bytes(out, n * sizeof(float), what);
   }
   size_t pos() const { return pos_; }
   [[noreturn]] void Corrupt(const std::string& what) const {
@@ -385,10 +388,8 @@ KnowledgePool KnowledgePool::Deserialize(std::string_view bytes, std::string_vie
                  " is not within " + std::to_string(kMaxThumbnailSide) + " px (corrupt file)");
       }
       if (width > 0) {
-        const size_t n = static_cast<size_t>(width) * height * 3;
-        r.Need(n, e + " thumbnail");
         entry.thumbnail = cv::Mat(height, width, CV_8UC3);
-        for (size_t i = 0; i < n; ++i) entry.thumbnail.data[i] = r.Get<uint8_t>(e + " thumbnail");
+        r.Bytes(entry.thumbnail.data, static_cast<size_t>(width) * height * 3, e + " thumbnail");
       }
     }
     try {

@@ -4,6 +4,7 @@
 #include "engine/explore/viewpoints.hpp"
 #include "engine/loop/episode.hpp"
 #include "engine/perception/instance_segmenter.hpp"
+#include "sim/scenario/continual_runner.hpp"
 
 namespace eta::sim {
 
@@ -28,6 +29,18 @@ FirstView RenderFirstView(const ObjectCatalogue& catalogue, MeshLibrary& meshes,
   view.mask =
       InstanceMaskSegmenter(static_cast<int32_t>(scenario.object_id())).Segment(first->frame);
   return view;
+}
+
+std::vector<FirstView> RenderRevisitFirstViews(const ObjectCatalogue& catalogue,
+                                               MeshLibrary& meshes,
+                                               const std::vector<std::string>& objects,
+                                               uint64_t run_seed) {
+  std::vector<FirstView> views;
+  for (size_t i = 0; i < 2 * objects.size(); ++i) {
+    views.push_back(RenderFirstView(catalogue, meshes, objects[i % objects.size()], Domain::kTarget,
+                                    ObjectSeed(run_seed, static_cast<int>(i))));
+  }
+  return views;
 }
 
 }  // namespace eta::sim

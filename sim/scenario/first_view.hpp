@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "sim/scenario/scenario.hpp"
 
@@ -21,5 +22,12 @@ struct FirstView {
 // Needs a current GL context. Error(kRuntime) naming the object when no viewpoint is reachable.
 FirstView RenderFirstView(const ObjectCatalogue& catalogue, MeshLibrary& meshes,
                           const std::string& object, Domain domain, uint64_t seed);
+
+// A revisit sequence's first views: `objects` twice over in the target environment, visit i
+// placed as a run with `run_seed` places its object i (ObjectSeed(run_seed, i)).
+std::vector<FirstView> RenderRevisitFirstViews(const ObjectCatalogue& catalogue,
+                                               MeshLibrary& meshes,
+                                               const std::vector<std::string>& objects,
+                                               uint64_t run_seed);
 
 }  // namespace eta::sim

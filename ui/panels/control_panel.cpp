@@ -240,7 +240,10 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
       if (rgb.empty()) {
         ImGui::Dummy(ImVec2(2 * side, side));
       } else {
-        thumbnails_[slot].Upload(rgb);
+        if (uploaded_[slot].data != rgb.data) {
+          thumbnails_[slot].Upload(rgb);
+          uploaded_[slot] = rgb;
+        }
         OpaqueImage(
             thumbnails_[slot].id(),
             ImVec2(side * static_cast<float>(rgb.cols) / static_cast<float>(rgb.rows), side));

@@ -27,6 +27,9 @@ class ControlPanel {
   LoopSettings settings_;
   // The retrieval's pictures: this object's t1 as the encoder saw it, then the top 3 entries'.
   std::array<GlTexture, 4> thumbnails_;
+  // The picture each texture holds: re-uploaded only when the snapshot's changes. Holding the Mat
+  // keeps its buffer alive, so a new picture can never reuse the old address.
+  std::array<cv::Mat, 4> uploaded_;
 };
 
 }  // namespace eta::ui
