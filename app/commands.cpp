@@ -145,6 +145,12 @@ const std::vector<Command>& AllCommands() {
        "the novelty threshold's calibration: recognised second visits and false matches of first "
        "visits against the threshold, on the revisit sequences' first views",
        RunBenchRecognition},
+      {"bench views",
+       "[--objects validation|test] [--seed 0-2] [--weights W] [--out PROFILE.json | --from "
+       "PROFILE.json] [--json] plus the loop flags of eta run",
+       "the view profile of the revisit sequences: which viewpoints decide on every placement "
+       "(GNet frozen), and from it each start strategy's first- and second-visit EE",
+       RunBenchViews},
       {"train encoder",
        "--out FILE [--placements 12] [--steps 600] [--objects-per-batch 16] [--views-per-object 4] "
        "[--lr 1e-3] [--temperature 0.1] [--width 16] [--input 112] [--crop 0.6] [--aspect 1] "

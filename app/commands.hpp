@@ -40,6 +40,7 @@ int RunSweep(Args& args);
 int RunRun(Args& args);
 int RunBenchAdapt(Args& args);
 int RunBenchRecognition(Args& args);
+int RunBenchViews(Args& args);
 int RunTrainEncoder(Args& args);
 
 }  // namespace eta::app

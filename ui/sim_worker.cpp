@@ -458,7 +458,7 @@ void SimWorker::LoadKnowledge(WorkbenchSnapshot& state) {
   try {
     const LoopSettings& loop = options_.loop_settings;
     knowledge_ = std::make_unique<KnowledgeModule>(
-        ImageEncoder::Load(options_.encoder), loop.viewpoints.observation_groups,
+        ImageEncoder::Load(options_.encoder), loop.viewpoints,
         kDefaultNoveltyThreshold, OpNetSettings{}, state.scenario.seed);
     state.knowledge_available = true;
   } catch (const std::exception& e) {

@@ -108,6 +108,23 @@ std::vector<Viewpoint> MakeViewpoints(const ViewpointSettings& s,
   return views;
 }
 
+int ObjectTurnSectors(double t1_axis_degrees, const ViewpointSettings& s) {
+  const double span = s.azimuth_max_deg - s.azimuth_min_deg;
+  if (!std::isfinite(t1_axis_degrees) || std::abs(span - 180.0) > 1e-9) return 0;
+  const double turn = std::remainder(-t1_axis_degrees, 180.0);  // [-90, 90]
+  return static_cast<int>(std::lround(turn / (180.0 / s.observation_groups)));
+}
+
+int ToObjectFrameGroup(int world_group, double t1_axis_degrees, const ViewpointSettings& s) {
+  const int g = s.observation_groups;
+  return ((world_group - ObjectTurnSectors(t1_axis_degrees, s)) % g + g) % g;
+}
+
+int ToWorldGroup(int object_group, double t1_axis_degrees, const ViewpointSettings& s) {
+  const int g = s.observation_groups;
+  return ((object_group + ObjectTurnSectors(t1_axis_degrees, s)) % g + g) % g;
+}
+
 ViewpointReachReport CheckViewpointReachability(const std::vector<Viewpoint>& viewpoints,
                                                 const ArmKinematics& arm,
                                                 const Eigen::Isometry3d& flange_to_camera,

@@ -62,6 +62,19 @@ std::vector<Viewpoint> MakeViewpoints(const ViewpointSettings& settings,
 
 // Whether the arm can place its wrist camera at each viewpoint: the flange pose
 // camera_in_world * flange_to_camera^-1 must have an IK solution within the joint limits.
+// Groups in the object's frame (docs/method.md §4): the groups are world azimuth sectors, and an
+// object placed anew at another yaw offers its sides to other sectors. The t1 mask's principal
+// axis (MaskGeometry; OpenCV image coordinates, degrees) measures the yaw: t1 looks down, so an
+// object turned by +d about +z turns its image axis by -d, known up to a half turn. When the
+// azimuth range spans 180 deg, a half turn is the whole cycle of G groups, and a turn of d moves
+// the groups by round(d / (180 / G)) sectors. These give 0 (the world frame) for an unknown
+// (non-finite) axis or any other span.
+int ObjectTurnSectors(double t1_axis_degrees, const ViewpointSettings& settings);
+// The world group `world_group` of an object whose t1 axis is at `t1_axis_degrees`, expressed as
+// the group it would be for the object turned to axis 0; ToWorldGroup is its inverse.
+int ToObjectFrameGroup(int world_group, double t1_axis_degrees, const ViewpointSettings& settings);
+int ToWorldGroup(int object_group, double t1_axis_degrees, const ViewpointSettings& settings);
+
 struct ViewpointReach {
   int index = 0;
   bool reachable = false;

@@ -5,5 +5,5 @@ eta_library(eta_knowledge
             SOURCES encoder.cpp encoder_training.cpp knowledge_module.cpp knowledge_pool.cpp object_crop.cpp
                     recognition.cpp
                     opnet.cpp
-            DEPS eta_core eta_gnet eta_opencv Eigen3::Eigen
+            DEPS eta_core eta_gnet eta_explore eta_opencv Eigen3::Eigen
             PRIVATE_DEPS eta_torch nlohmann_json::nlohmann_json)

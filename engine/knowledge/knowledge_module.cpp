@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "engine/core/error.hpp"
+#include "engine/knowledge/object_crop.hpp"
 
 namespace eta {
 namespace {
@@ -23,12 +24,15 @@ OpNetSettings WithShape(OpNetSettings settings, int groups, uint64_t seed) {
 
 }  // namespace
 
-KnowledgeModule::KnowledgeModule(ImageEncoder encoder, int observation_groups,
+KnowledgeModule::KnowledgeModule(ImageEncoder encoder, const ViewpointSettings& viewpoints,
                                  double novelty_threshold, OpNetSettings opnet, uint64_t seed)
     : encoder_(std::move(encoder)),
+      viewpoints_(viewpoints),
       pool_(encoder_.embedding_dim(), novelty_threshold),
       opnet_(std::make_unique<OpNet>(encoder_.embedding_dim(),
-                                     WithShape(opnet, observation_groups, seed))) {}
+                                     WithShape(opnet, viewpoints.observation_groups, seed))) {
+  viewpoints_.Validate();
+}
 
 RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, const cv::Mat& first_mask,
                                           std::vector<float>& embedding) {
@@ -39,6 +43,8 @@ RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, const cv::Ma
   result.encode_ms = MsSince(t0);
   const auto t1 = std::chrono::steady_clock::now();
   result.queried = true;
+  const ObjectCropGeometry geometry = MaskGeometry(first_mask);
+  if (geometry.pixels >= kMinObjectPixels) result.t1_axis_degrees = geometry.axis_degrees;
   const Retrieval hit = pool_.Query(embedding);
   result.entry = hit.index;
   result.matched = hit.matched;
@@ -50,7 +56,8 @@ RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, const cv::Ma
   if (hit.matched) {
     const OpNetPrediction prediction =
         opnet_->Predict(pool_.entry(static_cast<size_t>(hit.index)).embedding);
-    result.predicted_group = prediction.group;
+    result.object_frame_group = prediction.group;
+    result.predicted_group = ToWorldGroup(prediction.group, result.t1_axis_degrees, viewpoints_);
     result.probabilities = prediction.probabilities;
   }
   result.retrieve_ms = MsSince(t1);
@@ -113,7 +120,7 @@ double KnowledgeModule::TrainOpNet() {
     // An undecided entry's best group never reached epsilon: no evidence of where to start.
     if (!pool_.decided(k)) continue;
     x.emplace_back(pool_.embedding(k), pool_.embedding(k) + pool_.dim());
-    y.push_back(pool_.best_group(k));
+    y.push_back(ToObjectFrameGroup(pool_.best_group(k), pool_.t1_axis_degrees(k), viewpoints_));
   }
   if (x.empty()) return 0.0;
   return opnet_->Train(x, y);

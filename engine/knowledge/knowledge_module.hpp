@@ -5,11 +5,13 @@
 // The continual runner (headless tables, `eta run`) and the GUI worker both drive this class, so
 // retrieval behaves the same everywhere. Torch-free header.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
+#include "engine/explore/viewpoints.hpp"
 #include "engine/knowledge/encoder.hpp"
 #include "engine/knowledge/knowledge_pool.hpp"
 #include "engine/knowledge/opnet.hpp"
@@ -37,6 +39,10 @@ struct RetrievalResult {
   std::string entry_object, entry_category;
   double similarity = 0.0;
   int predicted_group = 0;              // the start group handed to the loop (0 = new object)
+  int object_frame_group = 0;           // OPNet's argmax, in the object's frame (when matched)
+  // I_t1's mask axis (MaskGeometry), which turns OPNet's group into this placement's world group
+  // (docs/method.md §4); NaN without a usable mask (the groups then stay in the world frame).
+  double t1_axis_degrees = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> probabilities;    // OPNet's softmax when matched
   std::vector<RetrievalCandidate> top;  // the 3 most similar entries, best first
   cv::Mat thumbnail;                    // the encoder's input, kThumbnailHeight tall (CV_8UC3 RGB)
@@ -45,11 +51,13 @@ struct RetrievalResult {
 
 class KnowledgeModule {
  public:
-  KnowledgeModule(ImageEncoder encoder, int observation_groups, double novelty_threshold,
-                  OpNetSettings opnet, uint64_t seed);
+  // `viewpoints` gives the observation groups and how an object's turn moves them (§4).
+  KnowledgeModule(ImageEncoder encoder, const ViewpointSettings& viewpoints,
+                  double novelty_threshold, OpNetSettings opnet, uint64_t seed);
 
   // f_I = encoder(first_rgb, first_mask) into `embedding`, then the top-1 entry and OPNet's start
-  // group. `first_mask` is the segmenter's object mask of I_t1 (may be empty: central crop).
+  // group, turned from the object's frame into this placement's by the mask's axis.
+  // `first_mask` is the segmenter's object mask of I_t1 (may be empty: central crop, no turn).
   RetrievalResult Retrieve(const cv::Mat& first_rgb, const cv::Mat& first_mask,
                            std::vector<float>& embedding);
   // Appends the entry and trains OPNet on the pool's decided entries; returns L_know after the
@@ -66,10 +74,12 @@ class KnowledgeModule {
   ImageEncoder& encoder() { return encoder_; }
 
  private:
-  // OPNet on the whole pool; L_know after the update (0 for an empty pool).
+  // OPNet on the decided entries' best groups in the object's frame; L_know after the update
+  // (0 while none is decided).
   double TrainOpNet();
 
   ImageEncoder encoder_;
+  ViewpointSettings viewpoints_;
   KnowledgePool pool_;
   std::unique_ptr<OpNet> opnet_;
 };

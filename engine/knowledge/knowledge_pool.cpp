@@ -138,6 +138,7 @@ void KnowledgePool::Reserve(size_t count) {
   gnets_.reserve(count);
   decided_.reserve(count);
   thumbnails_.reserve(count);
+  axes_.reserve(count);
 }
 
 void KnowledgePool::Add(KnowledgeEntry entry) {
@@ -161,6 +162,8 @@ void KnowledgePool::Add(KnowledgeEntry entry) {
     Fail(ErrorKind::kInvalid, where,
          "thumbnail must be CV_8UC3 with sides <= " + std::to_string(kMaxThumbnailSide));
   }
+  if (std::isinf(entry.t1_axis_degrees))
+    Fail(ErrorKind::kInvalid, where, "t1 axis angle is infinite (NaN means unknown)");
   matrix_.insert(matrix_.end(), entry.embedding.begin(), entry.embedding.end());
   norms_.push_back(std::sqrt(sq));
   inv_norms_.push_back(static_cast<float>(1.0 / std::sqrt(sq)));
@@ -171,6 +174,7 @@ void KnowledgePool::Add(KnowledgeEntry entry) {
   gnets_.push_back(std::move(entry.gnet));
   decided_.push_back(entry.decided ? 1 : 0);
   thumbnails_.push_back(entry.thumbnail.clone());  // owned: the caller may reuse its buffer
+  axes_.push_back(entry.t1_axis_degrees);
 }
 
 size_t KnowledgePool::entries_with_gnet() const {
@@ -214,6 +218,7 @@ KnowledgeEntry KnowledgePool::entry(size_t index) const {
   e.gnet = gnets_[index];
   e.decided = decided_[index] != 0;
   e.thumbnail = thumbnails_[index];
+  e.t1_axis_degrees = axes_[index];
   return e;
 }
 
@@ -326,6 +331,7 @@ std::string KnowledgePool::Serialize() const {
     Put<uint16_t>(out, static_cast<uint16_t>(thumb.cols));
     Put<uint16_t>(out, static_cast<uint16_t>(thumb.rows));
     if (!thumb.empty()) out.append(reinterpret_cast<const char*>(thumb.data), thumb.total() * 3);
+    Put<double>(out, axes_[k]);
   }
   Put<uint64_t>(out, Fnv1a(out));
   return out;
@@ -392,6 +398,7 @@ KnowledgePool KnowledgePool::Deserialize(std::string_view bytes, std::string_vie
         r.Bytes(entry.thumbnail.data, static_cast<size_t>(width) * height * 3, e + " thumbnail");
       }
     }
+    if (version >= 4) entry.t1_axis_degrees = r.Get<double>(e + " t1_axis_degrees");
     try {
       pool.Add(std::move(entry));
     } catch (const Error& error) {
@@ -415,6 +422,10 @@ KnowledgePool KnowledgePool::Deserialize(std::string_view bytes, std::string_vie
     pool.load_note_ = where + ": knowledge pool version " + std::to_string(version) +
                       " stores no thumbnails; its " + std::to_string(count) +
                       " entries count as decided";
+  } else if (version < 4 && count > 0) {
+    pool.load_note_ = where + ": knowledge pool version " + std::to_string(version) +
+                      " stores no t1 axis; its " + std::to_string(count) +
+                      " entries' start groups stay in the world frame";
   }
   return pool;
 }

@@ -22,12 +22,15 @@
 //   "ETAKPOOL" | u32 version (2) | u32 dim | u64 count | f64 novelty_threshold
 //   count x { i32 best_group | str object | str category | str provenance | dim x f32 |
 //             u32 tensors (0 = no GNet) | tensors x { str name | u32 rank | rank x i64 |
-//             numel x f32 } | u8 decided | u16 width | u16 height | width x height x 3 u8 RGB }
+//             numel x f32 } | u8 decided | u16 width | u16 height | width x height x 3 u8 RGB |
+//             f64 t1_axis_degrees (NaN: unknown) }
 //   u64 FNV-1a 64 of every preceding byte        (str = u32 length + UTF-8 bytes, <= 4096)
-// Older versions still load: version 2 (no decided flag or thumbnail: decided, no picture) and
-// version 1 (no GNet either); load_note() says what is missing.
+// Older versions still load: version 3 (no t1 axis: start groups stay in the world frame),
+// version 2 (no decided flag or thumbnail either: decided, no picture) and version 1 (no GNet
+// either); load_note() says what is missing.
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -39,7 +42,7 @@
 
 namespace eta {
 
-inline constexpr int kKnowledgePoolVersion = 3;
+inline constexpr int kKnowledgePoolVersion = 4;
 inline constexpr int kMaxThumbnailSide = 256;
 // docs/method.md §3, "Novelty threshold": on the validation objects (cross-fitted) the paper's 0.95
 // recognises 92.6 % of the revisits with 3.7 % false matches, so it stays.
@@ -56,6 +59,9 @@ struct KnowledgeEntry {
   std::shared_ptr<const StateDict> gnet;
   bool decided = true;  // a view reached epsilon (OPNet learns from decided entries only)
   cv::Mat thumbnail;    // CV_8UC3 RGB, sides <= kMaxThumbnailSide, or empty
+  // The t1 mask's principal axis (MaskGeometry), which turns the best group into the object's
+  // frame (docs/method.md §4); NaN: unknown (no mask, or an older pool).
+  double t1_axis_degrees = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Retrieval {
@@ -93,6 +99,7 @@ class KnowledgePool {
   const std::shared_ptr<const StateDict>& gnet(size_t index) const { return gnets_[index]; }
   bool decided(size_t index) const { return decided_[index] != 0; }
   const cv::Mat& thumbnail(size_t index) const { return thumbnails_[index]; }
+  double t1_axis_degrees(size_t index) const { return axes_[index]; }
   size_t entries_with_gnet() const;
   // Error(kInvalid) naming the first entry whose stored GNet does not have exactly the parameters
   // (names and shapes) of `network` (another architecture or input channels); `what` names it.
@@ -118,6 +125,7 @@ class KnowledgePool {
   std::vector<std::shared_ptr<const StateDict>> gnets_;
   std::vector<uint8_t> decided_;
   std::vector<cv::Mat> thumbnails_;
+  std::vector<double> axes_;
   std::string load_note_;
 };
 

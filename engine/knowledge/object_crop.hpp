@@ -20,6 +20,9 @@ namespace eta {
 // The grey that normalises to zero: ImageNet's mean, RGB, 0-255.
 cv::Scalar NormalisationMeanRgb();
 
+// Fewer object pixels than this: no usable mask (the central crop, no axis).
+inline constexpr int kMinObjectPixels = 30;
+
 struct ObjectCropGeometry {
   cv::Point2d centroid;     // mask centroid, image pixels
   double axis_degrees = 0;  // principal axis angle (OpenCV image coordinates)
@@ -34,7 +37,8 @@ ObjectCropGeometry MaskGeometry(const cv::Mat& mask);
 // (training augmentation). Returns an empty Mat when the mask holds fewer than `min_pixels`
 // object pixels.
 cv::Mat ObjectCentredCrop(const cv::Mat& rgb, const cv::Mat& mask, cv::Size region, cv::Size output,
-                          bool half_turn, double extra_degrees = 0.0, int min_pixels = 30);
+                          bool half_turn, double extra_degrees = 0.0,
+                          int min_pixels = kMinObjectPixels);
 
 // Equal-sized RGB crops as a grid `columns` wide, written as a PNG (what the encoder sees, for
 // looking at it); Error(kIo) naming the file.

@@ -137,6 +137,7 @@ EpisodeResult Episode::Finish(const std::vector<TrainingSample>& replay) {
     entry.best_group = std::max(0, summary.best_group);  // -1: no view had a candidate
     entry.decided = summary.decided_grasp;
     entry.thumbnail = result_.retrieval.thumbnail;
+    entry.t1_axis_degrees = result_.retrieval.t1_axis_degrees;
     entry.object = object_.name;
     entry.category = object_.category;
     entry.provenance = object_.provenance;

@@ -26,6 +26,7 @@ nlohmann::json ToJson(const LoopSettings& s) {
           {"candidate_spacing_px", s.candidate_spacing_px},
           {"candidate_threshold", s.candidate_threshold},
           {"execute_grasp", s.execute_grasp},
+          {"stop_at_decision", s.stop_at_decision},
           {"seed", s.seed}};
 }
 
@@ -56,6 +57,8 @@ LoopSettings LoopSettingsFromJson(const nlohmann::json& j) {
     if (j.contains("candidate_threshold"))
       s.candidate_threshold = j.at("candidate_threshold").get<double>();
     if (j.contains("execute_grasp")) s.execute_grasp = j.at("execute_grasp").get<bool>();
+    if (j.contains("stop_at_decision"))
+      s.stop_at_decision = j.at("stop_at_decision").get<bool>();
     if (j.contains("seed")) s.seed = j.at("seed").get<uint64_t>();
   } catch (const nlohmann::json::exception& e) {
     Fail(ErrorKind::kParse, "loop settings", e.what());
@@ -193,7 +196,9 @@ StepRecord ExplorationLoop::ViewStep() {
     record.reachable = false;
     record.message = "t" + std::to_string(record.viewpoint + 1) + " skipped: " + moved.message;
   } else {
-    ++summary_.views_visited;
+    // After a decision (stop_at_decision off) the views are recorded, the summary is kept.
+    const bool summarise = !summary_.decided_grasp;
+    if (summarise) ++summary_.views_visited;
     record.frame = robot_.camera().Capture();
     auto t2 = Clock::now();
     record.timings.capture_ms = Ms(t1, t2);
@@ -207,7 +212,8 @@ StepRecord ExplorationLoop::ViewStep() {
     record.timings.segment_ms = Ms(t3, t4);
     record.decision = assessor_->Assess(record.frame, candidates, record.mask);
     record.timings.assess_ms = Ms(t4, Clock::now());
-    if (const CandidateRecord* best = record.decision.best_candidate()) {
+    const CandidateRecord* best = record.decision.best_candidate();
+    if (best != nullptr && summarise) {
       double& group_best = group_best_[static_cast<size_t>(view.group)];
       if (best->score.score > group_best) group_best = best->score.score;
       if (group_best > summary_.best_group_score || summary_.best_group < 0) {
@@ -220,7 +226,7 @@ StepRecord ExplorationLoop::ViewStep() {
                   view.group + 1, record.decision.candidates.size(),
                   record.decision.reason.c_str());
     record.message = text;
-    if (record.decision.action == ViewAction::kGrasp) {
+    if (record.decision.action == ViewAction::kGrasp && summarise) {
       const CandidateRecord& best = *record.decision.best_candidate();
       summary_.decided_grasp = true;
       summary_.grasp_view = record.viewpoint;
@@ -228,19 +234,22 @@ StepRecord ExplorationLoop::ViewStep() {
       summary_.grasp_step = record.visit;
       summary_.grasp_score = best.score.score;
       summary_.accepted = best.grasp;
-      if (settings_.execute_grasp && best.camera_grasp) {
+      if (!settings_.stop_at_decision) {
+        // Visit on (the view profile); nothing is executed.
+      } else if (settings_.execute_grasp && best.camera_grasp) {
         pending_ = best;
         pending_camera_ = record.frame.pose;
         phase_ = Phase::kGraspPending;
+        return record;
       } else {
         phase_ = Phase::kDone;
+        return record;
       }
-      return record;
     }
   }
   if (next_visit_ >= static_cast<int>(order_.size())) {
     phase_ = Phase::kDone;
-    summary_.outcome_message = "no view reached epsilon";
+    if (!summary_.decided_grasp) summary_.outcome_message = "no view reached epsilon";
   }
   return record;
 }

@@ -33,6 +33,9 @@ struct LoopSettings {
   int candidate_spacing_px = 2;
   double candidate_threshold = 0.2;
   bool execute_grasp = true;  // false: stop at the decision (no physics / no real motion)
+  // false: visit every viewpoint even after one decided (`eta bench views`, the view profile);
+  // the summary keeps the first decision, SG and the best group as they were then.
+  bool stop_at_decision = true;
   uint64_t seed = 0;
 };
 

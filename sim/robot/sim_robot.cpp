@@ -27,6 +27,19 @@ uint64_t MixSeed(uint64_t seed, uint64_t sequence) {
   return z ^ (z >> 31);
 }
 
+// The noise of a picture is drawn from the scene's seed and the camera pose (0.1 mm and 1e-4
+// grid), not from how many pictures came before: whichever order a strategy or method visits the
+// viewpoints of a placement in, it sees the same picture at each of them (common random numbers,
+// so their comparisons are paired; docs/method.md §8).
+uint64_t PoseNoiseSeed(uint64_t seed, const CameraPose& pose) {
+  const Eigen::Matrix4d m = pose.camera_to_world.matrix();
+  uint64_t key = seed;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c)
+      key = MixSeed(key, static_cast<uint64_t>(std::llround(m(r, c) * 1e4)));
+  return key;
+}
+
 JointVector HomeJoints() {
   JointVector q;
   q << std::numbers::pi / 2, -std::numbers::pi / 2, std::numbers::pi / 2, -std::numbers::pi / 2,
@@ -54,9 +67,9 @@ Frame SimCamera::Capture() {
   RenderImages images = renderer_->Render(scene_.Drawables(), request);
   Frame frame;
   frame.rgb = std::move(images.rgb);
-  frame.depth = noise_.enabled ? ApplyDepthNoise(images.depth, noise_,
-                                                 MixSeed(seed_, static_cast<uint64_t>(sequence_)))
-                               : std::move(images.depth);
+  frame.depth = noise_.enabled
+                    ? ApplyDepthNoise(images.depth, noise_, PoseNoiseSeed(seed_, pose_))
+                    : std::move(images.depth);
   frame.instance_ids = std::move(images.instance_ids);
   frame.intrinsics = intrinsics_;
   frame.pose = pose_;

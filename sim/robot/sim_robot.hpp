@@ -45,7 +45,7 @@ struct SimRobotSettings {
   Intrinsics intrinsics = Intrinsics::D435();
   DepthNoiseSettings depth_noise;  // enabled in the target domain
   LightSettings light;
-  uint64_t seed = 0;  // depth noise stream
+  uint64_t seed = 0;  // depth noise: with the camera pose, the seed of a picture's noise
 };
 
 class SimCamera final : public Camera {

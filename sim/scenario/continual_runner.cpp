@@ -132,7 +132,7 @@ ContinualRunner::ContinualRunner(const ObjectCatalogue& catalogue, MeshLibrary& 
       Fail(ErrorKind::kInvalid, "continual runner",
            "knowledge is enabled but no encoder was given");
     knowledge_ = std::make_unique<KnowledgeModule>(
-        std::move(*encoder), settings_.loop.viewpoints.observation_groups,
+        std::move(*encoder), settings_.loop.viewpoints,
         settings_.novelty_threshold, settings_.opnet, settings_.seed);
   }
   if (settings_.adapt.enabled)

@@ -225,13 +225,18 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
       ImGui::TextDisabled("pool %zu: no first view", snapshot.pool_entries);
     } else if (r.entry < 0) {
       ImGui::TextDisabled("pool empty: new object, o1");
+    } else if (r.matched) {
+      ImGui::TextDisabled("pool %zu: %s %.3f -> start o%d (OPNet: o%d turned with the object)",
+                          snapshot.pool_entries, r.entry_object.c_str(), r.similarity,
+                          r.predicted_group + 1, r.object_frame_group + 1);
     } else {
-      ImGui::TextDisabled("pool %zu: %s %.3f -> %s o%d", snapshot.pool_entries,
-                          r.entry_object.c_str(), r.similarity, r.matched ? "start" : "new,",
-                          r.predicted_group + 1);
+      ImGui::TextDisabled("pool %zu: %s %.3f -> new, o1", snapshot.pool_entries,
+                          r.entry_object.c_str(), r.similarity);
     }
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("knowledge pool: the first view's top entry and OPNet's start group");
+      ImGui::SetTooltip(
+          "knowledge pool: the first view's top entry and the start group: OPNet's group in the "
+          "object's frame, turned by this placement's t1 mask axis (docs/method.md section 4)");
     // The three most similar entries against the novelty threshold, and whether this object
     // started from the top one's stored GNet (docs/method.md §3, §7), each beside its t1 as the
     // encoder saw it; the query's own picture first.

@@ -1,1 +1,2 @@
-eta_test(eta_explore_tests SOURCES viewpoints_test.cpp start_strategy_test.cpp DEPS eta_explore)
+eta_test(eta_explore_tests SOURCES viewpoints_test.cpp start_strategy_test.cpp view_profile_test.cpp
+         DEPS eta_explore)

@@ -177,3 +177,37 @@ TEST(Viewpoints, ReportsUnreachableViewpoints) {
 
 }  // namespace
 }  // namespace eta
+
+namespace eta {
+namespace {
+
+// docs/method.md §4, groups in the object's frame: t1's image axis turns by -d when the object
+// turns by +d, a half turn is the whole cycle of 4 groups of 45 deg, an unknown axis or another
+// azimuth span keeps the world frame.
+TEST(ObjectFrameGroups, AnObjectTurnedByASectorMovesItsGroupsByOne) {
+  const ViewpointSettings s;  // 4 groups over azimuth 90-270 deg
+  EXPECT_EQ(ObjectTurnSectors(0.0, s), 0);
+  EXPECT_EQ(ObjectTurnSectors(-45.0, s), 1);   // object turned by +45 deg
+  EXPECT_EQ(ObjectTurnSectors(40.0, s), -1);   // by -40 deg: the nearest whole sector
+  EXPECT_EQ(ObjectTurnSectors(-20.0, s), 0);   // less than half a sector
+  EXPECT_EQ(ObjectTurnSectors(-170.0, s), 0);  // the same axis as +10 deg
+  EXPECT_EQ(ObjectTurnSectors(std::nan(""), s), 0);
+  // A group seen at axis a is the same side of the object as the turned group at axis b.
+  const int object_group = ToObjectFrameGroup(1, 10.0, s);
+  EXPECT_EQ(object_group, 1);
+  EXPECT_EQ(ToWorldGroup(object_group, -35.0, s), 2);   // turned by +45: one sector on
+  EXPECT_EQ(ToWorldGroup(object_group, -125.0, s), 0);  // by +135 (= -45): wraps round
+  EXPECT_EQ(ToWorldGroup(3, -45.0, s), 0);
+  EXPECT_EQ(ToObjectFrameGroup(0, -45.0, s), 3);
+  for (int g = 0; g < 4; ++g)
+    for (double axis : {-80.0, -30.0, 0.0, 55.0, 89.0})
+      EXPECT_EQ(ToWorldGroup(ToObjectFrameGroup(g, axis, s), axis, s), g);
+  ViewpointSettings full = s;
+  full.azimuth_min_deg = 0.0;
+  full.azimuth_max_deg = 360.0;
+  EXPECT_EQ(ObjectTurnSectors(-45.0, full), 0);
+  EXPECT_EQ(ToWorldGroup(2, -45.0, full), 2);
+}
+
+}  // namespace
+}  // namespace eta

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 
@@ -155,7 +156,7 @@ namespace {
 TEST(KnowledgeModule, AdoptsAnEarlierPoolAndRefusesOneThatDoesNotFit) {
   ImageEncoder encoder = ImageEncoder::Create(Tiny(), 6);
   const int dim = encoder.embedding_dim();
-  KnowledgeModule module(std::move(encoder), 4, 0.95, OpNetSettings{}, 1);
+  KnowledgeModule module(std::move(encoder), ViewpointSettings{}, 0.95, OpNetSettings{}, 1);
   KnowledgePool earlier(dim);
   for (int k = 0; k < 3; ++k) {
     KnowledgeEntry e;
@@ -192,6 +193,43 @@ TEST(KnowledgeModule, AdoptsAnEarlierPoolAndRefusesOneThatDoesNotFit) {
         << error.what();
   }
   EXPECT_EQ(module.pool().size(), 3u);  // a refused pool leaves the adopted one in place
+}
+
+// The start group lives in the object's frame (docs/method.md §4): the object seen again turned
+// by 45 deg starts one group on from where its first visit's grasp was, and OPNet's own output
+// is that group before the turn.
+TEST(KnowledgeModule, TheStartGroupTurnsWithTheObject) {
+  KnowledgeModule module(ImageEncoder::Create(Tiny(), 7), ViewpointSettings{}, 0.5,
+                         OpNetSettings{}, 1);
+  const cv::Mat rgb = Scene(false, 0);
+  cv::Mat mask;
+  cv::inRange(rgb, cv::Scalar(190, 50, 30), cv::Scalar(210, 70, 50), mask);
+  std::vector<float> embedding;
+  const RetrievalResult first = module.Retrieve(rgb, mask, embedding);
+  ASSERT_FALSE(first.matched);  // empty pool
+  ASSERT_NEAR(first.t1_axis_degrees, 0.0, 1.0);
+  KnowledgeEntry entry;
+  entry.embedding = embedding;
+  entry.best_group = 1;
+  entry.object = "box";
+  entry.t1_axis_degrees = first.t1_axis_degrees;
+  module.Learn(entry);
+  EXPECT_EQ(module.pool().t1_axis_degrees(0), first.t1_axis_degrees);
+  // The same scene turned on screen by 45 deg anticlockwise: the image axis at -45 deg, i.e. the
+  // object turned by +45 deg about +z.
+  const cv::Mat turn = cv::getRotationMatrix2D(cv::Point2f(160, 120), 45.0, 1.0);
+  cv::Mat turned_rgb, turned_mask;
+  cv::warpAffine(rgb, turned_rgb, turn, rgb.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::warpAffine(mask, turned_mask, turn, mask.size(), cv::INTER_NEAREST);
+  const RetrievalResult again = module.Retrieve(turned_rgb, turned_mask, embedding);
+  ASSERT_TRUE(again.matched) << again.similarity;
+  EXPECT_NEAR(again.t1_axis_degrees, -45.0, 2.0);
+  EXPECT_EQ(again.object_frame_group, 1);
+  EXPECT_EQ(again.predicted_group, 2);
+  // Without a mask there is no axis: the groups stay in the world frame.
+  const RetrievalResult unmasked = module.Retrieve(rgb, cv::Mat(), embedding);
+  EXPECT_TRUE(std::isnan(unmasked.t1_axis_degrees));
+  if (unmasked.matched) EXPECT_EQ(unmasked.predicted_group, unmasked.object_frame_group);
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <random>
 
@@ -207,7 +209,8 @@ std::shared_ptr<const StateDict> TinyGnet(float value, int64_t channels = 1) {
 }
 
 // An older file as the earlier builds wrote it: version 1 has no tensor count after the
-// embedding, version 2 a tensor count (0 here) but no decided flag or thumbnail.
+// embedding, version 2 a tensor count (0 here) but no decided flag or thumbnail, version 3 those
+// (decided, no thumbnail) but no t1 axis.
 std::string OldVersionBytes(const std::vector<KnowledgeEntry>& entries, uint32_t dim,
                             uint32_t version = 1) {
   std::string out = "ETAKPOOL";
@@ -229,6 +232,11 @@ std::string OldVersionBytes(const std::vector<KnowledgeEntry>& entries, uint32_t
     put_string(e.provenance);
     out.append(reinterpret_cast<const char*>(e.embedding.data()), sizeof(float) * dim);
     if (version >= 2) put(uint32_t{0});
+    if (version >= 3) {
+      put(uint8_t{1});
+      put(uint16_t{0});
+      put(uint16_t{0});
+    }
   }
   uint64_t h = 1469598103934665603ull;
   for (unsigned char c : out) {
@@ -256,10 +264,10 @@ TEST(KnowledgePool, StoresEachEntrysAdaptedGnetAndRoundTripsIt) {
   EXPECT_EQ(loaded.gnet(1)->tensors[1].values, (std::vector<float>{0.25f, -0.25f}));
   EXPECT_TRUE(loaded.load_note().empty());
   EXPECT_EQ(loaded.Serialize(), pool.Serialize());
-  // Cut inside the stored GNet (checksum 8, decided + empty thumbnail 5, then 40 bytes of the
-  // tensors): refused, naming what was cut.
+  // Cut inside the stored GNet (checksum 8, decided + empty thumbnail 5, axis 8, then 40 bytes of
+  // the tensors): refused, naming what was cut.
   const std::string bytes = pool.Serialize();
-  ExpectError(bytes.substr(0, bytes.size() - 8 - 5 - 40), ErrorKind::kParse, "truncated");
+  ExpectError(bytes.substr(0, bytes.size() - 8 - 8 - 5 - 40), ErrorKind::kParse, "truncated");
 }
 
 TEST(KnowledgePool, KeepsWhetherAnEntryDecidedAndItsThumbnail) {
@@ -346,6 +354,35 @@ TEST(KnowledgePool, TopEntriesComeBestFirstWithTheThresholdAndTiesByIndex) {
   EXPECT_FALSE(all[1].matched);
   EXPECT_TRUE(pool.QueryTop({0, 0, 0}, 3).empty());
   EXPECT_THROW(pool.QueryTop({1, 0}, 3), Error);
+}
+
+}  // namespace
+}  // namespace eta
+
+namespace eta {
+namespace {
+
+// The t1 axis (the start group's object frame, docs/method.md §4) round-trips, NaN included; a
+// version-3 file loads with unknown axes and a note; an infinite axis is refused.
+TEST(KnowledgePool, KeepsEachEntrysT1AxisAndLoadsAVersionThreeFileWithout) {
+  KnowledgePool pool(3);
+  KnowledgeEntry turned = Entry({1, 0, 0}, 1, "comb");
+  turned.t1_axis_degrees = -37.5;
+  pool.Add(turned);
+  pool.Add(Entry({0, 1, 0}, 2, "knife"));  // no mask: unknown
+  const KnowledgePool loaded = KnowledgePool::Deserialize(pool.Serialize(), "pool.etapool");
+  EXPECT_EQ(loaded.t1_axis_degrees(0), -37.5);
+  EXPECT_TRUE(std::isnan(loaded.t1_axis_degrees(1)));
+  EXPECT_TRUE(std::isnan(loaded.entry(1).t1_axis_degrees));
+  const KnowledgePool old =
+      KnowledgePool::Deserialize(OldVersionBytes({Entry({1, 0, 0}, 1, "comb")}, 3, 3), "v3");
+  EXPECT_TRUE(std::isnan(old.t1_axis_degrees(0)));
+  EXPECT_TRUE(old.decided(0));
+  EXPECT_NE(old.load_note().find("version 3"), std::string::npos) << old.load_note();
+  EXPECT_NE(old.load_note().find("world frame"), std::string::npos) << old.load_note();
+  KnowledgeEntry bad = Entry({0, 0, 1}, 0, "apple");
+  bad.t1_axis_degrees = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(pool.Add(bad), Error);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "engine/assess/reachability.hpp"
@@ -95,6 +96,64 @@ TEST(ExplorationLoop, GraspDecisionIsFollowedByExactlyOneGraspStep) {
   EXPECT_EQ(summary.views_visited, static_cast<int>(steps.size()) - 1);
   EXPECT_DOUBLE_EQ(summary.ee(), 1.0 / summary.views_visited);
   EXPECT_EQ(summary.grasp_success, steps.back().outcome->success);
+}
+
+// The view profile's loop (stop_at_decision off): every view is visited and recorded after the
+// decision, nothing is executed, and the summary keeps SG and the decision as they were.
+TEST(ExplorationLoop, VisitsOnAfterTheDecisionWhenAskedAndKeepsTheSummary) {
+  Rig rig("knife", 0, /*trained=*/true);
+  LoopSettings settings;
+  settings.assess.quality.epsilon = 0.0;
+  settings.assess.embodied.width_min_fraction = 0.0;
+  settings.assess.embodied.width_max_fraction = 1.0;
+  settings.assess.quality.min_width_px = 0.5;
+  settings.stop_at_decision = false;
+  ExplorationLoop loop = rig.MakeLoop(settings);
+  loop.BeginObject("knife", "handle", rig.scenario->ObjectCentre());
+  std::vector<StepRecord> steps;
+  while (!loop.done()) steps.push_back(loop.Step());
+  ASSERT_EQ(steps.size(), 12u);
+  int first_decided = -1;
+  for (const StepRecord& step : steps) {
+    EXPECT_EQ(step.kind, StepKind::kView);
+    if (first_decided < 0 && step.decision.action == ViewAction::kGrasp) first_decided = step.visit;
+  }
+  const EpisodeSummary& summary = loop.summary();
+  if (first_decided < 0) GTEST_SKIP() << "no view decided";
+  EXPECT_TRUE(summary.decided_grasp);
+  EXPECT_EQ(summary.views_visited, first_decided + 1);
+  EXPECT_EQ(summary.grasp_step, first_decided);
+  EXPECT_FALSE(summary.grasp_attempted);
+  EXPECT_EQ(LoopSettingsFromJson(ToJson(settings)).stop_at_decision, false);
+}
+
+// In the target domain a viewpoint's picture, depth noise included, is the same whichever order
+// the views are visited in (docs/method.md §8): strategies compared on a placement are paired.
+TEST(ExplorationLoop, AViewsPictureDoesNotDependOnTheVisitingOrder) {
+  LoopSettings settings;
+  settings.assess.quality.epsilon = 1e9;  // visit all
+  std::map<int, cv::Mat> sequential;
+  {
+    Rig rig("comb", 4);
+    ExplorationLoop loop = rig.MakeLoop(settings);
+    loop.BeginObject("comb", "handle", rig.scenario->ObjectCentre());
+    while (!loop.done()) {
+      const StepRecord step = loop.Step();
+      sequential[step.viewpoint] = step.frame.depth.clone();
+    }
+  }
+  settings.strategy = StartStrategy::kRandomViewpoint;
+  settings.seed = 11;
+  Rig rig("comb", 4);
+  ExplorationLoop loop = rig.MakeLoop(settings);
+  loop.BeginObject("comb", "handle", rig.scenario->ObjectCentre());
+  ASSERT_NE(loop.order().front(), 0);
+  while (!loop.done()) {
+    const StepRecord step = loop.Step();
+    ASSERT_EQ(sequential.count(step.viewpoint), 1u);
+    EXPECT_EQ(cv::norm(step.frame.depth, sequential[step.viewpoint], cv::NORM_INF), 0.0)
+        << "t" << step.viewpoint + 1;
+  }
 }
 
 TEST(ExplorationLoop, SameSeedSameEpisode) {

@@ -177,7 +177,19 @@ TEST(SimRobot, DepthNoiseIsSeededAndPlausible) {
   SimRobot robot2(s.scene, settings);
   ASSERT_TRUE(robot2.MoveCameraTo(CameraPose::LookAt({0.0, -0.2, 0.4}, {0, 0, 0.02})).ok);
   const Frame b = robot2.camera().Capture();
-  EXPECT_EQ(cv::norm(a.depth, b.depth, cv::NORM_INF), 0.0);  // same seed, same frame index
+  EXPECT_EQ(cv::norm(a.depth, b.depth, cv::NORM_INF), 0.0);  // same seed, same pose
+  // The same pose again after other pictures: the same noise (a view's picture does not depend
+  // on the order the views are visited in); another seed: other noise.
+  ASSERT_TRUE(robot2.MoveCameraTo(CameraPose::LookAt({0.03, -0.2, 0.4}, {0, 0, 0.02})).ok);
+  robot2.camera().Capture();
+  ASSERT_TRUE(robot2.MoveCameraTo(CameraPose::LookAt({0.0, -0.2, 0.4}, {0, 0, 0.02})).ok);
+  const Frame again = robot2.camera().Capture();
+  EXPECT_EQ(cv::norm(a.depth, again.depth, cv::NORM_INF), 0.0);
+  SimRobotSettings other_seed = settings;
+  other_seed.seed = 6;
+  SimRobot robot3(s.scene, other_seed);
+  ASSERT_TRUE(robot3.MoveCameraTo(CameraPose::LookAt({0.0, -0.2, 0.4}, {0, 0, 0.02})).ok);
+  EXPECT_GT(cv::norm(a.depth, robot3.camera().Capture().depth, cv::NORM_L1), 0.0);
   // Quantised to millimetres, and some holes at the box edges.
   const float z = a.depth.at<float>(240, 320);
   EXPECT_NEAR(z * 1000.0f, std::round(z * 1000.0f), 1e-3);
