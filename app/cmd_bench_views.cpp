@@ -8,6 +8,7 @@
 // sectors or turned with the object. The t1 mask's principal axis (what the knowledge module
 // sees) and the object's true yaw (diagnostic only) are recorded per placement.
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,10 +23,11 @@
 #include "engine/assess/reachability.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/paths.hpp"
+#include "engine/experiment/bar_chart.hpp"
 #include "engine/experiment/units.hpp"
+#include "engine/explore/view_profile.hpp"
 #include "engine/gnet/detector.hpp"
 #include "engine/knowledge/object_crop.hpp"
-#include "engine/explore/view_profile.hpp"
 #include "engine/loop/exploration_loop.hpp"
 #include "engine/perception/instance_segmenter.hpp"
 #include "sim/experiment/methods.hpp"
@@ -55,14 +57,12 @@ PlacementProfile ProfilePlacement(const sim::ObjectCatalogue& catalogue, sim::Me
   settings.execute_grasp = false;
   settings.stop_at_decision = false;
   ExplorationLoop explore(scenario.robot(), detector, segmenter, reachability, settings);
-  explore.BeginObject(scenario.object().name, scenario.object().category,
-                      scenario.ObjectCentre());
+  explore.BeginObject(scenario.object().name, scenario.object().category, scenario.ObjectCentre());
   PlacementProfile profile;
   profile.object = scenario.object().name;
   profile.category = scenario.object().category;
   profile.seed = seed;
-  const Eigen::Matrix3d rotation =
-      scenario.scene().ObjectPose(scenario.object_id()).rotation();
+  const Eigen::Matrix3d rotation = scenario.scene().ObjectPose(scenario.object_id()).rotation();
   profile.yaw_degrees = std::atan2(rotation(1, 0), rotation(0, 0)) * kRadToDeg;
   profile.decided.assign(explore.viewpoints().size(), false);
   profile.score.assign(explore.viewpoints().size(), 0.0);
@@ -88,6 +88,7 @@ int RunBenchViews(Args& args) {
       args.ValueOr("--weights", DefaultModelPath("ggcnn_source.pt").string());
   const std::string out = args.ValueOr("--out", "");
   const std::string from = args.ValueOr("--from", "");
+  const std::string png = args.ValueOr("--png", "");
   const bool json = args.Flag("--json");
   LoopSettings loop;
   ReadLoopOptions(args, loop);
@@ -123,6 +124,25 @@ int RunBenchViews(Args& args) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const ViewProfileReport report = AnalyseViewProfiles(runs, loop.viewpoints);
+  if (!png.empty()) {
+    BarChart chart;
+    chart.title = "EE per start strategy from the view profile (" + which + " objects, " +
+                  std::to_string(runs.size()) + " runs)";
+    chart.y_label = "EE = 1 / SG";
+    chart.series = {"first visit", "second visit"};
+    chart.values.assign(2, {});
+    double top = 0.0;
+    for (const StrategyEe& e : report.strategies) {
+      chart.groups.push_back(e.name);
+      chart.values[0].push_back(e.first_ee);
+      chart.values[1].push_back(e.second_ee);
+      top = std::max({top, e.first_ee, e.second_ee});
+    }
+    chart.y_max = std::ceil(top * 10.0 + 0.5) / 10.0;
+    chart.percent = false;
+    chart.size = {1100, 520};
+    WriteBarChart(chart, png);
+  }
   if (json) {
     std::printf("%s\n", ToJson(report).dump().c_str());
   } else {

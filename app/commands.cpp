@@ -147,7 +147,7 @@ const std::vector<Command>& AllCommands() {
        RunBenchRecognition},
       {"bench views",
        "[--objects validation|test] [--seed 0-2] [--weights W] [--out PROFILE.json | --from "
-       "PROFILE.json] [--json] plus the loop flags of eta run",
+       "PROFILE.json] [--png FILE] [--json] plus the loop flags of eta run",
        "the view profile of the revisit sequences: which viewpoints decide on every placement "
        "(GNet frozen), and from it each start strategy's first- and second-visit EE",
        RunBenchViews},

@@ -457,9 +457,9 @@ void SimWorker::LoadKnowledge(WorkbenchSnapshot& state) {
   }
   try {
     const LoopSettings& loop = options_.loop_settings;
-    knowledge_ = std::make_unique<KnowledgeModule>(
-        ImageEncoder::Load(options_.encoder), loop.viewpoints,
-        kDefaultNoveltyThreshold, OpNetSettings{}, state.scenario.seed);
+    knowledge_ = std::make_unique<KnowledgeModule>(ImageEncoder::Load(options_.encoder),
+                                                   loop.viewpoints, kDefaultNoveltyThreshold,
+                                                   OpNetSettings{}, state.scenario.seed);
     state.knowledge_available = true;
   } catch (const std::exception& e) {
     // A broken encoder file disables knowledge; the loop itself still runs.

@@ -138,8 +138,8 @@ ViewProfileReport AnalyseViewProfiles(const std::vector<RevisitProfile>& runs,
   report.per_group = per_group;
   const int views = groups * per_group;
   report.decided_share.assign(static_cast<size_t>(views), 0.0);
-  const std::vector<std::string> names = {"SE", "RV", "RO", "SO", "KR (world groups)",
-                                          "KR (turned with the object)", "oracle"};
+  const std::vector<std::string> names = {"SE",       "RV",        "RO",    "SO",
+                                          "KR world", "KR turned", "oracle"};
   for (const auto& n : names) report.strategies.push_back({n, 0.0, 0.0});
   int placements = 0, visits = 0;
   for (const RevisitProfile& run : runs) {
@@ -174,9 +174,9 @@ ViewProfileReport AnalyseViewProfiles(const std::vector<RevisitProfile>& runs,
             std::find(first.decided.begin(), first.decided.end(), true) != first.decided.end();
         if (first_any) {
           const int stored = SequentialBestGroup(first, groups, per_group);
-          const int turned = ToWorldGroup(
-              ToObjectFrameGroup(stored, first.t1_axis_degrees, viewpoints), p.t1_axis_degrees,
-              viewpoints);
+          const int turned =
+              ToWorldGroup(ToObjectFrameGroup(stored, first.t1_axis_degrees, viewpoints),
+                           p.t1_axis_degrees, viewpoints);
           ee[4] = OrderEe(KnowledgeOrder(groups, per_group, stored), p.decided);
           ee[5] = OrderEe(KnowledgeOrder(groups, per_group, turned), p.decided);
           if (any) {
@@ -210,7 +210,8 @@ ViewProfileReport AnalyseViewProfiles(const std::vector<RevisitProfile>& runs,
 nlohmann::json ToJson(const ViewProfileReport& r) {
   nlohmann::json strategies = nlohmann::json::array();
   for (const StrategyEe& s : r.strategies)
-    strategies.push_back({{"strategy", s.name}, {"first_ee", s.first_ee}, {"second_ee", s.second_ee}});
+    strategies.push_back(
+        {{"strategy", s.name}, {"first_ee", s.first_ee}, {"second_ee", s.second_ee}});
   return {{"runs", r.runs},
           {"objects", r.objects},
           {"decided_share", r.decided_share},

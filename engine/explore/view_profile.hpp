@@ -51,7 +51,8 @@ struct ViewProfileReport {
   int runs = 0, objects = 0, groups = 0, per_group = 0;
   std::vector<double> decided_share;  // per viewpoint: share of all placements it decides
   double first_decided = 0.0, second_decided = 0.0;  // share of visits some view decides
-  std::vector<StrategyEe> strategies;  // SE, RV, RO, SO, KR (world groups), KR (turned), oracle
+  // SE, RV, RO, SO, KR world (the stored group as it is), KR turned (in the object's frame), oracle
+  std::vector<StrategyEe> strategies;
   // Second visits whose first visit decided: the share in which the first visit's best group
   // holds a deciding view, taken as stored (world) and turned with the object; o1 for reference.
   int paired = 0;

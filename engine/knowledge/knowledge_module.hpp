@@ -38,8 +38,8 @@ struct RetrievalResult {
   int entry = -1;        // top-1 pool entry (-1: empty pool)
   std::string entry_object, entry_category;
   double similarity = 0.0;
-  int predicted_group = 0;              // the start group handed to the loop (0 = new object)
-  int object_frame_group = 0;           // OPNet's argmax, in the object's frame (when matched)
+  int predicted_group = 0;     // the start group handed to the loop (0 = new object)
+  int object_frame_group = 0;  // OPNet's argmax, in the object's frame (when matched)
   // I_t1's mask axis (MaskGeometry), which turns OPNet's group into this placement's world group
   // (docs/method.md §4); NaN without a usable mask (the groups then stay in the world frame).
   double t1_axis_degrees = std::numeric_limits<double>::quiet_NaN();

@@ -57,8 +57,7 @@ LoopSettings LoopSettingsFromJson(const nlohmann::json& j) {
     if (j.contains("candidate_threshold"))
       s.candidate_threshold = j.at("candidate_threshold").get<double>();
     if (j.contains("execute_grasp")) s.execute_grasp = j.at("execute_grasp").get<bool>();
-    if (j.contains("stop_at_decision"))
-      s.stop_at_decision = j.at("stop_at_decision").get<bool>();
+    if (j.contains("stop_at_decision")) s.stop_at_decision = j.at("stop_at_decision").get<bool>();
     if (j.contains("seed")) s.seed = j.at("seed").get<uint64_t>();
   } catch (const nlohmann::json::exception& e) {
     Fail(ErrorKind::kParse, "loop settings", e.what());

@@ -67,9 +67,8 @@ Frame SimCamera::Capture() {
   RenderImages images = renderer_->Render(scene_.Drawables(), request);
   Frame frame;
   frame.rgb = std::move(images.rgb);
-  frame.depth = noise_.enabled
-                    ? ApplyDepthNoise(images.depth, noise_, PoseNoiseSeed(seed_, pose_))
-                    : std::move(images.depth);
+  frame.depth = noise_.enabled ? ApplyDepthNoise(images.depth, noise_, PoseNoiseSeed(seed_, pose_))
+                               : std::move(images.depth);
   frame.instance_ids = std::move(images.instance_ids);
   frame.intrinsics = intrinsics_;
   frame.pose = pose_;

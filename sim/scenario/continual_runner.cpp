@@ -131,9 +131,9 @@ ContinualRunner::ContinualRunner(const ObjectCatalogue& catalogue, MeshLibrary& 
     if (!encoder)
       Fail(ErrorKind::kInvalid, "continual runner",
            "knowledge is enabled but no encoder was given");
-    knowledge_ = std::make_unique<KnowledgeModule>(
-        std::move(*encoder), settings_.loop.viewpoints,
-        settings_.novelty_threshold, settings_.opnet, settings_.seed);
+    knowledge_ = std::make_unique<KnowledgeModule>(std::move(*encoder), settings_.loop.viewpoints,
+                                                   settings_.novelty_threshold, settings_.opnet,
+                                                   settings_.seed);
   }
   if (settings_.adapt.enabled)
     memory_ = std::make_unique<AdaptationMemory>(detector_.network(), settings_.adapt);

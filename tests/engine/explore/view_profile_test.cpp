@@ -68,8 +68,7 @@ TEST(ViewProfile, StrategiesAndTheTurnedKnowledgeStart) {
   EXPECT_EQ(r.paired, 1);
   EXPECT_DOUBLE_EQ(r.world_group_hit, 0.0);
   EXPECT_DOUBLE_EQ(r.turned_group_hit, 1.0);
-  EXPECT_NE(FormatViewProfileReport(r).find("KR (turned with the object) | 0.250 | 1.000"),
-            std::string::npos)
+  EXPECT_NE(FormatViewProfileReport(r).find("KR turned | 0.250 | 1.000"), std::string::npos)
       << FormatViewProfileReport(r);
 }
 
@@ -87,9 +86,7 @@ TEST(ViewProfile, FileRoundTripsAndBadFilesNameTheProblem) {
   EXPECT_EQ(loaded[0].placements[0].decided, run.placements[0].decided);
   EXPECT_EQ(loaded[0].placements[0].t1_axis_degrees, 12.5);
   EXPECT_EQ(loaded[0].placements[0].yaw_degrees, 40.0);
-  {
-    std::ofstream(dir / "other.json") << R"({"format": "eta-bench-unit"})";
-  }
+  { std::ofstream(dir / "other.json") << R"({"format": "eta-bench-unit"})"; }
   try {
     LoadViewProfiles(dir / "other.json");
     ADD_FAILURE() << "a file of another format loaded";

@@ -199,8 +199,8 @@ TEST(KnowledgeModule, AdoptsAnEarlierPoolAndRefusesOneThatDoesNotFit) {
 // by 45 deg starts one group on from where its first visit's grasp was, and OPNet's own output
 // is that group before the turn.
 TEST(KnowledgeModule, TheStartGroupTurnsWithTheObject) {
-  KnowledgeModule module(ImageEncoder::Create(Tiny(), 7), ViewpointSettings{}, 0.5,
-                         OpNetSettings{}, 1);
+  KnowledgeModule module(ImageEncoder::Create(Tiny(), 7), ViewpointSettings{}, 0.5, OpNetSettings{},
+                         1);
   const cv::Mat rgb = Scene(false, 0);
   cv::Mat mask;
   cv::inRange(rgb, cv::Scalar(190, 50, 30), cv::Scalar(210, 70, 50), mask);

@@ -6,8 +6,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "engine/core/error.hpp"
