@@ -226,9 +226,9 @@ void ControlPanel::Draw(const WorkbenchSnapshot& snapshot, SimWorker& worker, bo
     } else if (r.entry < 0) {
       ImGui::TextDisabled("pool empty: new object, o1");
     } else if (r.matched) {
-      ImGui::TextDisabled("pool %zu: %s %.3f -> start o%d (OPNet: o%d turned with the object)",
-                          snapshot.pool_entries, r.entry_object.c_str(), r.similarity,
-                          r.predicted_group + 1, r.object_frame_group + 1);
+      ImGui::TextDisabled("pool %zu: %s %.3f -> start o%d", snapshot.pool_entries,
+                          r.entry_object.c_str(), r.similarity, r.predicted_group + 1);
+      ImGui::TextDisabled("  (OPNet o%d, object frame)", r.object_frame_group + 1);
     } else {
       ImGui::TextDisabled("pool %zu: %s %.3f -> new, o1", snapshot.pool_entries,
                           r.entry_object.c_str(), r.similarity);
