@@ -48,6 +48,8 @@ RunOptions ReadRunOptions(Args& args, const sim::ObjectCatalogue& catalogue,
     options.env.truth.kind = sim::ParseTruthKind(*truth);
   ReadLoopOptions(args, options.env.loop);
   ReadAdaptOptions(args, options.env.adapt);
+  if (const auto start = args.Value("--undecided-start"))
+    options.env.undecided_start = ParseUndecidedStart(*start, "--undecided-start");
   options.env.finetune_views_per_object =
       args.Int("--finetune-views", options.env.finetune_views_per_object);
   options.env.finetune_round_steps =

@@ -33,6 +33,8 @@ ContinualOptions ReadContinualOptions(Args& args) {
   s.eval_views = sim::ParseEvalViews(args.ValueOr("--eval-views", "t1"));
   if (const auto truth = args.Value("--truth")) s.truth.kind = sim::ParseTruthKind(*truth);
   s.novelty_threshold = args.Double("--novelty", s.novelty_threshold);
+  if (const auto start = args.Value("--undecided-start"))
+    s.undecided_start = ParseUndecidedStart(*start, "--undecided-start");
   s.evaluate = !args.Flag("--no-eval");
   s.gripper_max_opening_m = ReadGripperOpening(args);
   o.weights = args.ValueOr("--weights", DefaultModelPath("ggcnn_source.pt").string());

@@ -86,7 +86,9 @@ const std::vector<Command>& AllCommands() {
        "[--methods baseline,finetune-gt,eta-single,eta-multi,eta-oracle] [--validation] "
        "[--eval-views t1|all] [--truth geometric|checked] [--cache DIR] [--shard I/N] [--weights "
        "W] "
-       "[--same-domain-weights W] [--encoder E] [--gripper 2f85|2f140] [--finetune-views 4] "
+       "[--same-domain-weights W] [--encoder E] [--undecided-start opnet|o1] [--gripper "
+       "2f85|2f140] "
+       "[--finetune-views 4] "
        "[--finetune-round-steps 100] [--finetune-patience 2] [--finetune-max-steps 1000] "
        "[--finetune-lr 1e-4] [--finetune-labels geometric|checked] [--json] plus the loop and "
        "adaptation flags of eta run",

@@ -19,7 +19,8 @@ inline constexpr const char* kDefaultEncoderFile = "encoder_instance_w16.pt";
 
 inline constexpr const char* kContinualFlagsUsage =
     "[--domain source|target] [--seed S] [--no-knowledge] [--strategy SE|RV|RO|SO] "
-    "[--novelty 0.95] [--no-eval] [--eval-views t1|all] [--oracle] [--weights W] [--encoder E] "
+    "[--novelty 0.95] [--undecided-start opnet|o1] [--no-eval] [--eval-views t1|all] [--oracle] "
+    "[--weights W] [--encoder E] "
     "plus the loop and adaptation flags (eta help)";
 
 struct ContinualOptions {

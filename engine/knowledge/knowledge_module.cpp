@@ -24,6 +24,17 @@ OpNetSettings WithShape(OpNetSettings settings, int groups, uint64_t seed) {
 
 }  // namespace
 
+std::string_view ToString(UndecidedStart start) {
+  return start == UndecidedStart::kOpNet ? "opnet" : "o1";
+}
+
+UndecidedStart ParseUndecidedStart(std::string_view text, std::string_view where) {
+  if (text == "opnet") return UndecidedStart::kOpNet;
+  if (text == "o1") return UndecidedStart::kFirstGroup;
+  Fail(ErrorKind::kInvalid, std::string(where),
+       "expected opnet or o1; got '" + std::string(text) + "'");
+}
+
 KnowledgeModule::KnowledgeModule(ImageEncoder encoder, const ViewpointSettings& viewpoints,
                                  double novelty_threshold, OpNetSettings opnet, uint64_t seed)
     : encoder_(std::move(encoder)),
@@ -58,6 +69,9 @@ RetrievalResult KnowledgeModule::Retrieve(const cv::Mat& first_rgb, const cv::Ma
         opnet_->Predict(pool_.entry(static_cast<size_t>(hit.index)).embedding);
     result.object_frame_group = prediction.group;
     result.predicted_group = ToWorldGroup(prediction.group, result.t1_axis_degrees, viewpoints_);
+    if (undecided_start_ == UndecidedStart::kFirstGroup &&
+        !pool_.decided(static_cast<size_t>(hit.index)))
+      result.predicted_group = 0;
     result.probabilities = prediction.probabilities;
   }
   result.retrieve_ms = MsSince(t1);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/explore/viewpoints.hpp"
@@ -30,7 +31,17 @@ struct RetrievalCandidate {
   cv::Mat thumbnail;      // the entry's t1 as the encoder saw it (empty for older pools)
 };
 
-inline constexpr int kThumbnailHeight = 64;  // thumbnails keep the encoder input's aspect
+inline constexpr int kThumbnailHeight = 64;
+
+// Where a recognised object whose pool entry never decided starts (docs/method.md §3): kOpNet,
+// OPNet's group for that entry (what the decided entries near it did); kFirstGroup, o1, as a new
+// object (its own exploration reached epsilon nowhere, so it says nothing about where to start).
+// o1 is the default, chosen on the validation objects' second visits (docs/results.md, "Which view
+// decides": KR's EE 0.342 against 0.331).
+enum class UndecidedStart { kOpNet, kFirstGroup };
+std::string_view ToString(UndecidedStart start);  // "opnet" / "o1"
+UndecidedStart ParseUndecidedStart(
+    std::string_view text, std::string_view where);  // thumbnails keep the encoder input's aspect
 
 struct RetrievalResult {
   bool queried = false;  // knowledge enabled and a first view was captured
@@ -69,6 +80,7 @@ class KnowledgeModule {
   // Error(kInvalid) naming both sizes (or the entry) and `where`.
   void Adopt(const KnowledgePool& pool, const std::string& where);
 
+  void set_undecided_start(UndecidedStart start) { undecided_start_ = start; }
   const KnowledgePool& pool() const { return pool_; }
   OpNet& opnet() { return *opnet_; }
   ImageEncoder& encoder() { return encoder_; }
@@ -82,6 +94,7 @@ class KnowledgeModule {
   ViewpointSettings viewpoints_;
   KnowledgePool pool_;
   std::unique_ptr<OpNet> opnet_;
+  UndecidedStart undecided_start_ = UndecidedStart::kFirstGroup;
 };
 
 }  // namespace eta

@@ -411,6 +411,7 @@ UnitResult EtaOutcomes(const BenchEnvironment& env, DomainSetting setting, uint6
   settings.use_knowledge = run.strategy == StartStrategy::kKnowledge;
   if (!settings.use_knowledge) settings.loop.strategy = run.strategy;
   settings.adapt = run.adapt;
+  settings.undecided_start = run.undecided_start;
   settings.adapt.views =
       run.method == Method::kEtaSingle ? AdaptViews::kSingle : AdaptViews::kMulti;
   settings.adapt.seed = seed;
@@ -516,6 +517,7 @@ UnitResult RunUnit(const BenchEnvironment& env, const BenchUnit& unit, int numbe
       run.method = unit.method;
       run.loop = env.loop;
       run.adapt = env.adapt;
+      run.undecided_start = env.undecided_start;
       if (unit.kind == ExperimentKind::kStrategies) run.strategy = ParseStartStrategy(unit.value);
       if (unit.kind == ExperimentKind::kEpsilon)
         run.loop.assess.quality.epsilon = std::stod(unit.value);
@@ -542,6 +544,7 @@ void CheckRunConfig(const BenchEnvironment& env) {
                            {"eval_views", ToString(env.eval_views)},
                            {"truth", TruthSettingsKey(env.truth)},
                            {"adapt", ToJson(env.adapt)},
+                           {"undecided_start", std::string(ToString(env.undecided_start))},
                            {"finetune_round_steps", env.finetune_round_steps},
                            {"finetune_patience", env.finetune_patience},
                            {"finetune_max_steps", env.finetune_max_steps},

@@ -19,6 +19,7 @@
 #include "engine/explore/start_strategy.hpp"
 #include "engine/gnet/detector.hpp"
 #include "engine/knowledge/encoder.hpp"
+#include "engine/knowledge/knowledge_module.hpp"
 #include "engine/loop/exploration_loop.hpp"
 #include "sim/assets/catalogue.hpp"
 #include "sim/scenario/evaluation.hpp"
@@ -39,6 +40,7 @@ struct BenchEnvironment {
   ScenarioTruthSettings truth;
   TruthCache* truth_cache = nullptr;  // shared by every unit of a run (may be null)
   AdaptSettings adapt;                // ETA's test-time adaptation (views and seed set per unit)
+  UndecidedStart undecided_start = UndecidedStart::kFirstGroup;  // KR on a never-decided entry
   int finetune_views_per_object = 4;  // Finetune (GT): annotated views per target object
   // Finetune (GT) trains in rounds of `finetune_round_steps` Adam steps (batch 8) and keeps the
   // weights of the round with the best top-1 accuracy on held-out placements of the same objects,
@@ -112,6 +114,7 @@ struct EtaRun {
   StartStrategy strategy = StartStrategy::kKnowledge;
   LoopSettings loop;
   AdaptSettings adapt;
+  UndecidedStart undecided_start = UndecidedStart::kFirstGroup;
   bool measure_forgetting = false;
 };
 // ETA continual over `objects` with sim::ContinualRunner: knowledge retrieval (the KR start)

@@ -44,6 +44,7 @@ nlohmann::json ToJson(const ContinualSettings& s) {
           {"loop", ToJson(s.loop)},
           {"use_knowledge", s.use_knowledge},
           {"novelty_threshold", s.novelty_threshold},
+          {"undecided_start", std::string(ToString(s.undecided_start))},
           {"opnet",
            {{"hidden", s.opnet.hidden},
             {"learning_rate", s.opnet.learning_rate},
@@ -134,6 +135,7 @@ ContinualRunner::ContinualRunner(const ObjectCatalogue& catalogue, MeshLibrary& 
     knowledge_ = std::make_unique<KnowledgeModule>(std::move(*encoder), settings_.loop.viewpoints,
                                                    settings_.novelty_threshold, settings_.opnet,
                                                    settings_.seed);
+    knowledge_->set_undecided_start(settings_.undecided_start);
   }
   if (settings_.adapt.enabled)
     memory_ = std::make_unique<AdaptationMemory>(detector_.network(), settings_.adapt);

@@ -43,6 +43,7 @@ struct ContinualSettings {
   LoopSettings loop;          // strategy is replaced by KR when use_knowledge
   bool use_knowledge = true;  // retrieval + OPNet + pool updates
   double novelty_threshold = kDefaultNoveltyThreshold;
+  UndecidedStart undecided_start = UndecidedStart::kFirstGroup;
   OpNetSettings opnet;
   AdaptSettings adapt;   // adapt.enabled = false: GNet stays as given
   bool evaluate = true;  // ground truth and evaluation views (evaluation only)

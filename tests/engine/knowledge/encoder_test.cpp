@@ -232,5 +232,41 @@ TEST(KnowledgeModule, TheStartGroupTurnsWithTheObject) {
   if (unmasked.matched) EXPECT_EQ(unmasked.predicted_group, unmasked.object_frame_group);
 }
 
+// A recognised entry whose object never decided: OPNet's group (opnet) or o1 (o1), by setting.
+TEST(KnowledgeModule, AnEntryThatNeverDecidedStartsWhereTheSettingSays) {
+  KnowledgeModule module(ImageEncoder::Create(Tiny(), 8), ViewpointSettings{}, 0.5, OpNetSettings{},
+                         1);
+  const cv::Mat rgb = Scene(false, 1);
+  cv::Mat mask;
+  cv::inRange(rgb, cv::Scalar(190, 50, 30), cv::Scalar(210, 70, 50), mask);
+  std::vector<float> embedding;
+  const RetrievalResult first = module.Retrieve(rgb, mask, embedding);
+  KnowledgeEntry decided;
+  decided.embedding = embedding;
+  decided.best_group = 2;
+  decided.object = "box";
+  decided.t1_axis_degrees = first.t1_axis_degrees;
+  module.Learn(decided);  // OPNet learns o3 for this look
+  KnowledgeEntry undecided = decided;
+  undecided.decided = false;
+  undecided.object = "box again";
+  module.Learn(undecided);
+  KnowledgePool only_undecided(module.pool().dim());
+  only_undecided.Add(module.pool().entry(1));
+  module.Adopt(only_undecided, "test");  // OPNet keeps what it learnt; the pool is the undecided
+  module.set_undecided_start(UndecidedStart::kOpNet);
+  const RetrievalResult opnet = module.Retrieve(rgb, mask, embedding);
+  ASSERT_TRUE(opnet.matched);
+  EXPECT_EQ(opnet.predicted_group, 2);
+  module.set_undecided_start(UndecidedStart::kFirstGroup);
+  const RetrievalResult o1 = module.Retrieve(rgb, mask, embedding);
+  ASSERT_TRUE(o1.matched);
+  EXPECT_EQ(o1.predicted_group, 0);
+  EXPECT_EQ(o1.object_frame_group, opnet.object_frame_group);  // OPNet still reported
+  EXPECT_EQ(ParseUndecidedStart("o1", "flag"), UndecidedStart::kFirstGroup);
+  EXPECT_EQ(ToString(UndecidedStart::kOpNet), "opnet");
+  EXPECT_THROW(ParseUndecidedStart("first", "--undecided-start"), Error);
+}
+
 }  // namespace
 }  // namespace eta
