@@ -300,11 +300,11 @@ TEST(WorkbenchSession, RecordedDecisionReadsBackAsTheLoopWroteIt) {
 }
 
 TEST(WorkbenchScreenshot, LiveLoopDrawsCandidatesAfterSteps) {
-  const std::string shared = testing::SharedDir();
-  if (shared.empty()) GTEST_SKIP() << "no shared reference weights";
+  const std::string weights = testing::TestGgcnnWeights();
+  if (weights.empty()) GTEST_SKIP() << "no GG-CNN weights (assets/models or ETA_SHARED_DIR)";
   WorkbenchOptions options;
   options.scenario.object = "knife";
-  options.weights = shared + "/reference/ggcnn-cornell/ggcnn_epoch_23_cornell_statedict.pt";
+  options.weights = weights;
   options.screenshot_steps = 2;
   const cv::Mat image = Shoot(options, "live");
   EXPECT_GT(CountHsv(image(kCameraImage), {0, 150, 150}, {180, 255, 255}), 50);

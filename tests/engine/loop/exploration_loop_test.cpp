@@ -25,16 +25,16 @@ struct Rig {
   std::unique_ptr<GraspDetector> detector;
   std::unique_ptr<InstanceMaskSegmenter> segmenter;
 
-  // Trained weights when the shared reference folder exists (real candidates), random otherwise.
+  // Trained weights (the shipped source GNet, else the shared Cornell reference) give real
+  // candidates; random weights otherwise.
   explicit Rig(const std::string& object, uint64_t seed = 0, bool trained = false) {
     sim::ScenarioSettings settings;
     settings.object = object;
     settings.seed = seed;
     scenario = std::make_unique<sim::Scenario>(catalogue, meshes, settings);
-    const std::string shared = testing::SharedDir();
-    if (trained && !shared.empty()) {
-      detector = std::make_unique<GraspDetector>(GraspDetector::Load(
-          shared + "/reference/ggcnn-cornell/ggcnn_epoch_23_cornell_statedict.pt"));
+    const std::string weights = testing::TestGgcnnWeights();
+    if (trained && !weights.empty()) {
+      detector = std::make_unique<GraspDetector>(GraspDetector::Load(weights));
     } else {
       detector =
           std::make_unique<GraspDetector>(GraspNetwork::Create(GnetArchitecture::kGgcnn, 1, 7));
