@@ -32,8 +32,8 @@ struct Rig {
     settings.object = object;
     settings.seed = seed;
     scenario = std::make_unique<sim::Scenario>(catalogue, meshes, settings);
-    const std::string weights = testing::TestGgcnnWeights();
-    if (trained && !weights.empty()) {
+    const std::string weights = trained ? testing::TestGgcnnWeights() : std::string();
+    if (!weights.empty()) {
       detector = std::make_unique<GraspDetector>(GraspDetector::Load(weights));
     } else {
       detector =
